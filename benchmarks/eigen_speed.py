@@ -32,8 +32,8 @@ def child(n: int, h0_mm: float, n_modes: int) -> None:
     """Run in the subprocess: build, solve, print one JSON line."""
     import numpy as np
 
-    from skfem_narrowgap.eigen import coupled_modes
-    from skfem_narrowgap.flexible_panel import panel_system
+    from skfem_narrowgap.coupled.modes import coupled_modes
+    from skfem_narrowgap.paper.flexible_panel import panel_system
 
     base_kib = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
     t0 = time.perf_counter()

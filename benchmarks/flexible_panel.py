@@ -3,7 +3,7 @@
 
 The panel of eq. (37) (1.675 m x 1.25 m, 2.3496 kg, simply supported on the short sides, free
 on the long ones) over a uniform gap of the paper's air with open edges; BFS plate and Q1 gap
-on the same n x n mesh (``skfem_narrowgap.flexible_panel.panel_system``).
+on the same n x n mesh (``skfem_narrowgap.paper.flexible_panel.panel_system``).
 
 Table 1 (``flexible_panel_sweep``, 16 x 16 as in the paper, gaps 2 ... 50 mm): the first
 coupled mode of the viscothermal model, f1 = |omega_1| / 2 pi (Hz) and the damping ratio xi =
@@ -26,8 +26,8 @@ import argparse
 import math
 import time
 
-from skfem_narrowgap.flexible_panel import flexible_panel_sweep, mesh_refinement, panel_mass
-from skfem_narrowgap.paper import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.flexible_panel import flexible_panel_sweep, mesh_refinement, panel_mass
 
 
 def sweep_table(gaps_mm, n: int) -> list[dict]:

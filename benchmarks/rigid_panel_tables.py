@@ -4,12 +4,12 @@ The translating panel (0.98 x 0.98 m, 2.516 kg on 8 springs of 1178 N/m) and the
 panel (1.67 x 1.29 m, 1.53 kg m^2, vacuum frequency 2.96 Hz) over gaps of 3-50 mm of the air
 of eq. (21). For each measured gap the script prints the measured phase-resonance frequency and
 damping beside the model's (full viscothermal, and inviscid for contrast) and the differences.
-Definitions of every quantity: ``skfem_narrowgap.rigid``.
+Definitions of every quantity: ``skfem_narrowgap.reference.rigid``.
 
 Run: ``python benchmarks/rigid_panel_tables.py``
 """
 
-from skfem_narrowgap.experiments import table1, table2
+from skfem_narrowgap.paper.experiments import table1, table2
 
 
 def show(title: str, rows: list[dict], mass_key: str, mass_unit: str) -> None:

@@ -46,12 +46,12 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu, spsolve
 
-from skfem_narrowgap.coupled import PointForce
-from skfem_narrowgap.flexible_panel import PANEL_BCS, panel_material, panel_system
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.paper import FLEXIBLE_PANEL
-from skfem_narrowgap.plate import Plate
+from skfem_narrowgap.coupled.panel import PointForce
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material, panel_system
 
 H0 = 10e-3  # m
 FORCE_XY = (0.31, 0.17)  # m, off-centre (panel: |x| <= 0.8375, |y| <= 0.625)

@@ -6,15 +6,15 @@ simply supported on the short sides x = +-l_x, free on the long sides y = +-l_y.
 
 The model: Kirchhoff plate, Bogner-Fox-Schmit elements on 16 x 16 (the paper's mesh size),
 32 x 32 and 64 x 64 rectangles; the reference is the exact Levy solution
-(``skfem_narrowgap.levy``). The paper lists approximate values from Blevins and B2000 results
-with 16 x 16 four-noded shells.
+(``skfem_narrowgap.reference.levy``). The paper lists approximate values from Blevins and
+B2000 results with 16 x 16 four-noded shells.
 
 Run: ``python benchmarks/table3_vacuum_modes.py``.
 """
 
 from __future__ import annotations
 
-from skfem_narrowgap.plate import table3
+from skfem_narrowgap.fe.plate import table3
 
 
 def _percent(value: float, reference: float) -> str:

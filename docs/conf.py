@@ -53,7 +53,8 @@ autodoc_typehints_description_target = "documented"
 napoleon_google_docstring = False
 napoleon_numpy_docstring = True
 napoleon_use_rtype = True  # the numpydoc Returns type as "Return type", not twice
-# Section headings of module docstrings that are not numpydoc sections (skfem_narrowgap.rigid):
+# Section headings of module docstrings that are not numpydoc sections
+# (skfem_narrowgap.reference.rigid):
 # rendered as rubrics instead of (illegal, inside a docstring) section titles.
 napoleon_custom_sections = ["Conventions", "Definitions of the reported quantities"]
 

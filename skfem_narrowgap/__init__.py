@@ -11,61 +11,63 @@ from __future__ import annotations
 
 import importlib
 
+from . import _aliases
+
 __version__ = "0.1.0"
 
 _EXPORTS = {
     # gas and gap physics (no meshes)
-    "Gas": "gas",
-    "PAPER_AIR": "gas",
-    "air": "gas",
-    "B": "narrow_gap",
-    "polytropic_constant": "narrow_gap",
-    "effective_speed_of_sound": "narrow_gap",
-    "shear_wave_number": "narrow_gap",
-    "gap_coefficients": "narrow_gap",
-    "Model": "narrow_gap",
-    "DimensionlessParameters": "parameters",
-    "dimensionless_parameters": "parameters",
-    "check_validity": "parameters",
-    "velocity_profile": "profiles",
-    "temperature_profile": "profiles",
+    "Gas": "physics.gas",
+    "PAPER_AIR": "physics.gas",
+    "air": "physics.gas",
+    "B": "physics.narrow_gap",
+    "polytropic_constant": "physics.narrow_gap",
+    "effective_speed_of_sound": "physics.narrow_gap",
+    "shear_wave_number": "physics.narrow_gap",
+    "gap_coefficients": "physics.narrow_gap",
+    "Model": "physics.narrow_gap",
+    "DimensionlessParameters": "physics.parameters",
+    "dimensionless_parameters": "physics.parameters",
+    "check_validity": "physics.parameters",
+    "velocity_profile": "physics.profiles",
+    "temperature_profile": "physics.profiles",
     "ModelValidityWarning": "_checks",
     # analytical solutions (section 3)
-    "translating_panel_pressure": "analytical",
-    "translating_panel_force": "analytical",
-    "rotating_panel_pressure": "analytical",
-    "rotating_panel_moment": "analytical",
-    "rigid_panel_loads": "analytical",
-    "rigid_panel_pressure": "analytical",
-    "rotation_about_axis": "analytical",
+    "translating_panel_pressure": "reference.analytical",
+    "translating_panel_force": "reference.analytical",
+    "rotating_panel_pressure": "reference.analytical",
+    "rotating_panel_moment": "reference.analytical",
+    "rigid_panel_loads": "reference.analytical",
+    "rigid_panel_pressure": "reference.analytical",
+    "rotation_about_axis": "reference.analytical",
     # rigid-panel dynamics
-    "RigidPanel": "rigid",
-    "RigidPanelResponse": "rigid",
-    "CriticalDampingError": "rigid",
+    "RigidPanel": "reference.rigid",
+    "RigidPanelResponse": "reference.rigid",
+    "CriticalDampingError": "reference.rigid",
     # meshes
-    "load_mesh": "mesh",
-    "from_meshio": "mesh",
-    "rectangle_mesh": "mesh",
-    "require_boundaries": "mesh",
-    "union_boundary": "mesh",
+    "load_mesh": "fe.mesh",
+    "from_meshio": "fe.mesh",
+    "rectangle_mesh": "fe.mesh",
+    "require_boundaries": "fe.mesh",
+    "union_boundary": "fe.mesh",
     # plates
-    "Plate": "plate",
-    "PlateMaterial": "plate",
-    "vacuum_modes": "plate",
+    "Plate": "fe.plate",
+    "PlateMaterial": "fe.plate",
+    "vacuum_modes": "fe.plate",
     # plates coupled to a gap (section 4)
-    "CoupledPanel": "coupled",
-    "PointForce": "coupled",
-    "OuterPressure": "coupled",
-    "BaseMotion": "coupled",
-    "HarmonicResponse": "coupled",
-    "CoupledModes": "eigen",
-    "coupled_modes": "eigen",
-    "write_modes": "export",
-    "write_response": "export",
-    "write_fields": "export",
+    "CoupledPanel": "coupled.panel",
+    "PointForce": "coupled.panel",
+    "OuterPressure": "coupled.panel",
+    "BaseMotion": "coupled.panel",
+    "HarmonicResponse": "coupled.panel",
+    "CoupledModes": "coupled.modes",
+    "coupled_modes": "coupled.modes",
+    "write_modes": "io.export",
+    "write_response": "io.export",
+    "write_fields": "io.export",
     # the gap element
-    "GapFE": "gap",
-    "RigidGapFE": "rigid_fe",
+    "GapFE": "fe.gap",
+    "RigidGapFE": "fe.rigid_fe",
 }
 
 __all__ = sorted(_EXPORTS) + ["__version__"]
@@ -82,3 +84,6 @@ def __getattr__(name: str):
 
 def __dir__() -> list[str]:
     return __all__
+
+
+_aliases.install(__name__)

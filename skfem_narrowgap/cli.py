@@ -10,9 +10,9 @@ from . import __version__
 
 
 def _parameters(args: argparse.Namespace) -> int:
-    from .gas import PAPER_AIR, air
-    from .narrow_gap import gap_coefficients
-    from .parameters import check_validity, dimensionless_parameters
+    from .physics.gas import PAPER_AIR, air
+    from .physics.narrow_gap import gap_coefficients
+    from .physics.parameters import check_validity, dimensionless_parameters
 
     gas = PAPER_AIR if args.pressure is None else air(args.pressure, args.temperature)
     omega = 2 * math.pi * args.frequency
@@ -33,7 +33,7 @@ def _parameters(args: argparse.Namespace) -> int:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .reproduce import run
+    from .paper.reproduce import run
 
     if args.n_sweep < 2:
         raise ValueError(f"--n-sweep must be >= 2 (gap widths in the model curves), got "

@@ -14,7 +14,9 @@ import warnings
 import numpy as np
 import pytest
 
-from skfem_narrowgap.analytical import (
+from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.physics.narrow_gap import Model, gap_coefficients, shear_wave_number
+from skfem_narrowgap.reference.analytical import (
     SeriesTruncationWarning,
     rigid_panel_loads,
     rigid_panel_pressure,
@@ -24,8 +26,6 @@ from skfem_narrowgap.analytical import (
     translating_panel_force,
     translating_panel_pressure,
 )
-from skfem_narrowgap.gas import PAPER_AIR
-from skfem_narrowgap.narrow_gap import Model, gap_coefficients, shear_wave_number
 
 GAS = PAPER_AIR
 MODELS = [m.value for m in Model]

@@ -20,14 +20,14 @@ import pytest
 import scipy.sparse as sp
 from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, asm
 
-from skfem_narrowgap.coupled import BaseMotion, CoupledPanel, OuterPressure, PointForce
-from skfem_narrowgap.flexible_panel import PANEL_BCS, panel_material
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.paper import FLEXIBLE_PANEL
-from skfem_narrowgap.plate import Plate, PlateMaterial
-from skfem_narrowgap.rigid import RigidPanel
-from skfem_narrowgap.rigid_fe import RigidGapFE
+from skfem_narrowgap.coupled.panel import BaseMotion, CoupledPanel, OuterPressure, PointForce
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.plate import Plate, PlateMaterial
+from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material
+from skfem_narrowgap.reference.rigid import RigidPanel
 
 PLX, PLY = FLEXIBLE_PANEL["lx"], FLEXIBLE_PANEL["ly"]
 

@@ -24,16 +24,16 @@ import numpy as np
 import pytest
 from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, Functional, asm
 
-from skfem_narrowgap.analytical import translating_panel_force
-from skfem_narrowgap.coupled import CoupledPanel, PointForce
-from skfem_narrowgap.eigen import CoupledModes, coupled_modes
-from skfem_narrowgap.flexible_panel import PANEL_BCS, panel_mass, panel_material
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.paper import FLEXIBLE_PANEL
-from skfem_narrowgap.plate import Plate, PlateMaterial, vacuum_modes
-from skfem_narrowgap.rigid import CriticalDampingError, RigidPanel
-from skfem_narrowgap.rigid_fe import RigidGapFE
+from skfem_narrowgap.coupled.modes import CoupledModes, coupled_modes
+from skfem_narrowgap.coupled.panel import CoupledPanel, PointForce
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.plate import Plate, PlateMaterial, vacuum_modes
+from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_mass, panel_material
+from skfem_narrowgap.reference.analytical import translating_panel_force
+from skfem_narrowgap.reference.rigid import CriticalDampingError, RigidPanel
 
 PLX, PLY = FLEXIBLE_PANEL["lx"], FLEXIBLE_PANEL["ly"]
 

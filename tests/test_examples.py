@@ -6,20 +6,20 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from skfem_narrowgap import analytical
-from skfem_narrowgap.coupled import PointForce
-from skfem_narrowgap.eigen import coupled_modes
-from skfem_narrowgap.flexible_panel import (
+from skfem_narrowgap.coupled.modes import coupled_modes
+from skfem_narrowgap.coupled.panel import PointForce
+from skfem_narrowgap.fe.plate import vacuum_modes
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.flexible_panel import (
     PANEL_BCS,
     QUOTED_ADDED_MASS_KG,
     first_mode,
     panel_mass,
     panel_system,
 )
-from skfem_narrowgap.gas import PAPER_AIR, air
-from skfem_narrowgap.levy import levy_ss_free_frequencies
-from skfem_narrowgap.paper import FLEXIBLE_PANEL
-from skfem_narrowgap.plate import vacuum_modes
+from skfem_narrowgap.physics.gas import PAPER_AIR, air
+from skfem_narrowgap.reference import analytical
+from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
 
 pytestmark = pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")
 

@@ -6,8 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from skfem_narrowgap.experiments import rotating_panel, table1, table2, translating_panel
-from skfem_narrowgap.paper import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
+from skfem_narrowgap.paper.data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
+from skfem_narrowgap.paper.experiments import rotating_panel, table1, table2, translating_panel
 
 
 @pytest.fixture(scope="module")

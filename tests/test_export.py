@@ -11,9 +11,12 @@ import pytest
 from meshio.xdmf import TimeSeriesReader
 from skfem import ElementTriP2, MeshTri2
 
-from skfem_narrowgap.coupled import CoupledPanel, PointForce
-from skfem_narrowgap.eigen import coupled_modes
-from skfem_narrowgap.export import (
+from skfem_narrowgap.coupled.modes import coupled_modes
+from skfem_narrowgap.coupled.panel import CoupledPanel, PointForce
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.io.export import (
     complex_point_data,
     vertex_values,
     write_fields,
@@ -23,11 +26,8 @@ from skfem_narrowgap.export import (
     write_response,
     write_series,
 )
-from skfem_narrowgap.flexible_panel import PANEL_BCS, panel_material, panel_system
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.paper import FLEXIBLE_PANEL
-from skfem_narrowgap.plate import Plate
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
+from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material, panel_system
 
 LX, LY = FLEXIBLE_PANEL["lx"], FLEXIBLE_PANEL["ly"]
 

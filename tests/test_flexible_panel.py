@@ -20,8 +20,12 @@ from functools import cache
 import numpy as np
 import pytest
 
-from skfem_narrowgap.coupled import CoupledPanel
-from skfem_narrowgap.flexible_panel import (
+from skfem_narrowgap.coupled.panel import CoupledPanel
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, QUOTED
+from skfem_narrowgap.paper.flexible_panel import (
     PANEL_BCS,
     QUOTED_ADDED_MASS_KG,
     first_mode,
@@ -31,12 +35,8 @@ from skfem_narrowgap.flexible_panel import (
     panel_material,
     panel_system,
 )
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.gas import PAPER_AIR
-from skfem_narrowgap.levy import levy_ss_free_frequencies
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.paper import FLEXIBLE_PANEL, QUOTED
-from skfem_narrowgap.plate import Plate
+from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
 
 P = FLEXIBLE_PANEL
 

@@ -1,4 +1,4 @@
-"""The gap weak forms (skfem_narrowgap.forms): each against a known integral or skfem's own."""
+"""The gap weak forms (skfem_narrowgap.fe.forms): each against a known integral or skfem's own."""
 
 import warnings
 
@@ -16,10 +16,10 @@ from skfem import (
 )
 from skfem.models.poisson import laplace, mass
 
-from skfem_narrowgap import forms
-from skfem_narrowgap.gas import PAPER_AIR
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.narrow_gap import Model, gap_coefficients
+from skfem_narrowgap.fe import forms
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.physics.narrow_gap import Model, gap_coefficients
 
 pytestmark = pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")
 

@@ -1,7 +1,7 @@
 """The finite element gap (gap.py, rigid_fe.py) against series and exact solutions.
 
-References, all independent of the FE code: the Fourier series of skfem_narrowgap.analytical
-(rectangular panels), and exact solutions derived here of
+References, all independent of the FE code: the Fourier series of
+skfem_narrowgap.reference.analytical (rectangular panels), and exact solutions derived here of
 ``lap P + kappa^2 P = -f W`` (``kappa^2 = omega^2 gamma / (c0^2 n B)``, ``f = rho0 omega^2 /
 (h0 B)``, eq. 13) on a strip (1-D, cos), a disc (J0) and an annulus (J0, Y0), and a
 solve_bvp solution of the 1-D flux form ``(h B P')' + omega^2 h rho0/(n p0) P = -omega^2
@@ -31,14 +31,14 @@ from skfem import (
     MeshTri2,
 )
 
-import skfem_narrowgap.gap as gap_module
-from skfem_narrowgap import analytical
-from skfem_narrowgap.gap import VEIJOLA, GapFE, edge_elongation
-from skfem_narrowgap.gas import PAPER_AIR, air
-from skfem_narrowgap.mesh import BoundaryNotFoundError, load_mesh, rectangle_mesh
-from skfem_narrowgap.narrow_gap import Model, effective_speed_of_sound, gap_coefficients
-from skfem_narrowgap.rigid import RigidPanel
-from skfem_narrowgap.rigid_fe import RigidGapFE
+import skfem_narrowgap.fe.gap as gap_module
+from skfem_narrowgap.fe.gap import VEIJOLA, GapFE, edge_elongation
+from skfem_narrowgap.fe.mesh import BoundaryNotFoundError, load_mesh, rectangle_mesh
+from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.physics.gas import PAPER_AIR, air
+from skfem_narrowgap.physics.narrow_gap import Model, effective_speed_of_sound, gap_coefficients
+from skfem_narrowgap.reference import analytical
+from skfem_narrowgap.reference.rigid import RigidPanel
 
 pytestmark = pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")
 
@@ -672,8 +672,8 @@ def test_modal_and_direct_rigid_loads_agree_and_parameters_swap_without_reassemb
     a freshly assembled gap of the new h0 and model."""
     from skfem import ElementQuad2
 
-    from skfem_narrowgap.mesh import rectangle_mesh
-    from skfem_narrowgap.rigid_fe import RigidGapFE
+    from skfem_narrowgap.fe.mesh import rectangle_mesh
+    from skfem_narrowgap.fe.rigid_fe import RigidGapFE
 
     mesh = rectangle_mesh(0.4, 0.3, 6, 5, "quad")
     gap = GapFE(mesh, ElementQuad2(), h0=3e-3, open=("left", "top"))

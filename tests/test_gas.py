@@ -4,7 +4,7 @@ import math
 
 import pytest
 
-from skfem_narrowgap.gas import PAPER_AIR, Gas, air
+from skfem_narrowgap.physics.gas import PAPER_AIR, Gas, air
 
 
 def test_paper_air_derived_quantities():

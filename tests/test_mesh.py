@@ -8,7 +8,7 @@ import pytest
 import skfem
 from skfem.io.meshio import to_meshio
 
-from skfem_narrowgap.mesh import (
+from skfem_narrowgap.fe.mesh import (
     BoundaryNotFoundError,
     MeshFormatError,
     SubdomainNotFoundError,

@@ -4,8 +4,8 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from skfem_narrowgap.gas import PAPER_AIR
-from skfem_narrowgap.narrow_gap import (
+from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.physics.narrow_gap import (
     B,
     Model,
     effective_speed_of_sound,

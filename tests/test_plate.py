@@ -4,8 +4,8 @@ import numpy as np
 import pytest
 from skfem import ElementQuadBFS, ElementTriArgyris, ElementTriMorley, MeshQuad, MeshTri
 
-from skfem_narrowgap.levy import levy_characteristic, levy_ss_free_frequencies
-from skfem_narrowgap.plate import Plate, PlateMaterial, table3, vacuum_modes
+from skfem_narrowgap.fe.plate import Plate, PlateMaterial, table3, vacuum_modes
+from skfem_narrowgap.reference.levy import levy_characteristic, levy_ss_free_frequencies
 
 E, NU, T, RHO = 70e9, 0.3, 2e-3, 2700.0
 LX, LY = 0.5, 0.375  # half lengths (m): plate [-LX, LX] x [-LY, LY]

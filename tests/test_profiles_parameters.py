@@ -7,10 +7,10 @@ import pytest
 from scipy.integrate import solve_bvp
 
 from skfem_narrowgap._checks import ModelValidityWarning
-from skfem_narrowgap.gas import PAPER_AIR, air
-from skfem_narrowgap.narrow_gap import B
-from skfem_narrowgap.parameters import check_validity, dimensionless_parameters
-from skfem_narrowgap.profiles import temperature_profile, velocity_profile
+from skfem_narrowgap.physics.gas import PAPER_AIR, air
+from skfem_narrowgap.physics.narrow_gap import B
+from skfem_narrowgap.physics.parameters import check_validity, dimensionless_parameters
+from skfem_narrowgap.physics.profiles import temperature_profile, velocity_profile
 
 
 @pytest.mark.parametrize("s", [0.5, 10.0])

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from skfem_narrowgap.cli import main
-from skfem_narrowgap.reproduce import run
+from skfem_narrowgap.paper.reproduce import run
 
 
 @pytest.fixture(scope="module")

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from skfem_narrowgap.rigid import RigidPanel
+from skfem_narrowgap.reference.rigid import RigidPanel
 
 M, K = 2.5, 9424.0
 WN = math.sqrt(K / M)

@@ -11,13 +11,13 @@ modes, their damping and the panel's response to a force?
 The outline is meshed in Gmsh (``meshes/flexible_panel_tri.geo``: 526 unstructured triangles)
 with the physical curves ``left``, ``right`` (the short, supported sides), ``bottom`` and
 ``top`` (the long, free sides), read through meshio with
-:func:`~skfem_narrowgap.mesh.load_mesh`. The same triangles carry the plate (Morley elements,
+:func:`~skfem_narrowgap.fe.mesh.load_mesh`. The same triangles carry the plate (Morley elements,
 the non-conforming Kirchhoff triangle, whose DOFs are w at the vertices and the normal slope
 at the edge midpoints) and the gap pressure (P1).
 
 The mathematics. With the plate DOFs U (w in m, +w opens the gap) and the pressure DOFs P
 (Pa), the coupled system of the paper's eq. (35), in the complex-symmetric form of
-:mod:`skfem_narrowgap.coupled`, is
+:mod:`skfem_narrowgap.coupled.panel`, is
 
 .. math::
 
@@ -27,7 +27,7 @@ The mathematics. With the plate DOFs U (w in m, +w opens the gap) and the pressu
 
 with P = 0 on the open edges and the natural condition :math:`\partial P / \partial n = 0`
 on the closed one. Its complex eigenvalues :math:`\omega` (:math:`\det T(\omega) = 0`,
-:func:`~skfem_narrowgap.eigen.coupled_modes`) give the natural frequency
+:func:`~skfem_narrowgap.coupled.modes.coupled_modes`) give the natural frequency
 :math:`f = |\omega| / 2\pi`, the damping ratio :math:`\xi = \operatorname{Im}\omega /
 |\omega|` and the generalized added mass :math:`m_a = m_{gen}(\omega_{vac}^2 / |\omega|^2 -
 1)` of each mode (mode shapes at unit mean-square displacement, so that :math:`m_{gen}` is
@@ -46,7 +46,8 @@ The receptance peaks sit at the eigenfrequencies and move with them.
 
 Results (module level): ``mesh``, ``plate``, ``vacuum_hz`` (Hz, the plate's first modes in
 vacuum), ``systems`` and ``modes`` (dicts ``"open"`` / ``"closed"`` ->
-:class:`~skfem_narrowgap.coupled.CoupledPanel` / :class:`~skfem_narrowgap.eigen.CoupledModes`),
+:class:`~skfem_narrowgap.coupled.panel.CoupledPanel` /
+:class:`~skfem_narrowgap.coupled.modes.CoupledModes`),
 ``frequencies`` (Hz), ``receptance`` (dict -> complex H in m/N at ``force_point``) and
 ``centre_pressure`` (dict -> complex Pa/N at the centre). ``visualize()`` draws the closed
 case's mode shapes and both receptances.
@@ -56,13 +57,13 @@ from pathlib import Path
 
 import numpy as np
 
-from skfem_narrowgap.coupled import CoupledPanel, PointForce
-from skfem_narrowgap.eigen import coupled_modes
-from skfem_narrowgap.flexible_panel import PANEL_BCS, panel_material
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.gas import PAPER_AIR
-from skfem_narrowgap.mesh import load_mesh
-from skfem_narrowgap.plate import Plate, vacuum_modes
+from skfem_narrowgap.coupled.modes import coupled_modes
+from skfem_narrowgap.coupled.panel import CoupledPanel, PointForce
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import load_mesh
+from skfem_narrowgap.fe.plate import Plate, vacuum_modes
+from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material
+from skfem_narrowgap.physics.gas import PAPER_AIR
 
 MESH_FILE = Path(__file__).resolve().parents[2] / "meshes" / "flexible_panel_tri.msh"
 EDGES = ("left", "right", "bottom", "top")
@@ -153,7 +154,7 @@ def visualize(filename: str | Path = "coupled_plate_from_gmsh.png") -> Path | No
 
 
 if __name__ == "__main__":
-    from skfem_narrowgap.export import write_modes
+    from skfem_narrowgap.io.export import write_modes
 
     print(f"mesh: {mesh.nelements} triangles, edges {sorted(mesh.boundaries)}")
     print(f"plate: {plate.ndofs} Morley DOFs, vacuum modes {np.round(vacuum_hz, 3)} Hz")

@@ -33,10 +33,10 @@ from pathlib import Path
 import numpy as np
 from skfem import ElementTriP2
 
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.gas import PAPER_AIR
-from skfem_narrowgap.mesh import load_mesh
-from skfem_narrowgap.narrow_gap import shear_wave_number
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.mesh import load_mesh
+from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.physics.narrow_gap import shear_wave_number
 
 MESH_FILE = Path(__file__).resolve().parents[2] / "meshes" / "translating_panel_tri.msh"
 OPEN_EDGES = ("left", "right", "bottom", "top")

@@ -7,11 +7,11 @@ the gas leaves a gap in the Reynolds diffusion time :math:`12 \mu l^2 / (p_0 h_0
 in the gaps follows the ambient pressure. That pressure falls from 101 kPa to about 26 kPa at
 10 km, 1 kPa at 31 km and 100 Pa at 48 km (standard atmosphere) within two to three
 minutes, while the launcher's acoustic, transonic and max-q loads come and go. What happens
-to the first mode of the panel of section 4.4 (:mod:`skfem_narrowgap.flexible_panel`:
+to the first mode of the panel of section 4.4 (:mod:`skfem_narrowgap.paper.flexible_panel`:
 1.675 m x 1.25 m, 2.35 kg, simply supported on the short sides) at gaps of 3 mm and 10 mm?
 
 The mathematics. The gas is dry air at :math:`T_0` = 288.15 K and pressure :math:`p_0`
-(:func:`~skfem_narrowgap.gas.air`). Viscosity and conductivity of a dilute gas do not depend
+(:func:`~skfem_narrowgap.physics.gas.air`). Viscosity and conductivity of a dilute gas do not depend
 on the pressure, the density does, :math:`\rho_0 = p_0 / R T_0`. So as :math:`p_0` falls
 
 * the added mass, proportional to :math:`\rho_0` in the inertial regime, falls and the
@@ -27,12 +27,12 @@ on the pressure, the density does, :math:`\rho_0 = p_0 / R T_0`. So as :math:`p_
   modelled; slip would lower the viscous damping).
 
 Each point is the complex eigenvalue :math:`\omega_1` of the coupled plate and gap
-(:func:`~skfem_narrowgap.flexible_panel.first_mode`: the root whose plate motion is mostly
+(:func:`~skfem_narrowgap.paper.flexible_panel.first_mode`: the root whose plate motion is mostly
 the first vacuum mode), with
 :math:`f_1 = |\omega_1| / 2\pi`, :math:`\xi = \operatorname{Im}\omega_1 / |\omega_1|` and the
 generalized added mass at unit mean-square displacement. The matrices are assembled once per
 gap width; a pressure changes only the complex scalars
-(:meth:`~skfem_narrowgap.coupled.CoupledPanel.with_gap_parameters`).
+(:meth:`~skfem_narrowgap.coupled.panel.CoupledPanel.with_gap_parameters`).
 
 What it shows. At 10 mm the panel moves smoothly from 10.2 Hz (22 kg of air) at 1 atm to
 its vacuum frequency of 33.1 Hz, its damping ratio staying between 3.3 % and 4.3 %. At 3 mm
@@ -40,8 +40,8 @@ the story is dramatic: at 1 atm the mode is at 5.4 Hz with 24 % damping (84 kg o
 the air thins the damping ratio climbs to 89 % at 4.7 kPa and reaches 1 near 3.3 kPa. There
 this branch of the mode becomes *overdamped*: its roots reach the imaginary axis and the
 panel creeps back without vibrating (at 3.2 kPa no oscillatory root has the fundamental's
-shape: :func:`~skfem_narrowgap.flexible_panel.first_mode` raises
-:class:`~skfem_narrowgap.eigen.OverdampedModeError`, which the script catches). Below, the
+shape: :func:`~skfem_narrowgap.paper.flexible_panel.first_mode` raises
+:class:`~skfem_narrowgap.coupled.modes.OverdampedModeError`, which the script catches). Below, the
 gas spring takes over: the air can no longer leave the gap within a period, and the
 fundamental shape vibrates on its stiffness, at 153 Hz at 2.2 kPa (22 % damping; a negative
 added mass, i.e. a stiffening), far above the vacuum frequency, falling back towards it,
@@ -51,7 +51,7 @@ model's no-slip range (dotted in the figure); the 10 mm gap stays inside it down
 
 A caution on "the first mode". A coupled mode is named here by its shape: the vacuum mode
 with the largest share of its plate motion (``vacuum_share`` of
-:class:`~skfem_narrowgap.eigen.CoupledModes`). Under coupling this strong a branch of roots
+:class:`~skfem_narrowgap.coupled.modes.CoupledModes`). Under coupling this strong a branch of roots
 can change shape along the way: the gas-spring mode below 1.2 kPa, followed back up in
 pressure, is not the fundamental of the pad but turns into a mode of another vacuum shape.
 Read the curves as "the root shaped like the first plate mode", and look at the mode shapes
@@ -62,7 +62,7 @@ vacuum mode, Hz), ``systems`` (h0 in mm -> the coupled panel, at 1 atm), and ``r
 h0 in mm -> dict of arrays over the pressures: ``f1_hz``, ``xi`` (damping ratio, not %),
 ``added_mass_kg``, ``shear_wave_number``, ``knudsen``, ``overdamped`` (bool; the other
 entries NaN there) and ``validity`` (the messages of
-:func:`~skfem_narrowgap.parameters.check_validity`, one list per pressure).
+:func:`~skfem_narrowgap.physics.parameters.check_validity`, one list per pressure).
 ``knudsen_limit_pa``: the pressure at which Kn = 0.01, per gap width.
 """
 
@@ -70,11 +70,11 @@ from pathlib import Path
 
 import numpy as np
 
-from skfem_narrowgap.eigen import OverdampedModeError
-from skfem_narrowgap.flexible_panel import PANEL_BCS, first_mode, panel_system
-from skfem_narrowgap.gas import air
-from skfem_narrowgap.parameters import KNUDSEN_LIMIT, check_validity
-from skfem_narrowgap.plate import vacuum_modes
+from skfem_narrowgap.coupled.modes import OverdampedModeError
+from skfem_narrowgap.fe.plate import vacuum_modes
+from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, first_mode, panel_system
+from skfem_narrowgap.physics.gas import air
+from skfem_narrowgap.physics.parameters import KNUDSEN_LIMIT, check_validity
 
 gaps_mm = (3, 10)
 pressures = np.geomspace(101325.0, 100.0, 19)  # Pa, from the pad to about 48 km

@@ -39,8 +39,8 @@ import numpy as np
 from skfem import ElementQuad2
 
 from skfem_narrowgap import air, check_validity, rectangle_mesh, shear_wave_number
-from skfem_narrowgap.gap import GapFE
-from skfem_narrowgap.rigid_fe import RigidGapFE
+from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.rigid_fe import RigidGapFE
 
 side = 500e-6  # m
 h0 = 10e-6  # m

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._checks import check_in_range, check_nonnegative, check_positive
+from .._checks import check_in_range, check_nonnegative, check_positive
 
 __all__ = ["velocity_profile", "temperature_profile"]
 

@@ -1,9 +1,9 @@
 """A rigid panel on springs loaded by its gap: eigenfrequency, damping, added mass, FRF.
 
 Solver-level code: it knows a mass, a stiffness and a callable gap load, no meshes and no gas.
-The gap load may come from the analytical series (:mod:`skfem_narrowgap.analytical`) or from
-the finite element gap; both give the generalized air force per unit generalized
-displacement, ``Z(omega)``.
+The gap load may come from the analytical series
+(:mod:`skfem_narrowgap.reference.analytical`) or from the finite element gap; both give the
+generalized air force per unit generalized displacement, ``Z(omega)``.
 
 Conventions
 -----------
@@ -44,7 +44,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
-from ._checks import check_positive
+from .._checks import check_positive
 
 __all__ = ["RigidPanel", "RigidPanelResponse", "CriticalDampingError"]
 

@@ -2,7 +2,7 @@
 
 Time dependence ``exp(i omega t)``; P is the pressure perturbation (Pa) in the gap, W the wall
 (panel) displacement (m), positive when it opens the gap; the air load on the wall in the +W
-direction is ``int P dA``. The weak form (see :mod:`skfem_narrowgap.forms`) of
+direction is ``int P dA``. The weak form (see :mod:`skfem_narrowgap.fe.forms`) of
 
     div(h0 B grad P) + omega^2 h0 rho0 / (n p0) P = -omega^2 rho0 W
 
@@ -12,7 +12,7 @@ gives, for a uniform gap, ``A(omega) P = omega^2 rho0 C W`` with
 
 where K = int grad P . grad v, M = int P v, R = sum over lengthened edges of int P v ds / dl
 and C = int W v are real, frequency-independent matrices assembled once; B(s) and n(s sigma)
-(:func:`~skfem_narrowgap.narrow_gap.gap_coefficients`, for any model option) are complex
+(:func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`, for any model option) are complex
 scalars. Dividing by ``h0 B`` gives eq. (13)/(33) of the paper,
 ``lap P + omega^2 gamma / (c0^2 n B) P = -rho0 omega^2 W / (h0 B)``.
 
@@ -56,12 +56,12 @@ from scipy.sparse.linalg import splu
 from skfem import Basis, asm
 from skfem.mesh.mesh_2d_2 import Mesh2D2
 
+from .._checks import check_positive, warn_validity
+from ..physics.gas import PAPER_AIR, Gas
+from ..physics.narrow_gap import Model, gap_coefficients
+from ..physics.parameters import NARROWNESS_LIMIT
 from . import forms
-from ._checks import check_positive, warn_validity
-from .gas import PAPER_AIR, Gas
 from .mesh import mesh_area, require_boundaries
-from .narrow_gap import Model, gap_coefficients
-from .parameters import NARROWNESS_LIMIT
 
 __all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
 
@@ -200,8 +200,8 @@ class GapFE:
     ----------
     mesh : skfem.Mesh
         2-D mesh of the gap (triangles or quadrilaterals, coordinates in m) with named
-        boundaries, e.g. from :func:`skfem_narrowgap.mesh.load_mesh` or
-        :func:`~skfem_narrowgap.mesh.rectangle_mesh`.
+        boundaries, e.g. from :func:`skfem_narrowgap.fe.mesh.load_mesh` or
+        :func:`~skfem_narrowgap.fe.mesh.rectangle_mesh`.
     element : skfem.Element, optional
         Scalar H1 element for the pressure (ElementTriP1/P2, ElementQuad1/2, ...); default
         the mesh's own (P1 / Q1 on linear meshes).
@@ -212,7 +212,7 @@ class GapFE:
         Gas in the gap; default the paper's air (eq. 21).
     model : Model or str
         ``"viscothermal"`` (default), ``"isothermal"``, ``"adiabatic"``, ``"inviscid"`` or
-        ``"reynolds"``, see :class:`~skfem_narrowgap.narrow_gap.Model`.
+        ``"reynolds"``, see :class:`~skfem_narrowgap.physics.narrow_gap.Model`.
     open : str or iterable of str
         Names of the open edges (P = 0). Default ``("perimeter",)``.
     closed : str or iterable of str
@@ -253,8 +253,8 @@ class GapFE:
     Examples
     --------
     >>> import numpy as np
-    >>> from skfem_narrowgap.gap import GapFE
-    >>> from skfem_narrowgap.mesh import rectangle_mesh
+    >>> from skfem_narrowgap.fe.gap import GapFE
+    >>> from skfem_narrowgap.fe.mesh import rectangle_mesh
     >>> gap = GapFE(rectangle_mesh(0.49, 0.49, 8, 8), h0=3e-3, open=("left", "right"))
     >>> F = gap.force(2 * np.pi * 20.0, 1e-3)  # N, heave of 1 mm at 20 Hz
     >>> F.real > 0 and F.imag < 0  # added mass and damping
@@ -772,7 +772,7 @@ class GapFE:
         """``(F, M_alpha, M_beta) = (int P, int x P, int y P) dA`` in N, N m, N m.
 
         ``M_alpha`` is the generalized load of the rotation W = alpha x, ``M_beta`` of
-        W = beta y (as :func:`skfem_narrowgap.analytical.rigid_panel_loads`).
+        W = beta y (as :func:`skfem_narrowgap.reference.analytical.rigid_panel_loads`).
         """
         return self.pressure(omega, W, basis).loads
 

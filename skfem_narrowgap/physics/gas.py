@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from ._checks import check_positive
+from .._checks import check_positive
 
 __all__ = ["Gas", "PAPER_AIR", "air"]
 

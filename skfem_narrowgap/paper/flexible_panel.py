@@ -9,7 +9,7 @@ on the whole perimeter), uniform width h0. Plate: Bogner-Fox-Schmit elements; ga
 elements on the same n x n mesh (the paper: 16 x 16 shells and 16 x 16 four-noded acoustic
 elements). Time dependence ``exp(i omega t)``.
 
-Definitions (:mod:`skfem_narrowgap.eigen`): ``f1 = |omega_1| / 2 pi``, ``xi = Im omega_1 /
+Definitions (:mod:`skfem_narrowgap.coupled.modes`): ``f1 = |omega_1| / 2 pi``, ``xi = Im omega_1 /
 |omega_1|``, shear wave number ``s = h0 sqrt(rho0 |omega_1| / mu)`` at the eigenfrequency,
 generalized added mass ``m_a = m_gen (omega_vac^2 / |omega_1|^2 - 1)`` with the mode at unit
 mean-square displacement (``m_gen`` = panel mass). The inviscid calculation is the paper's
@@ -23,14 +23,14 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
-from .coupled import CoupledPanel
-from .eigen import OverdampedModeError, coupled_modes
-from .gap import GapFE
-from .gas import PAPER_AIR, Gas
-from .mesh import rectangle_mesh
-from .narrow_gap import Model
-from .paper import FLEXIBLE_PANEL, QUOTED
-from .plate import Plate, PlateMaterial, vacuum_modes
+from ..coupled.modes import OverdampedModeError, coupled_modes
+from ..coupled.panel import CoupledPanel
+from ..fe.gap import GapFE
+from ..fe.mesh import rectangle_mesh
+from ..fe.plate import Plate, PlateMaterial, vacuum_modes
+from ..physics.gas import PAPER_AIR, Gas
+from ..physics.narrow_gap import Model
+from .data import FLEXIBLE_PANEL, QUOTED
 
 __all__ = [
     "PANEL_BCS",
@@ -81,7 +81,7 @@ def panel_system(h0: float, n_elements: int = 16, *, model: Model | str = "visco
     n_elements : int
         Plate elements per side (BFS), >= 2.
     model : Model or str
-        Gap model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Gap model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     gas : Gas
         The gas; default the paper's air (eq. 21).
     gap_elements : int, optional

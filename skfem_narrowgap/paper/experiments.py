@@ -2,9 +2,9 @@
 
 Each function returns plain rows (dicts) so that benchmarks, the reproduction report and the
 tests can use them; the gap load comes from the analytical series
-(:mod:`skfem_narrowgap.analytical`) or, with ``gap_load_factory``, from any other source such
-as the finite element gap. Time convention ``exp(i omega t)``; SI units, with the gap width
-also given in mm (``h0_mm``) as in the paper's tables.
+(:mod:`skfem_narrowgap.reference.analytical`) or, with ``gap_load_factory``, from any other
+source such as the finite element gap. Time convention ``exp(i omega t)``; SI units, with
+the gap width also given in mm (``h0_mm``) as in the paper's tables.
 """
 
 from __future__ import annotations
@@ -12,12 +12,12 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Iterable
 
-from .analytical import rotating_panel_moment, translating_panel_force
-from .gas import PAPER_AIR, Gas
-from .narrow_gap import Model, shear_wave_number
-from .paper import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
-from .parameters import check_validity
-from .rigid import RigidPanel, RigidPanelResponse
+from ..physics.gas import PAPER_AIR, Gas
+from ..physics.narrow_gap import Model, shear_wave_number
+from ..physics.parameters import check_validity
+from ..reference.analytical import rotating_panel_moment, translating_panel_force
+from ..reference.rigid import RigidPanel, RigidPanelResponse
+from .data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
 
 __all__ = [
     "translating_panel",
@@ -37,7 +37,7 @@ def translating_panel(
     """The translating panel of section 3.1 (eq. 22) over a gap of width ``h0`` (m).
 
     ``gap_load_factory(h0, model)`` may supply the heave load Z(omega) (N/m); by default it
-    is the series :func:`~skfem_narrowgap.analytical.translating_panel_force`.
+    is the series :func:`~skfem_narrowgap.reference.analytical.translating_panel_force`.
     """
     e = TRANSLATING_PANEL
     if gap_load_factory is None:
@@ -55,9 +55,9 @@ def rotating_panel(
     """The rotating panel of section 3.2 (eq. 29) over a gap of width ``h0`` (m).
 
     The rotational stiffness follows from the stated vacuum frequency 2.96 Hz (the spring
-    data of eq. 29 would give 10.4 Hz; see :class:`~skfem_narrowgap.paper.RotatingExperiment`).
+    data of eq. 29 would give 10.4 Hz; see :class:`~skfem_narrowgap.paper.data.RotatingExperiment`).
     ``gap_load_factory(h0, model)`` may supply the moment load Z(omega) (N m/rad); by default
-    the series :func:`~skfem_narrowgap.analytical.rotating_panel_moment`.
+    the series :func:`~skfem_narrowgap.reference.analytical.rotating_panel_moment`.
     """
     e = ROTATING_PANEL
     if gap_load_factory is None:
@@ -113,7 +113,7 @@ def table1(gas: Gas = PAPER_AIR, gap_load_factory: GapLoadFactory | None = None,
     FRF has no peak), ``f_inviscid_hz`` (phase resonance with B = 1, n = gamma),
     ``shear_wave_number`` (at the phase resonance), ``added_mass_kg``, the relative
     differences ``f_phase_diff_pct`` and ``xi_eig_diff_pct``, and ``validity_warnings``.
-    Definitions: :mod:`skfem_narrowgap.rigid`.
+    Definitions: :mod:`skfem_narrowgap.reference.rigid`.
     """
     def make(h0, model):
         return translating_panel(h0, model, gas, gap_load_factory)
@@ -162,9 +162,9 @@ def fe_gap_load_factory(kind: str, n_elements: int = 16, element: str = "Q2",
     """Gap loads of the finite element gap for :func:`translating_panel`/:func:`rotating_panel`.
 
     The experiment's rectangle is meshed with ``n_elements`` x ``n_elements`` quadrilaterals
-    (``element`` "Q1" or "Q2"), all edges open; one :class:`~skfem_narrowgap.gap.GapFE` is
+    (``element`` "Q1" or "Q2"), all edges open; one :class:`~skfem_narrowgap.fe.gap.GapFE` is
     assembled (and its acoustic modes computed) once and shared by every gap width and model
-    option through :meth:`~skfem_narrowgap.gap.GapFE.with_parameters`.
+    option through :meth:`~skfem_narrowgap.fe.gap.GapFE.with_parameters`.
 
     Parameters
     ----------
@@ -179,9 +179,9 @@ def fe_gap_load_factory(kind: str, n_elements: int = 16, element: str = "Q2",
     """
     from skfem import ElementQuad1, ElementQuad2
 
-    from .gap import GapFE
-    from .mesh import rectangle_mesh
-    from .rigid_fe import RigidGapFE
+    from ..fe.gap import GapFE
+    from ..fe.mesh import rectangle_mesh
+    from ..fe.rigid_fe import RigidGapFE
 
     elements = {"Q1": ElementQuad1, "Q2": ElementQuad2}
     if element not in elements:

@@ -9,7 +9,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ._checks import check_positive, warn_validity
+from .._checks import check_positive, warn_validity
 from .gas import PAPER_AIR, Gas
 
 __all__ = ["DimensionlessParameters", "dimensionless_parameters", "check_validity"]

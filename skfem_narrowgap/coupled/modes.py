@@ -2,11 +2,11 @@ r"""Complex eigenmodes of plates coupled to a narrow gap: the roots omega of det
 
 Time dependence ``exp(i omega t)``; a free vibration ``exp(i omega t)`` decays for
 ``Im omega > 0``. :math:`T(\omega)` is the complex-symmetric coupled operator of
-:mod:`skfem_narrowgap.coupled`; it depends on omega nonlinearly through :math:`\omega^2` and
+:mod:`skfem_narrowgap.coupled.panel`; it depends on omega nonlinearly through :math:`\omega^2` and
 the gap functions B(s) and n(s sigma). The solver:
 
 1. **Starting values** from a reduction onto the plates' vacuum modes :math:`\Phi`
-   (:func:`~skfem_narrowgap.plate.vacuum_modes`, mass-normalised), exact in the gap:
+   (:func:`~skfem_narrowgap.fe.plate.vacuum_modes`, mass-normalised), exact in the gap:
    :math:`T_r(\omega) = \Lambda - \omega^2 I - Z(\omega)` with the modal air load
    :math:`Z = (\hat C \Phi)^T G(\omega)^{-1} \hat C \Phi`, evaluated for a uniform gap from
    the gap's acoustic modes (exact for up to :data:`DENSE_GAP_LIMIT` pressure DOFs, else the
@@ -29,9 +29,10 @@ the gap functions B(s) and n(s sigma). The solver:
    very stiff plate can push above ``tol``). The answer satisfies the full discrete problem;
    the reduction only supplies the start.
 
-Reported quantities (the definitions of :mod:`skfem_narrowgap.rigid`): ``f = |omega| / 2 pi``
-(the undamped natural frequency of the equivalent single-degree-of-freedom system),
-``f_damped = Re omega / 2 pi``, damping ratio ``xi = Im omega / |omega|``.
+Reported quantities (the definitions of :mod:`skfem_narrowgap.reference.rigid`):
+``f = |omega| / 2 pi`` (the undamped natural frequency of the equivalent
+single-degree-of-freedom system), ``f_damped = Re omega / 2 pi``, damping ratio
+``xi = Im omega / |omega|``.
 
 Mode normalisation and generalized added mass
 ----------------------------------------------
@@ -61,8 +62,8 @@ import scipy.linalg as sla
 import scipy.sparse as sp
 from scipy.sparse.linalg import eigsh, splu
 
-from .coupled import CoupledPanel, _derivative, _Progress
-from .plate import plate_mass, vacuum_modes
+from ..fe.plate import plate_mass, vacuum_modes
+from .panel import CoupledPanel, _derivative, _Progress
 
 __all__ = ["CoupledModes", "coupled_modes", "OverdampedModeError"]
 
@@ -74,7 +75,7 @@ class OverdampedModeError(RuntimeError):
 
 @dataclass
 class CoupledModes:
-    """Complex eigenmodes of a :class:`~skfem_narrowgap.coupled.CoupledPanel`.
+    """Complex eigenmodes of a :class:`~skfem_narrowgap.coupled.panel.CoupledPanel`.
 
     All arrays run over the modes, sorted by ``frequency_hz``. SI units, ``exp(i omega t)``.
 

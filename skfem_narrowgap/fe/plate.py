@@ -41,9 +41,9 @@ from skfem import (
 from skfem.helpers import dd
 
 from skfem_narrowgap._checks import check_finite, check_in_range, check_nonnegative, check_positive
-from skfem_narrowgap.levy import levy_ss_free_frequencies
-from skfem_narrowgap.mesh import rectangle_mesh
-from skfem_narrowgap.paper import FLEXIBLE_PANEL, TABLE_III
+from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, TABLE_III
+from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
 
 __all__ = [
     "PlateMaterial",

@@ -26,10 +26,10 @@ import numpy as np
 import skfem
 from meshio.xdmf import TimeSeriesWriter
 
-from .coupled import CoupledPanel, HarmonicResponse
-from .eigen import CoupledModes
-from .gap import GapFE
-from .plate import Plate
+from ..coupled.modes import CoupledModes
+from ..coupled.panel import CoupledPanel, HarmonicResponse
+from ..fe.gap import GapFE
+from ..fe.plate import Plate
 
 __all__ = [
     "vertex_values",

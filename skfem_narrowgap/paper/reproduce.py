@@ -14,15 +14,15 @@ from pathlib import Path
 
 import numpy as np
 
-from . import __version__
-from ._checks import ModelValidityWarning
+from .. import __version__
+from .._checks import ModelValidityWarning
+from ..fe.plate import table3
+from ..physics.gas import PAPER_AIR
+from ..physics.parameters import check_validity
+from ..physics.profiles import velocity_profile
+from .data import FLEXIBLE_PANEL, QUOTED, TABLE_I, TABLE_II
 from .experiments import fe_gap_load_factory, gap_sweep, table1, table2
 from .flexible_panel import QUOTED_ADDED_MASS_KG, flexible_panel_sweep, mesh_refinement
-from .gas import PAPER_AIR
-from .paper import FLEXIBLE_PANEL, QUOTED, TABLE_I, TABLE_II
-from .parameters import check_validity
-from .plate import table3
-from .profiles import velocity_profile
 
 __all__ = ["run"]
 
@@ -308,7 +308,7 @@ def _report(results: dict, figures: list[str]) -> str:
         lines.append("")
     lines += ["## Table III: flexible panel in vacuum (section 4.4)", "",
               "Kirchhoff plate, simply supported short sides, free long sides; BFS elements. "
-              "'exact' is the Levy solution (derived, `skfem_narrowgap.levy`).", ""]
+              "'exact' is the Levy solution (derived, `skfem_narrowgap.reference.levy`).", ""]
     lines.append(_table_md(results["table3"], [
         ("mode", "mode"), ("blevins_hz", "Blevins (Hz)"), ("b2000_hz", "B2000 (Hz)"),
         ("fe_hz", "ours 16x16"), ("fe_fine_hz", "ours 64x64"), ("exact_hz", "exact (Levy)")]))

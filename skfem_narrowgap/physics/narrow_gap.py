@@ -22,7 +22,7 @@ from math import comb, factorial
 
 import numpy as np
 
-from ._checks import check_nonnegative, check_positive
+from .._checks import check_nonnegative, check_positive
 
 __all__ = [
     "B",

@@ -8,8 +8,8 @@ on the panel in the directions of (w, alpha, beta) are
     (F, M_alpha, M_beta) = (int P, int x P, int y P) dA = Z(omega) (w, alpha, beta),
 
 ``Z_ij = int phi_i P_j dA`` with ``P_j`` the pressure of the unit motion ``phi_j``. Z is the
-finite element counterpart of :func:`skfem_narrowgap.analytical.rigid_panel_loads`, and
-complex symmetric. Its entries are what :class:`skfem_narrowgap.rigid.RigidPanel` takes as
+finite element counterpart of :func:`skfem_narrowgap.reference.analytical.rigid_panel_loads`, and
+complex symmetric. Its entries are what :class:`skfem_narrowgap.reference.rigid.RigidPanel` takes as
 ``gap_load(omega)``: the generalized air force per unit generalized displacement, same sign
 (a lossless incompressible gap gives ``Z = omega^2`` times the added mass matrix).
 
@@ -22,7 +22,7 @@ A rotation about the line ``x = x_axis`` (parallel to y) is ``W = alpha (x - x_a
 The three right-hand sides ``omega^2 rho0 int phi_j v dA`` are frequency-independent. Two
 ways to solve (``method``): ``"direct"``, one sparse factorization and three
 back-substitutions per frequency; ``"modal"``, the gap's acoustic modes
-(:meth:`~skfem_narrowgap.gap.GapFE.modes`), after which
+(:meth:`~skfem_narrowgap.fe.gap.GapFE.modes`), after which
 
     Z(omega) = omega^2 rho0 sum_k b_k b_k^T / (a_K lambda_k - omega^2 a_M),
     b_k = phi_k^T (int phi_j v dA),
@@ -43,7 +43,7 @@ __all__ = ["RigidGapFE"]
 
 
 class RigidGapFE:
-    """Rigid-body loads of a :class:`~skfem_narrowgap.gap.GapFE` (heave, two rotations).
+    """Rigid-body loads of a :class:`~skfem_narrowgap.fe.gap.GapFE` (heave, two rotations).
 
     Parameters
     ----------
@@ -56,8 +56,8 @@ class RigidGapFE:
     -----
     Every method takes one angular frequency ``omega`` (rad/s), real > 0 or complex (for
     eigenvalue searches, continued analytically as in
-    :func:`~skfem_narrowgap.narrow_gap.gap_coefficients`), or a 1-D array of them (the result
-    then gets a leading frequency axis). The last frequency's Z is cached.
+    :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`), or a 1-D array of them
+    (the result then gets a leading frequency axis). The last frequency's Z is cached.
     """
 
     MODAL_LIMIT = 3000
@@ -169,7 +169,7 @@ class RigidGapFE:
               beta: complex = 0.0) -> tuple[complex, complex, complex]:
         """``(F, M_alpha, M_beta)`` (N, N m, N m) for ``W = w + alpha x + beta y``.
 
-        Same arguments and result as :func:`skfem_narrowgap.analytical.rigid_panel_loads`
+        Same arguments and result as :func:`skfem_narrowgap.reference.analytical.rigid_panel_loads`
         (w in m, alpha and beta in rad); ``omega`` a scalar.
         """
         f, ma, mb = self._one(omega) @ np.array([w, alpha, beta], dtype=complex)

@@ -59,9 +59,9 @@ import warnings
 import numpy as np
 from scipy.special import zeta
 
-from ._checks import check_finite, check_in_range, check_positive
-from .gas import PAPER_AIR, Gas
-from .narrow_gap import Model, gap_coefficients
+from .._checks import check_finite, check_in_range, check_positive
+from ..physics.gas import PAPER_AIR, Gas
+from ..physics.narrow_gap import Model, gap_coefficients
 
 __all__ = [
     "SeriesTruncationWarning",
@@ -572,7 +572,7 @@ def translating_panel_pressure(x, y, omega, h0, lx, ly, gas=PAPER_AIR,
     omega : complex or array_like
         Angular frequency, rad/s, time dependence ``exp(i omega t)``. Complex values continue
         the solution analytically (eigenvalue searches), as in
-        :func:`~skfem_narrowgap.narrow_gap.gap_coefficients`.
+        :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`.
     h0 : float
         Mean gap width, m, > 0.
     lx, ly : float
@@ -581,7 +581,7 @@ def translating_panel_pressure(x, y, omega, h0, lx, ly, gas=PAPER_AIR,
         Gas in the gap; default the paper's air (eq. 21).
     model : Model or str
         ``viscothermal``, ``isothermal``, ``adiabatic``, ``inviscid`` or ``reynolds``
-        (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     w : complex
         Wall displacement amplitude, m: ``W = w`` (positive opens the gap).
     tol : float
@@ -630,7 +630,7 @@ def translating_panel_force(omega, h0, lx, ly, gas=PAPER_AIR, model="viscotherma
     gas : Gas
         Gas in the gap; default the paper's air (eq. 21).
     model : Model or str
-        Model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     tol : float
         Relative truncation tolerance, in (0, 1).
     max_terms : int
@@ -683,7 +683,7 @@ def rotating_panel_pressure(x, y, omega, h0, lx, ly, gas=PAPER_AIR, model="visco
     gas : Gas
         Gas in the gap.
     model : Model or str
-        Model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     alpha : complex
         Rotation amplitude, rad: ``W = alpha x`` (the gap opens where ``alpha x > 0``).
     tol : float
@@ -717,7 +717,7 @@ def rotating_panel_moment(omega, h0, lx, ly, gas=PAPER_AIR, model="viscothermal"
     gas : Gas
         Gas in the gap.
     model : Model or str
-        Model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     tol : float
         Relative truncation tolerance, in (0, 1) (bound as in
         :func:`translating_panel_force`, with the q-even sums).
@@ -759,7 +759,7 @@ def rigid_panel_pressure(x, y, omega, h0, lx, ly, gas=PAPER_AIR, model="viscothe
     gas : Gas
         Gas in the gap.
     model : Model or str
-        Model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     w : complex
         Heave amplitude, m (positive opens the gap).
     alpha, beta : complex
@@ -794,7 +794,7 @@ def rigid_panel_loads(omega, h0, lx, ly, gas=PAPER_AIR, model="viscothermal", w=
     gas : Gas
         Gas in the gap.
     model : Model or str
-        Model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     w : complex
         Heave amplitude, m (positive opens the gap).
     alpha, beta : complex
@@ -841,7 +841,7 @@ def rotation_about_axis(omega, h0, lx, ly, gas=PAPER_AIR, model="viscothermal",
     gas : Gas
         Gas in the gap.
     model : Model or str
-        Model option (:class:`~skfem_narrowgap.narrow_gap.Model`).
+        Model option (:class:`~skfem_narrowgap.physics.narrow_gap.Model`).
     x_axis : float, optional
         Axis ``x = x_axis`` (m; anywhere, also off the panel): ``W = alpha (x - x_axis)``.
     y_axis : float, optional

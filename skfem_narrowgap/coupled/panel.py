@@ -1,8 +1,8 @@
 r"""Plates coupled to a narrow gap (paper section 4.3, eqs. 35-36): harmonic response.
 
 Time dependence ``exp(i omega t)``, SI units. Each plate has its Kirchhoff matrices
-:math:`K_s, M_s` (:class:`~skfem_narrowgap.plate.Plate`) acting on its DOFs :math:`U` (w in m,
-positive in +z); the gap (:class:`~skfem_narrowgap.gap.GapFE`) has the pressure DOFs
+:math:`K_s, M_s` (:class:`~skfem_narrowgap.fe.plate.Plate`) acting on its DOFs :math:`U` (w in m,
+positive in +z); the gap (:class:`~skfem_narrowgap.fe.gap.GapFE`) has the pressure DOFs
 :math:`P` (Pa). The gap opening is :math:`W = \sum_i \sigma_i w_i` with :math:`\sigma = +1` for
 a plate above the gap (its +w opens the gap: one plate over a fixed wall) and :math:`\sigma =
 -1` for a plate below it (stacked panels); the gap pressure pushes plate i with
@@ -10,7 +10,7 @@ a plate above the gap (its +w opens the gap: one plate over a fixed wall) and :m
 (``gap.coupling_matrix(plate.basis)``: the plate basis evaluated on the gap mesh, so plate and
 gap meshes may differ and the gap may cover part of a plate only). With the gap matrix
 :math:`A(\omega) = h_0 B (K_a + R) - \omega^2 h_0 \rho_0 / (n p_0) M_a` of
-:mod:`skfem_narrowgap.gap`:
+:mod:`skfem_narrowgap.fe.gap`:
 
 .. math::
 
@@ -47,9 +47,9 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu
 from skfem import LinearForm, asm
 
-from ._checks import check_finite, check_positive
-from .gap import GapFE
-from .plate import Plate
+from .._checks import check_finite, check_positive
+from ..fe.gap import GapFE
+from ..fe.plate import Plate
 
 __all__ = [
     "CoupledPanel",
@@ -335,7 +335,7 @@ class CoupledPanel:
     Point masses and springs must be added to the plates before the system is built (their
     matrices are read once). For a uniform gap the matrices are frequency-independent and
     combined per frequency with the complex scalars of
-    :func:`~skfem_narrowgap.narrow_gap.gap_coefficients`; a gap ``h0(x, y)`` that varies is
+    :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`; a gap ``h0(x, y)`` that varies is
     re-assembled per frequency by :meth:`GapFE.system_matrix`.
     """
 

@@ -33,8 +33,8 @@ import numpy as np
 from skfem import BilinearForm, LinearForm
 from skfem.helpers import dot, grad
 
-from .gas import Gas
-from .narrow_gap import Model, gap_coefficients
+from ..physics.gas import Gas
+from ..physics.narrow_gap import Model, gap_coefficients
 
 __all__ = [
     "gap_stiffness",
@@ -110,7 +110,7 @@ def variable_gap_stiffness(omega: complex, gas: Gas, model: Model | str) -> Bili
     """int h0 B(s(h0)) grad P . grad v dA (m), B evaluated at each quadrature point.
 
     ``w.h0``: the gap width field (m). Complex form; assemble per frequency ``omega``
-    (rad/s, complex allowed as in :func:`~skfem_narrowgap.narrow_gap.gap_coefficients`).
+    (rad/s, complex allowed as in :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`).
     """
 
     @BilinearForm(dtype=np.complex128)

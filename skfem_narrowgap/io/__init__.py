@@ -1,0 +1,1 @@
+"""Output: fields and mode shapes for ParaView, result tables."""

@@ -1,0 +1,1 @@
+"""Gas and gap physics: plain functions of scalars and arrays, no meshes."""
