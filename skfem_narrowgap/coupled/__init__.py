@@ -3,6 +3,8 @@
 The names of the former module ``skfem_narrowgap.coupled`` are importable from here.
 """
 
-from .panel import BaseMotion, CoupledPanel, HarmonicResponse, OuterPressure, PointForce
+from .loads import BaseMotion, OuterPressure, PointForce
+from .panel import CoupledPanel
+from .results import HarmonicResponse
 
 __all__ = ["BaseMotion", "CoupledPanel", "HarmonicResponse", "OuterPressure", "PointForce"]

@@ -40,16 +40,16 @@ import numbers
 import sys
 import time
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu
-from skfem import LinearForm, asm
 
 from .._checks import check_finite, check_positive
 from ..fe.gap import GapFE
 from ..fe.plate import Plate
+from .loads import BaseMotion, OuterPressure, PointForce
+from .results import HarmonicResponse
 
 __all__ = [
     "CoupledPanel",
@@ -108,134 +108,6 @@ def _derivative(f: Callable[[complex], complex], om: complex) -> complex:
     """f'(omega) of an analytic scalar function, five-point central difference."""
     h = 1e-3 * abs(om)
     return (f(om - 2 * h) - 8 * f(om - h) + 8 * f(om + h) - f(om + 2 * h)) / (12 * h)
-
-
-# ------------------------------------------------------------------------------- loads
-@LinearForm
-def outer_load(v, w):
-    """f = int q v dA (N per unit w-DOF) for a pressure field ``w.q`` (Pa)."""
-    return w.q * v
-
-
-@dataclass(frozen=True)
-class PointForce:
-    """A harmonic point force ``amplitude`` (N, +w direction) at ``xy`` (m) on plate ``plate``.
-
-    The load vector is the plate basis evaluated at the point (the point need not be a
-    vertex). With unit amplitude the probe responses are transfer functions in m/N and Pa/N.
-    """
-
-    xy: tuple[float, float]
-    amplitude: complex = 1.0
-    plate: int = 0
-
-    unit = "N"
-
-    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
-        pt = np.asarray(check_finite("PointForce.xy", self.xy), dtype=float)
-        if pt.shape != (2,):
-            raise ValueError(f"PointForce.xy must be a point (x, y) in m, got {self.xy!r}")
-        row = panel.plates[i].probes(pt[:, None])
-        return self.amplitude * np.asarray(row.todense()).ravel()
-
-
-@dataclass(frozen=True)
-class OuterPressure:
-    """A pressure ``p`` (Pa) on the outer face of plate ``plate`` (the face away from the gap).
-
-    ``p`` is a number (uniform) or a function ``p(x, y)`` of the coordinates (m, arrays in,
-    arrays out, complex allowed for a phase). A positive pressure pushes the plate towards
-    the gap, i.e. in the direction ``-sigma`` (``-w`` for a plate over a wall): the load vector
-    is ``-sigma int p w_j dA``. With unit amplitude the responses are in m/Pa and Pa/Pa.
-    """
-
-    p: complex | Callable = 1.0
-    plate: int = 0
-
-    unit = "Pa"
-
-    @property
-    def amplitude(self) -> complex:
-        return self.p if isinstance(self.p, numbers.Number) else 1.0
-
-    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
-        plate = panel.plates[i]
-        b = plate.basis
-        if callable(self.p):
-            x = np.asarray(b.global_coordinates())
-            q = np.broadcast_to(np.asarray(self.p(x[0], x[1])), b.dx.shape)
-        elif isinstance(self.p, numbers.Number) and not isinstance(self.p, bool):
-            q = np.full(b.dx.shape, complex(self.p))
-        else:
-            raise TypeError(f"OuterPressure.p must be a number (Pa) or a function p(x, y), "
-                            f"got {type(self.p).__name__}")
-        if not np.all(np.isfinite(q)):
-            raise ValueError("OuterPressure.p must be finite (Pa) at every quadrature point")
-        f = asm(outer_load, b, q=np.ascontiguousarray(q.real, dtype=float)).astype(complex)
-        if np.iscomplexobj(q):
-            f += 1j * asm(outer_load, b, q=np.ascontiguousarray(q.imag, dtype=float))
-        return -panel.sides[i] * f
-
-
-@dataclass(frozen=True)
-class BaseMotion:
-    """Harmonic motion of the base: wall, plate supports and spring anchors translate rigidly
-    in +z by ``amplitude`` (m).
-
-    Solved in coordinates relative to the base (the gap opening is the relative motion), with
-    the inertia load ``omega^2 M_s r amplitude`` (``r``: w = 1 on the plate); the displacements
-    returned are absolute (relative plus base), so with unit amplitude the probe responses
-    are the transmissibility (m/m) and the pressure per base displacement (Pa/m).
-    """
-
-    amplitude: complex = 1.0
-
-    unit = "m"
-
-    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
-        return omega**2 * self.amplitude * (panel._M[i] @ panel._rigid[i])
-
-
-# ------------------------------------------------------------------------------- results
-@dataclass
-class HarmonicResponse:
-    """Harmonic response over a frequency sweep (``exp(i omega t)``).
-
-    Attributes
-    ----------
-    frequency_hz : ndarray, shape (n_f,)
-        Frequencies, Hz.
-    displacement : list of ndarray or None
-        Per plate, shape (n_f, plate.ndofs): DOFs (w in m, slopes in rad), absolute; None
-        when the sweep was run with ``fields=False``.
-    pressure : ndarray or None
-        Shape (n_f, gap.basis.N): gap pressure DOFs, Pa.
-    w : list of ndarray
-        Per plate, shape (n_f, n_points): w (m) at that plate's ``plate_points``.
-    p : ndarray
-        Shape (n_f, n_points): pressure (Pa) at ``pressure_points``.
-    load_unit : str
-        Unit of the load amplitude (N, Pa or m): ``w`` / amplitude is the transfer function
-        in m per that unit.
-    seconds : float
-        Wall time of the sweep, s.
-    load_amplitude : complex
-        Amplitude of the single load of the sweep (N, Pa or m; 1 for several loads), the
-        divisor of :meth:`transfer`.
-    """
-
-    frequency_hz: np.ndarray
-    displacement: list[np.ndarray] | None
-    pressure: np.ndarray | None
-    w: list[np.ndarray]
-    p: np.ndarray
-    load_unit: str
-    seconds: float = 0.0
-    load_amplitude: complex = 1.0
-
-    def transfer(self, plate: int = 0) -> np.ndarray:
-        """w at plate ``plate``'s points per unit load amplitude (m/N, m/Pa or m/m)."""
-        return self.w[plate] / self.load_amplitude
 
 
 class _Progress:

@@ -1,0 +1,101 @@
+"""Harmonic loads on coupled panels: a point force, a pressure on the outer face, base motion.
+
+SI units, time dependence ``exp(i omega t)``; w positive in +z.
+"""
+
+from __future__ import annotations
+
+import numbers
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+from skfem import asm
+
+from .._checks import check_finite
+from ..fe.forms import wall_load
+
+if TYPE_CHECKING:
+    from .panel import CoupledPanel
+
+__all__ = ["PointForce", "OuterPressure", "BaseMotion"]
+
+
+@dataclass(frozen=True)
+class PointForce:
+    """A harmonic point force ``amplitude`` (N, +w direction) at ``xy`` (m) on plate ``plate``.
+
+    The load vector is the plate basis evaluated at the point (the point need not be a
+    vertex). With unit amplitude the probe responses are transfer functions in m/N and Pa/N.
+    """
+
+    xy: tuple[float, float]
+    amplitude: complex = 1.0
+    plate: int = 0
+
+    unit = "N"
+
+    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
+        pt = np.asarray(check_finite("PointForce.xy", self.xy), dtype=float)
+        if pt.shape != (2,):
+            raise ValueError(f"PointForce.xy must be a point (x, y) in m, got {self.xy!r}")
+        row = panel.plates[i].probes(pt[:, None])
+        return self.amplitude * np.asarray(row.todense()).ravel()
+
+
+@dataclass(frozen=True)
+class OuterPressure:
+    """A pressure ``p`` (Pa) on the outer face of plate ``plate`` (the face away from the gap).
+
+    ``p`` is a number (uniform) or a function ``p(x, y)`` of the coordinates (m, arrays in,
+    arrays out, complex allowed for a phase). A positive pressure pushes the plate towards
+    the gap, i.e. in the direction ``-sigma`` (``-w`` for a plate over a wall): the load vector
+    is ``-sigma int p w_j dA``. With unit amplitude the responses are in m/Pa and Pa/Pa.
+    """
+
+    p: complex | Callable = 1.0
+    plate: int = 0
+
+    unit = "Pa"
+
+    @property
+    def amplitude(self) -> complex:
+        return self.p if isinstance(self.p, numbers.Number) else 1.0
+
+    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
+        plate = panel.plates[i]
+        b = plate.basis
+        if callable(self.p):
+            x = np.asarray(b.global_coordinates())
+            q = np.broadcast_to(np.asarray(self.p(x[0], x[1])), b.dx.shape)
+        elif isinstance(self.p, numbers.Number) and not isinstance(self.p, bool):
+            q = np.full(b.dx.shape, complex(self.p))
+        else:
+            raise TypeError(f"OuterPressure.p must be a number (Pa) or a function p(x, y), "
+                            f"got {type(self.p).__name__}")
+        if not np.all(np.isfinite(q)):
+            raise ValueError("OuterPressure.p must be finite (Pa) at every quadrature point")
+        f = asm(wall_load, b, W=np.ascontiguousarray(q.real, dtype=float)).astype(complex)
+        if np.iscomplexobj(q):
+            f += 1j * asm(wall_load, b, W=np.ascontiguousarray(q.imag, dtype=float))
+        return -panel.sides[i] * f
+
+
+@dataclass(frozen=True)
+class BaseMotion:
+    """Harmonic motion of the base: wall, plate supports and spring anchors translate rigidly
+    in +z by ``amplitude`` (m).
+
+    Solved in coordinates relative to the base (the gap opening is the relative motion), with
+    the inertia load ``omega^2 M_s r amplitude`` (``r``: w = 1 on the plate); the displacements
+    returned are absolute (relative plus base), so with unit amplitude the probe responses
+    are the transmissibility (m/m) and the pressure per base displacement (Pa/m).
+    """
+
+    amplitude: complex = 1.0
+
+    unit = "m"
+
+    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
+        return omega**2 * self.amplitude * (panel._M[i] @ panel._rigid[i])
