@@ -147,7 +147,7 @@ def test_paper_and_symmetric_forms_give_the_same_solution():
     ~1e13 needs) and by the package's scaled LU: the same x to round-off."""
     system, _ = flexible_system()
     for om in (2 * np.pi * 5.0, 2 * np.pi * 18.0):
-        rhs = system._load_rhs([PointForce((0.3, 0.2))], om)
+        rhs = system.load_vector(PointForce((0.3, 0.2)), om)
         xp = sp.linalg.spsolve(system.matrix(om, form="paper").tocsc(), rhs)
         T = system.matrix(om)
         d = sp.diags(1 / np.sqrt(abs(T.diagonal())))

@@ -362,4 +362,4 @@ def test_reduction_shared_by_gap_parameter_copies():
         fresh = coupled_modes(CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS,
                                            GapFE(mesh, h0=h0, model=model)), 2)
         np.testing.assert_allclose(shared.omega, fresh.omega, rtol=1e-10)
-    assert system.with_gap_parameters(h0=3e-3)._eigen_cache is system._eigen_cache
+    assert system.with_gap_parameters(h0=3e-3).reduction_cache is system.reduction_cache

@@ -1,65 +1,156 @@
 """The rigid-panel experiments (Tables I and II): the model against the measurements and
-against physical limits."""
+against physical limits.
+
+References, all independent of the code under test: the paper's stated numbers (the vacuum
+frequencies, the quoted added mass and inertia at 3 mm, the range of shear wave numbers),
+the measured frequencies and damping ratios of Tables I and II (paper.data) with tolerances
+that reflect the documented model-vs-experiment difference, and exact limits (the inviscid
+incompressible added mass and inertia, by series written here).
+"""
 
 import math
 
 import numpy as np
 import pytest
 
-from skfem_narrowgap.paper.data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
+from skfem_narrowgap.paper.data import (
+    QUOTED,
+    ROTATING_PANEL,
+    TABLE_I,
+    TABLE_II,
+    TRANSLATING_PANEL,
+)
 from skfem_narrowgap.paper.experiments import rotating_panel, table1, table2, translating_panel
+from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.physics.narrow_gap import shear_wave_number
+
+# The model's phase resonance against the measured f_n of Table I (section 3.1, "fair
+# agreement", figure 5): 8 to 13 % above it at every gap, the documented difference between
+# the model and the experiment (column "Δf (%)" of Table I in `narrowgap reproduce`'s report).
+TABLE_I_F_OFFSET = (0.08, 0.13)
+# Table II (section 3.2, figure 8): within 13 % either way (it changes sign near 10 mm).
+TABLE_II_F_OFFSET = 0.13
 
 
 @pytest.fixture(scope="module")
 def t1():
-    return table1()
+    return {r["h0_mm"]: r for r in table1()}
 
 
 @pytest.fixture(scope="module")
 def t2():
-    return table2()
+    return {r["h0_mm"]: r for r in table2()}
 
 
-def test_vacuum_frequencies():
+def rows_of(table):
+    """(h0 in mm, measured f_n in Hz) of each row of a table, with ids like "3mm"."""
+    return [pytest.param(h0, f, id=f"{h0}mm") for h0, f, _ in table]
+
+
+def test_translating_vacuum_frequency():
+    """Section 3.1: "The eigenfrequency of the panel-spring system in vacuum is calculated to
+    be 9.74 Hz" (sqrt(8 kappa / m) / 2 pi of eq. 22; the paper rounds to 0.01 Hz)."""
     assert TRANSLATING_PANEL.f_vacuum_hz == pytest.approx(9.74, abs=0.005)
+
+
+def test_rotating_vacuum_frequency():
+    """Section 3.2: "The eigenfrequency of the panel-spring system in vacuum was 2.96 Hz",
+    used as stated; the spring data of eq. (29) would give about 10.4 Hz (paper README,
+    point 4)."""
     assert ROTATING_PANEL.stiffness / ROTATING_PANEL.inertia == pytest.approx(
         (2 * math.pi * 2.96) ** 2)
-    # README point 4: the spring data would give about 10.4 Hz
     f_springs = math.sqrt(ROTATING_PANEL.stiffness_from_springs / ROTATING_PANEL.inertia)
     assert f_springs / (2 * math.pi) == pytest.approx(10.4, abs=0.05)
 
 
-def test_tables_have_one_row_per_measurement(t1, t2):
-    assert [r["h0_mm"] for r in t1] == [float(h) for h, _, _ in TABLE_I]
-    assert [r["h0_mm"] for r in t2] == [float(h) for h, _, _ in TABLE_II]
-    for r in t1:
-        for key in ("f_measured_hz", "xi_measured_pct", "f_phase_hz", "f_eig_hz", "xi_eig_pct",
-                    "f_inviscid_hz", "shear_wave_number", "added_mass_kg"):
-            assert key in r
-    assert "added_inertia_kgm2" in t2[0]
+@pytest.mark.parametrize(("h0_mm", "f_measured"), rows_of(TABLE_I))
+def test_table_I_phase_resonance(t1, h0_mm, f_measured):
+    """Table I, measured f_n (phase resonance): the model 8-13 % above it."""
+    offset = t1[float(h0_mm)]["f_phase_hz"] / f_measured - 1
+    assert TABLE_I_F_OFFSET[0] < offset < TABLE_I_F_OFFSET[1]
 
 
-def test_model_follows_the_measurements(t1, t2):
-    """Against the experiments (independent data): the paper calls the agreement 'fair'.
-    Frequencies within 13 % at every gap, the trends (frequency down, damping up as the gap
-    closes) the same, damping within a factor two where the model is well inside its range
-    (h0 <= 35 mm; the translating panel's 50 mm gap has g = 0.102)."""
-    for t in (t1, t2):
-        f = np.array([r["f_phase_hz"] for r in t])
-        xi = np.array([r["xi_eig_pct"] for r in t])
-        fm = np.array([r["f_measured_hz"] for r in t])
-        xim = np.array([r["xi_measured_pct"] for r in t])
-        assert np.all(np.abs(f / fm - 1) < 0.13)
-        assert np.all(np.diff(f) < 0) and np.all(np.diff(xi) > 0)  # rows: h0 decreasing
-        inside = np.array([r["h0_mm"] <= 35 for r in t])
-        assert np.all(np.abs(np.log(xi[inside] / xim[inside])) < math.log(2))
+@pytest.mark.parametrize(("h0_mm", "f_measured"), rows_of(TABLE_II))
+def test_table_II_phase_resonance(t2, h0_mm, f_measured):
+    """Table II, measured f_n (phase resonance): the model within 13 %."""
+    assert abs(t2[float(h0_mm)]["f_phase_hz"] / f_measured - 1) < TABLE_II_F_OFFSET
+
+
+# Damping against the measured xi: within a factor two where the model is well inside its
+# range, h0 <= 35 mm (the 50 mm gaps have g = h0 / l = 0.102 and 0.078, no longer narrow).
+@pytest.mark.parametrize(
+    ("table", "h0_mm", "xi_measured"),
+    [pytest.param(name, h0, xi, id=f"{name}-{h0}mm")
+     for name, table in (("I", TABLE_I), ("II", TABLE_II)) for h0, _, xi in table if h0 <= 35])
+def test_damping_ratio_against_the_measurement(t1, t2, table, h0_mm, xi_measured):
+    xi = {"I": t1, "II": t2}[table][float(h0_mm)]["xi_eig_pct"]
+    assert abs(math.log(xi / xi_measured)) < math.log(2)
+
+
+def test_trends_follow_the_measurements(t1, t2):
+    """One row per measured gap, in the tables' order (h0 decreasing); as the gap closes the
+    frequency falls and the damping rises, as measured (figures 5, 6, 8, 9)."""
+    for t, measured in ((t1, TABLE_I), (t2, TABLE_II)):
+        assert list(t) == [float(h) for h, _, _ in measured]
+        assert np.all(np.diff([f for _, f, _ in measured]) < 0)
+        assert np.all(np.diff([xi for _, _, xi in measured]) > 0)
+        assert np.all(np.diff([r["f_phase_hz"] for r in t.values()]) < 0)
+        assert np.all(np.diff([r["xi_eig_pct"] for r in t.values()]) > 0)
+
+
+def test_translating_added_mass_at_3mm(t1):
+    """Section 3.1, after Table I: "the added mass for a gap of 3 mm is 20 kg, while the mass
+    of the panel itself is only 2.5 kg", extracted from the shift of the phase resonance."""
+    e = TRANSLATING_PANEL
+    assert e.mass == pytest.approx(QUOTED["translating_panel_mass_kg"], abs=0.05)
+    w_measured = 2 * math.pi * TABLE_I[-1][1]  # 3.223 Hz at 3 mm
+    # the paper's 20 kg is that of the measured frequency, K / w^2 - m = 20.5 kg (two figures)
+    assert e.stiffness / w_measured**2 - e.mass == pytest.approx(
+        QUOTED["translating_added_mass_3mm_kg"], abs=0.5)
+    # the model's phase resonance lies 8-13 % above the measured one (Table I), so its added
+    # mass lies in [K / (1.13 w)^2 - m, K / (1.08 w)^2 - m] = [15.5, 17.2] kg, below the 20 kg
+    lo, hi = (e.stiffness / ((1 + d) * w_measured) ** 2 - e.mass for d in TABLE_I_F_OFFSET[::-1])
+    assert lo < t1[3.0]["added_mass_kg"] < hi < QUOTED["translating_added_mass_3mm_kg"]
+    # the definition: at the phase resonance the springs balance the total mass
+    w_p = 2 * math.pi * t1[3.0]["f_phase_hz"]
+    assert t1[3.0]["added_mass_kg"] == pytest.approx(e.stiffness / w_p**2 - e.mass, rel=1e-9)
+
+
+def test_rotating_added_inertia_at_3mm(t2):
+    """Section 3.2: "For a gap of 3 mm the added mass moment of inertia due to the air is
+    5.5 kg m^2". The model's phase resonance lies within 13 % of the measured 1.421 Hz
+    (Table II), so its added inertia I (f_vac^2 / f^2 - 1) lies in the band that bound gives,
+    [3.7, 7.2] kg m^2, which holds the paper's 5.5 kg m^2."""
+    e = ROTATING_PANEL
+    ratio = e.f_vacuum_hz / TABLE_II[-1][1]
+    lo, hi = (e.inertia * ((ratio / (1 + d)) ** 2 - 1)
+              for d in (TABLE_II_F_OFFSET, -TABLE_II_F_OFFSET))
+    assert lo < QUOTED["rotating_added_inertia_3mm_kgm2"] < hi
+    assert lo < t2[3.0]["added_inertia_kgm2"] < hi
+
+
+@pytest.mark.parametrize(
+    ("experiment", "f_max_hz", "key"),
+    [pytest.param(TRANSLATING_PANEL, 10.0, "translating_s_range", id="translating"),
+     pytest.param(ROTATING_PANEL, 3.0, "rotating_s_range", id="rotating")])
+def test_shear_wave_numbers_of_the_experiments(t1, t2, experiment, f_max_hz, key):
+    """Sections 3.1 and 3.2: gaps of 3 to 50 mm over the frequency ranges of interest, 1 to
+    10 Hz and 1 to 3 Hz: "The shear wave number ... varied between 1.9 and 100" (and "1.9
+    and 55"); 2 % for the paper's two figures. Every measured resonance lies in the range."""
+    s_min, s_max = QUOTED[key]
+    s = shear_wave_number(2 * math.pi * np.array([1.0, f_max_hz]), np.array([3e-3, 50e-3]),
+                          PAPER_AIR)
+    assert s[0] == pytest.approx(s_min, rel=0.02)
+    assert s[1] == pytest.approx(s_max, rel=0.02)
+    rows = (t1 if experiment is TRANSLATING_PANEL else t2).values()
+    assert all(s_min < r["shear_wave_number"] < s_max for r in rows)
 
 
 def test_viscosity_adds_mass_and_damping(t1, t2):
     """Section 4.4's observation holds for the rigid panels too: the viscous model's
     frequency lies below the inviscid one, and the inviscid model has no damping."""
     for t in (t1, t2):
-        for r in t:
+        for r in t.values():
             assert r["f_phase_hz"] < r["f_inviscid_hz"]
     r_inv = translating_panel(3e-3, "inviscid").response()
     assert abs(r_inv.xi_eig) < 1e-6
@@ -76,14 +167,16 @@ def test_inviscid_incompressible_added_mass_of_a_square():
     assert p.added_mass(2 * math.pi * 0.01) == pytest.approx(expected, rel=2e-5)
 
 
-def test_added_mass_definition_consistent(t1):
-    r = t1[-1]
-    wp = 2 * math.pi * r["f_phase_hz"]
-    p = translating_panel(r["h0_mm"] * 1e-3)
-    assert r["added_mass_kg"] == pytest.approx(p.added_mass(wp), rel=1e-9)
-
-
-def test_rotating_panel_uses_the_moment():
-    p = rotating_panel(10e-3, "inviscid")
-    # thin rotating panel: inertia ~ rho0/h0 int int x (lap^-1 x) dA, positive and a few kg m^2
-    assert 0.5 < p.added_mass(2 * math.pi * 0.01) < 5.0
+def test_inviscid_incompressible_added_inertia_of_the_rotating_panel():
+    """Inviscid, nearly incompressible gap: the added inertia about x = 0 is rho0/h0 times
+    int x phi dA, -lap phi = x on [-a, a] x [-b, b], phi = 0 on the edge (pressure
+    p = rho0 omega^2 alpha phi / h0). Single (Levy) series: with k = n pi / 2b, n odd,
+    x = sum (4 / n pi) (-1)^((n-1)/2) x cos(k y), and -X'' + k^2 X = x, X(+-a) = 0 gives
+    X = (x - a sinh(k x) / sinh(k a)) / k^2,
+    int x phi dA = sum 4 / (b k^4) (2 a^3 / 3 - 2 a^2 coth(k a) / k + 2 a / k^2)."""
+    a, b, h0 = ROTATING_PANEL.lx, ROTATING_PANEL.ly, 10e-3
+    k = np.arange(1, 20001, 2) * np.pi / (2 * b)
+    terms = 4 / (b * k**4) * (2 * a**3 / 3 - 2 * a**2 / (k * np.tanh(k * a)) + 2 * a / k**2)
+    expected = PAPER_AIR.density / h0 * terms[::-1].sum()  # ~1.71 kg m^2
+    p = rotating_panel(h0, "inviscid")
+    assert p.added_mass(2 * math.pi * 0.01) == pytest.approx(expected, rel=2e-5)

@@ -5,6 +5,8 @@ evaluated here by point probes of the finite element bases at the vertices (not 
 naming export.py uses), and numpy's real/imag/abs/angle of the values written.
 """
 
+from functools import cache
+
 import meshio
 import numpy as np
 import pytest
@@ -118,8 +120,6 @@ def test_vertex_values_are_the_fields_at_the_vertices():
     probe = gap.basis.probes(tri.p)
     np.testing.assert_allclose(vertex_values(gap.basis, Pd), probe @ Pd, rtol=1e-12,
                                atol=1e-12)
-    with pytest.raises(ValueError, match="dofs must have"):
-        vertex_values(gap.basis, Pd[:-1])
 
 
 def test_write_plate_and_pressure(tmp_path):
@@ -175,36 +175,79 @@ def test_write_modes_of_a_stack_and_response(tmp_path):
     check_complex(steps[0][1], "p", stack.gap.basis.probes(mesh.p) @ r.pressure[0], tol=1e-12)
 
 
-def test_bad_input_raises_clear_errors(tmp_path):
-    mesh = rectangle_mesh(0.5, 0.3, 2, 2)
-    z = np.zeros(mesh.nvertices, dtype=complex)
-    with pytest.raises(ValueError, match=r"path must end in one of \['.vtu', '.xdmf'\]"):
-        write_fields(tmp_path / "f.vtk", mesh, {"z": z})
-    with pytest.raises(ValueError, match=r"path must end in one of \['.xdmf'\]"):
-        write_series(tmp_path / "f.vtu", mesh, [(0.0, {"z": z})])
-    with pytest.raises(ValueError, match="steps must hold at least one"):
-        write_series(tmp_path / "f.xdmf", mesh, [])
-    with pytest.raises(ValueError, match="field 'z' must have one value per vertex"):
-        write_fields(tmp_path / "f.vtu", mesh, {"z": z[:-1]})
-    with pytest.raises(ValueError, match="mesh must be a MeshTri1 or MeshQuad1"):
-        write_fields(tmp_path / "f.vtu", MeshTri2.init_symmetric(), {"z": z})
-    with pytest.raises(ValueError, match="field names must be non-empty strings"):
-        complex_point_data("", z)
-    system = panel_system(10e-3, 2)
-    with pytest.raises(TypeError, match="plate must be a Plate"):
-        write_plate(tmp_path / "w.vtu", system.gap, z)
-    with pytest.raises(TypeError, match="gap must be a GapFE"):
-        write_pressure(tmp_path / "p.vtu", system.plates[0], z)
-    with pytest.raises(TypeError, match="modes must be CoupledModes"):
-        write_modes(tmp_path / "m", system, None)
-    modes = coupled_modes(system, 1)
-    with pytest.raises(ValueError, match="fmt must be 'vtu' or 'xdmf'"):
-        write_modes(tmp_path / "m", system, modes, fmt="vtk")
-    with pytest.raises(TypeError, match="response must be a HarmonicResponse"):
-        write_response(tmp_path / "r", system, modes)
-    r = system.harmonic_response([5.0, 6.0], PointForce((0.0, 0.0)), fields=False)
-    with pytest.raises(ValueError, match="the response has no fields"):
-        write_response(tmp_path / "r", system, r)
-    r = system.harmonic_response([5.0, 6.0], PointForce((0.0, 0.0)))
-    with pytest.raises(ValueError, match=r"indices must lie in \[0, 1\]"):
-        write_response(tmp_path / "r", system, r, indices=[2])
+@cache
+def bad_system():
+    return panel_system(10e-3, 2)
+
+
+@cache
+def bad_modes():
+    return coupled_modes(bad_system(), 1)
+
+
+@cache
+def bad_response(fields):
+    return bad_system().harmonic_response([5.0, 6.0], PointForce((0.0, 0.0)), fields=fields)
+
+
+def small_mesh():
+    return rectangle_mesh(0.5, 0.3, 2, 2)  # 3 x 3 = 9 vertices
+
+
+def zeros(n=9):
+    return np.zeros(n, dtype=complex)
+
+
+def p2_gap():
+    """P2 on 3 x 3 squares split in two: (2 * 3 + 1)^2 = 49 nodes, one DOF each."""
+    return GapFE(rectangle_mesh(0.5, 0.3, 3, 3, kind="tri"), ElementTriP2(), h0=2e-3)
+
+
+BAD_INPUT = [
+    pytest.param(lambda d: write_fields(d / "f.vtk", small_mesh(), {"z": zeros()}),
+                 ValueError, r"path must end in one of \['\.vtu', '\.xdmf'\], got '.*f\.vtk'",
+                 id="write_fields-suffix"),
+    pytest.param(lambda d: write_series(d / "f.vtu", small_mesh(), [(0.0, {"z": zeros()})]),
+                 ValueError, r"path must end in one of \['\.xdmf'\], got '.*f\.vtu'",
+                 id="write_series-suffix"),
+    pytest.param(lambda d: write_series(d / "f.xdmf", small_mesh(), []),
+                 ValueError, r"steps must hold at least one \(time, fields\) pair",
+                 id="write_series-no-steps"),
+    pytest.param(lambda d: write_fields(d / "f.vtu", small_mesh(), {"z": zeros(8)}),
+                 ValueError, r"field 'z' must have one value per vertex \(9\), got shape \(8,\)",
+                 id="write_fields-field-length"),
+    pytest.param(lambda d: write_fields(d / "f.vtu", MeshTri2.init_symmetric(), {"z": zeros()}),
+                 ValueError, r"mesh must be a MeshTri1 or MeshQuad1, got MeshTri2",
+                 id="write_fields-quadratic-mesh"),
+    pytest.param(lambda d: complex_point_data("", zeros()),
+                 ValueError, r"field names must be non-empty strings, got ''",
+                 id="complex_point_data-empty-name"),
+    pytest.param(lambda d: vertex_values(p2_gap().basis, np.zeros(48)),
+                 ValueError, r"dofs must have 49 rows \(the basis DOFs\), got \(48,\)",
+                 id="vertex_values-dof-count"),
+    pytest.param(lambda d: write_plate(d / "w.vtu", bad_system().gap, zeros()),
+                 TypeError, r"plate must be a Plate, got GapFE", id="write_plate-not-a-plate"),
+    pytest.param(lambda d: write_pressure(d / "p.vtu", bad_system().plates[0], zeros()),
+                 TypeError, r"gap must be a GapFE, got Plate", id="write_pressure-not-a-gap"),
+    pytest.param(lambda d: write_modes(d / "m", bad_system(), None),
+                 TypeError, r"modes must be CoupledModes, got NoneType", id="write_modes-none"),
+    pytest.param(lambda d: write_modes(d / "m", bad_system(), bad_modes(), fmt="vtk"),
+                 ValueError, r"fmt must be 'vtu' or 'xdmf', got 'vtk'", id="write_modes-fmt"),
+    pytest.param(lambda d: write_response(d / "r", bad_system(), bad_modes()),
+                 TypeError, r"response must be a HarmonicResponse, got CoupledModes",
+                 id="write_response-modes-given"),
+    pytest.param(lambda d: write_response(d / "r", bad_system(), bad_response(False)),
+                 ValueError,
+                 r"the response has no fields: run harmonic_response\(\.\.\., fields=True\)",
+                 id="write_response-no-fields"),
+    pytest.param(lambda d: write_response(d / "r", bad_system(), bad_response(True),
+                                          indices=[2]),
+                 ValueError, r"indices must lie in \[0, 1\], got \[2\]",
+                 id="write_response-index-out-of-range"),
+]
+
+
+@pytest.mark.parametrize(("call", "error", "match"), BAD_INPUT)
+def test_bad_input_raises_a_clear_error(tmp_path, call, error, match):
+    with pytest.raises(error, match=match):
+        call(tmp_path)

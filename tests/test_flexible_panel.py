@@ -15,6 +15,7 @@ References, all independent of the code under test:
 Time dependence exp(i omega t), SI units.
 """
 
+import re
 from functools import cache
 
 import numpy as np
@@ -82,6 +83,10 @@ def test_added_mass_quoted_in_the_paper(h0_mm):
     """Generalized added mass of the first mode on the paper's 16 x 16 mesh: 22 kg at 10 mm
     and 82 kg at 3 mm (the paper's text), mode at unit mean-square displacement."""
     row = mode(16, 16, h0_mm * 1e-3)
+    # Section 4.4, the paragraph after the captions of figures 11-13: "For a gap of 10 mm the
+    # generalized added mass is 22 kg, while for a gap of 3 mm the added mass is 82 kg."
+    # 3 %: the paper gives two significant figures (22 +- 0.5 kg is 2.3 %) and its figures
+    # survive only as captions, so no closer reading of its curve exists.
     assert row["added_mass_kg"] == pytest.approx(QUOTED[f"flexible_added_mass_{h0_mm}mm_kg"],
                                                  rel=0.03)
     # the definition: m_gen (f_vac^2 / f^2 - 1) with m_gen the panel mass
@@ -179,19 +184,30 @@ def test_mesh_refinement_rows():
     assert rows[2]["f1_hz"] == pytest.approx(mode(16, 16)["f1_hz"], rel=1e-12)
 
 
-def test_bad_input_raises_clear_errors():
-    for bad in (1, 2.0, True):
-        with pytest.raises(ValueError, match="n_elements must be an integer >= 2"):
-            panel_system(10e-3, bad)
-    with pytest.raises(ValueError, match="gap_elements must be an integer >= 2"):
-        panel_system(10e-3, 4, gap_elements=0)
-    with pytest.raises(ValueError, match="h0 must be > 0"):
-        panel_system(-1e-3, 4)
-    with pytest.raises(ValueError, match="gaps_mm must be gap widths > 0 mm"):
-        flexible_panel_sweep((3, 0), 4)
-    with pytest.raises(ValueError, match="gaps_mm must be gap widths > 0 mm"):
-        flexible_panel_sweep((), 4)
-    with pytest.raises(TypeError, match="progress must be a callable"):
-        flexible_panel_sweep((3,), 4, progress="print")
-    with pytest.raises(ValueError, match="n_elements must be an integer >= 2"):
-        mesh_refinement((3,), (4, 1))
+BAD_INPUT = [
+    *(pytest.param(lambda bad=bad: panel_system(10e-3, bad), ValueError,
+                   r"n_elements must be an integer >= 2 \(elements per side\), got "
+                   + re.escape(repr(bad)),
+                   id=f"panel_system-n_elements={bad!r}") for bad in (1, 2.0, True)),
+    pytest.param(lambda: panel_system(10e-3, 4, gap_elements=0), ValueError,
+                 r"gap_elements must be an integer >= 2 \(elements per side\), got 0",
+                 id="panel_system-gap_elements=0"),
+    pytest.param(lambda: panel_system(-1e-3, 4), ValueError, r"h0 must be > 0 m\b.*got -0\.001",
+                 id="panel_system-h0<0"),
+    pytest.param(lambda: flexible_panel_sweep((3, 0), 4), ValueError,
+                 r"gaps_mm must be gap widths > 0 mm, got \(3, 0\)", id="sweep-zero-gap"),
+    pytest.param(lambda: flexible_panel_sweep((), 4), ValueError,
+                 r"gaps_mm must be gap widths > 0 mm, got \(\)", id="sweep-no-gaps"),
+    pytest.param(lambda: flexible_panel_sweep((3,), 4, progress="print"), TypeError,
+                 r"progress must be a callable\(str\) or None, got 'print'",
+                 id="sweep-progress-not-callable"),
+    pytest.param(lambda: mesh_refinement((3,), (4, 1)), ValueError,
+                 r"n_elements must be an integer >= 2 \(elements per side\), got 1",
+                 id="mesh_refinement-n=1"),
+]
+
+
+@pytest.mark.parametrize(("call", "error", "match"), BAD_INPUT)
+def test_bad_input_raises_a_clear_error(call, error, match):
+    with pytest.raises(error, match=match):
+        call()

@@ -32,6 +32,7 @@ from skfem import (
 )
 
 import skfem_narrowgap.fe.gap as gap_module
+import skfem_narrowgap.fe.probes as probes_module
 from skfem_narrowgap.fe.gap import VEIJOLA, GapFE, edge_elongation
 from skfem_narrowgap.fe.mesh import BoundaryNotFoundError, load_mesh, rectangle_mesh
 from skfem_narrowgap.fe.rigid_fe import RigidGapFE
@@ -725,9 +726,9 @@ def test_point_values_need_a_scalar_basis():
     mesh = skfem.MeshTri2.init_circle(1)
     vector = skfem.Basis(mesh, skfem.ElementVector(skfem.ElementTriP2()))
     with pytest.raises(ValueError, match="ElementVector is not a scalar element"):
-        gap_module._probes(vector, np.array([[0.1], [0.1]]))
+        probes_module.probes(vector, np.array([[0.1], [0.1]]))
     scalar = skfem.Basis(mesh, skfem.ElementTriP2())
     x, y = 0.1, 0.2  # isoparametric P2 holds x and y exactly: a linear field at any point
     u = scalar.project(lambda p: 1 + p[0] - 2 * p[1])
-    value = (gap_module._probes(scalar, np.array([[x], [y]])) @ u)[0]
+    value = (probes_module.probes(scalar, np.array([[x], [y]])) @ u)[0]
     assert value == pytest.approx(1 + x - 2 * y, rel=1e-10)

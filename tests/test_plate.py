@@ -4,7 +4,8 @@ import numpy as np
 import pytest
 from skfem import ElementQuadBFS, ElementTriArgyris, ElementTriMorley, MeshQuad, MeshTri
 
-from skfem_narrowgap.fe.plate import Plate, PlateMaterial, table3, vacuum_modes
+from skfem_narrowgap.fe.plate import Plate, PlateMaterial, vacuum_modes
+from skfem_narrowgap.paper.table3 import table3
 from skfem_narrowgap.reference.levy import levy_characteristic, levy_ss_free_frequencies
 
 E, NU, T, RHO = 70e9, 0.3, 2e-3, 2700.0

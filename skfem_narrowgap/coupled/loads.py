@@ -19,7 +19,12 @@ from ..fe.forms import wall_load
 if TYPE_CHECKING:
     from .panel import CoupledPanel
 
-__all__ = ["PointForce", "OuterPressure", "BaseMotion"]
+__all__ = ["PointForce", "OuterPressure", "BaseMotion", "omega_squared"]
+
+
+def omega_squared(omega: complex) -> complex:
+    """``omega^2`` (rad^2/s^2): the factor of a base motion's inertia load."""
+    return omega * omega
 
 
 @dataclass(frozen=True)
@@ -98,4 +103,4 @@ class BaseMotion:
     unit = "m"
 
     def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
-        return omega**2 * self.amplitude * (panel._M[i] @ panel._rigid[i])
+        return omega**2 * self.amplitude * (panel.mass_matrices[i] @ panel.rigid_modes[i])

@@ -9,8 +9,9 @@ the gap functions B(s) and n(s sigma). The solver:
    (:func:`~skfem_narrowgap.fe.plate.vacuum_modes`, mass-normalised), exact in the gap:
    :math:`T_r(\omega) = \Lambda - \omega^2 I - Z(\omega)` with the modal air load
    :math:`Z = (\hat C \Phi)^T G(\omega)^{-1} \hat C \Phi`, evaluated for a uniform gap from
-   the gap's acoustic modes (exact for up to :data:`DENSE_GAP_LIMIT` pressure DOFs, else the
-   lowest :data:`GAP_MODES` plus a static correction). **All** roots of :math:`T_r` in
+   the gap's acoustic modes (:mod:`skfem_narrowgap.coupled.reduction`: exact for up to
+   ``DENSE_GAP_LIMIT`` pressure DOFs, else the lowest ``GAP_MODES`` plus a static
+   correction). **All** roots of :math:`T_r` in
    sectors :math:`r \le |\omega| < 2r`, :math:`-0.05 \le \arg \omega \le \pi/2 - 0.05`
    (damping ratios 0 to 0.9988) are found by Beyn's contour integral method (W.-J. Beyn,
    *An integral method for solving nonlinear eigenvalue problems*, Linear Algebra Appl. 436,
@@ -54,289 +55,77 @@ maximum w would halve them (:math:`\overline{w^2} = 1/2` for the cosine-shaped f
 from __future__ import annotations
 
 import math
-from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg as sla
-import scipy.sparse as sp
-from scipy.sparse.linalg import eigsh, splu
 
-from ..fe.plate import plate_mass, vacuum_modes
-from .panel import CoupledPanel, _derivative, _Progress
+from ..fe.forms import plate_mass
+from ..solvers.nep import THETA_MAX, contour_roots, mac, merge_roots, refine_eigenpair
+from ..solvers.progress import Progress, ProgressLike
+from .panel import CoupledPanel
+from .reduction import VacuumReduction
 from .results import CoupledModes, OverdampedModeError
 
-__all__ = ["CoupledModes", "coupled_modes", "OverdampedModeError"]
+__all__ = ["CoupledModes", "coupled_modes", "OverdampedModeError", "LOWERING_BOUND"]
 
-
-# ------------------------------------------------------------------------------- reduction
-class _Reduced:
-    """The vacuum-mode reduction: T_r(omega) = Lambda - omega^2 I - Z(omega).
-
-    Lambda, Phi and Q depend on the plates and the coupling only, not on h0, the gas or the
-    model: they are kept in the system's ``_eigen_cache``, which the copies made by
-    :meth:`CoupledPanel.with_gap_parameters` share, so that a sweep over gap widths or models
-    computes them once per reduction size.
-    """
-
-    def __init__(self, system: CoupledPanel, n_vacuum: int):
-        cache = system._eigen_cache
-        if n_vacuum not in cache:
-            phis, lams = [], []
-            npd = int(system.offsets[-2])
-            for i, pl in enumerate(system.plates):
-                k = min(n_vacuum, len(system.free[i]) - 1)
-                f, modes = vacuum_modes(pl, system.fixed[i], k)
-                block = np.zeros((npd, k))
-                block[system.offsets[i]:system.offsets[i + 1]] = modes[system.free[i]]
-                phis.append(block)
-                lams.append((2 * np.pi * f) ** 2)
-            lam = np.concatenate(lams)
-            order = np.argsort(lam, kind="stable")
-            phi = np.hstack(phis)[:, order]  # free plate DOFs x m, Phi^T M Phi = I
-            cache[n_vacuum] = {"lam": lam[order], "phi": phi,
-                               "Q": np.asarray(system._Chat @ phi)}  # free gap DOFs x m
-        self._geometry = cache[n_vacuum]
-        self.lam, self.phi, self.Q = (self._geometry[k] for k in ("lam", "phi", "Q"))
-        self.g = system._gapblock
-        self._cache: tuple[complex, np.ndarray] | None = None
-        self._operator: Callable[[complex], np.ndarray] | None = None
-
-    @property
-    def m(self) -> int:
-        return len(self.lam)
-
-    def load(self, om: complex) -> tuple[np.ndarray, np.ndarray]:
-        """Z(omega) and Y = G(omega)^-1 Q (one sparse LU)."""
-        if self._cache is None or self._cache[0] != om:
-            self._cache = (om, splu(self.g.matrix(om).tocsc()).solve(self.Q.astype(complex)))
-        Y = self._cache[1]
-        return self.Q.T @ Y, Y
-
-    def operator(self) -> Callable[[complex], np.ndarray]:
-        """omega -> T_r(omega) = Lambda - omega^2 I - Z(omega): from the gap's acoustic modes
-        for a uniform gap (:class:`_FastLoad`), else with a sparse LU per omega."""
-        if self._operator is None:
-            if self.g.uniform:
-                if "fast" not in self._geometry:
-                    self._geometry["fast"] = _FastLoad(self.g.gap, self.g.S, self.g.Ma, self.Q)
-                fast, g = self._geometry["fast"], self.g
-
-                def Z(om: complex) -> np.ndarray:
-                    return fast(*g.scalars(om))
-            else:
-                def Z(om: complex) -> np.ndarray:
-                    return self.load(om)[0]
-            lam = self.lam
-
-            def T(om: complex) -> np.ndarray:
-                return np.diag(lam - om**2) - Z(om)
-
-            self._operator = T
-        return self._operator
-
-
-def _mac(a: np.ndarray, b: np.ndarray) -> float:
-    """Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2) of two complex vectors."""
-    return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
-
-
-class _FastLoad:
-    """Z(omega) of a uniform gap from its acoustic modes: with ``S psi = mu M_a psi``
-    (``Psi^T M_a Psi = I``), ``G^-1 = Psi diag(1 / (g_K mu + g_M)) Psi^T`` exactly, so that
-    ``Z = Qt^T diag(1 / (g_K mu + g_M)) Qt`` (``Qt = Psi^T Q``) costs O(m^2 k) per omega.
-
-    Up to :data:`DENSE_GAP_LIMIT` free pressure DOFs all modes are used (exact); above, the
-    :data:`GAP_MODES` lowest (shift-invert Lanczos) plus the static correction of the others,
-    ``R0 / g_K`` with ``R0 = Q^T (S + c M_a)^-1 Q - Qt^T diag(1 / (mu + c)) Qt`` (``c`` a
-    small shift that keeps a gap without open edges, S singular, factorable): their relative
-    error is of order ``|g_M / (g_K mu_(k+1))|``, small where the searched roots lie.
-    """
-
-    def __init__(self, gap, S: sp.spmatrix, Ma: sp.spmatrix, Q: np.ndarray):
-        n = S.shape[0]
-        if n <= DENSE_GAP_LIMIT:
-            self.mu, psi = gap.modes()  # GapFE's dense decomposition, shared by its copies
-            self.Qt, self.R0 = psi.T @ Q, None
-        else:
-            c = 1e-8 * float(S.diagonal().max() / Ma.diagonal().max())
-            self.mu, psi = eigsh(S.tocsc(), min(n - 2, GAP_MODES), M=Ma.tocsc(), sigma=-c,
-                                 which="LM")
-            self.Qt = psi.T @ Q
-            static = Q.T @ splu((S + c * Ma).tocsc()).solve(Q)
-            self.R0 = static - (self.Qt.T / (self.mu + c)) @ self.Qt
-
-    def __call__(self, gK: complex, gM: complex) -> np.ndarray:
-        """Z for the scalars (g_K, g_M) of G = g_K S + g_M M_a at one omega."""
-        Z = (self.Qt.T / (gK * self.mu + gM)) @ self.Qt
-        if self.R0 is not None:
-            Z = Z + self.R0 / gK
-        return Z
-
-
-#: Free pressure DOFs up to which the fast air load uses all acoustic modes of the gap.
-DENSE_GAP_LIMIT = 1500
-#: Acoustic modes of a larger gap in the fast air load (plus a static correction).
-GAP_MODES = 120
-#: The searched sector of the complex omega plane: arg(omega) in [THETA_MIN, THETA_MAX],
-#: i.e. damping ratios Im omega / |omega| from 0 (real roots lie strictly inside) to
-#: sin(THETA_MAX) = 0.9988; overdamped roots (on the imaginary axis) lie outside.
-THETA_MIN, THETA_MAX = -0.05, 0.5 * np.pi - 0.05
 #: The largest factor by which the air is assumed to lower a vacuum mode that lies above the
 #: reduction: the search stays below 1 / LOWERING_BOUND of the highest vacuum frequency in it.
 LOWERING_BOUND = 8.0
-#: Gauss-Legendre points on each side of a contour.
-CONTOUR_POINTS = 64
-#: Singular values of the zeroth moment above this fraction of max |omega T_r^-1| on the
-#: contour count as eigenvalues (quadrature noise lies 5 or more decades lower).
-RANK_TOL = 1e-4
 
 
-def _sector_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi: float,
-                  depth: int = 0) -> list[tuple[complex, np.ndarray]]:
-    """All roots of det T(omega) = 0 with r_lo <= |omega| < r_hi in the sector of
-    :data:`THETA_MIN`, :data:`THETA_MAX`, by Beyn's contour integral method (2012).
+@dataclass
+class _Root:
+    """One converged root with its normalised shape and its vacuum-mode match."""
 
-    With ``A_k = (1 / 2 pi i) oint omega^k T(omega)^-1 d omega`` over the boundary (a
-    rectangle in log omega, Gauss-Legendre on each side), ``A_0 = V0 S W0^H`` (rank = number
-    of roots inside, fewer than m), the roots are the eigenvalues of
-    ``V0^H A_1 W0 S^-1`` and ``V0 s`` their right eigenvectors. A sector holding m - 1 or more
-    roots is halved. Roots found slightly outside the sector are kept (they start a full
-    iteration that may land inside; the caller removes duplicates).
-    """
-    a, b = math.log(r_lo), math.log(r_hi)
-    corners = [complex(a, THETA_MIN), complex(b, THETA_MIN), complex(b, THETA_MAX),
-               complex(a, THETA_MAX)]
-    x, w = np.polynomial.legendre.leggauss(CONTOUR_POINTS)
-    x, w = 0.5 * (x + 1), 0.5 * w
-    A0 = np.zeros((m, m), dtype=complex)
-    A1 = np.zeros((m, m), dtype=complex)
-    scale = 0.0
-    for P, Q in zip(corners, corners[1:] + corners[:1], strict=True):
-        for xk, wk in zip(x, w, strict=True):
-            z = np.exp(P + xk * (Q - P))
-            Ti = np.linalg.inv(T(z))
-            dz = z * (Q - P) * wk
-            A0 += Ti * dz
-            A1 += (z * dz) * Ti
-            scale = max(scale, abs(z) * float(np.abs(Ti).max()))
-    A0 /= 2j * np.pi
-    A1 /= 2j * np.pi
-    V, sv, Wh = sla.svd(A0)
-    k = int(np.sum(sv > RANK_TOL * scale))
-    if k >= m - 1 and depth < 8:
-        mid = math.sqrt(r_lo * r_hi)
-        return (_sector_roots(T, m, r_lo, mid, depth + 1)
-                + _sector_roots(T, m, mid, r_hi, depth + 1))
-    if k == 0:
-        return []
-    Bk = V[:, :k].conj().T @ A1 @ Wh[:k].conj().T / sv[:k]
-    lam, s = sla.eig(Bk)
-    out = []
-    for om, sj in zip(lam, s.T, strict=True):
-        logz = np.log(om) if om != 0 else -np.inf
-        if (a - 0.1 <= logz.real <= b + 0.1 and THETA_MIN - 0.1 <= logz.imag <= THETA_MAX):
-            v = V[:, :k] @ sj
-            out.append((complex(om), v / np.linalg.norm(v)))
-    return out
+    omega: complex
+    x: np.ndarray
+    plates: list[np.ndarray]
+    P: np.ndarray
+    m_gen: float
+    f_vac: float
+    j: int
+    share: float
+    residual: float
+    change: float
+    its: int
+    om_r: complex
 
 
-# ------------------------------------------------------------------------------- full problem
-def _scaled_residual(system: CoupledPanel, om: complex, x: np.ndarray) -> float:
-    T = system.matrix(om)
-    d = 1.0 / np.sqrt(np.maximum(np.abs(T.diagonal()), 1e-300))
-    y = x / d
-    r = d * (T @ x)
-    Tn = np.sqrt(np.sum(np.abs(T.data * d[T.indices] * d[np.repeat(np.arange(system.n),
-                                                                    np.diff(T.indptr))]) ** 2))
-    return float(np.linalg.norm(r) / (Tn * np.linalg.norm(y)))
+def _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter) -> int:
+    """Validate the arguments of :func:`coupled_modes`; the number of vacuum modes to use."""
+    if not isinstance(system, CoupledPanel):
+        raise TypeError(f"system must be a CoupledPanel, got {type(system).__name__}")
+    if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or n_modes < 1:
+        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
+    if isinstance(tol, bool) or not (isinstance(tol, float | int) and 0 < tol <= 1e-3):
+        raise ValueError(f"tol must lie in (0, 1e-3], got {tol!r}")
+    if isinstance(maxiter, bool) or not isinstance(maxiter, int | np.integer) or maxiter < 2:
+        raise ValueError(f"maxiter must be an integer >= 2, got {maxiter!r}")
+    if target_hz is not None and (isinstance(target_hz, bool | str)
+                                  or not isinstance(target_hz, float | int | np.number)
+                                  or not (np.isfinite(target_hz) and target_hz > 0)):
+        raise ValueError(f"target_hz must be > 0 Hz (a number; valid range: (0, inf)), got "
+                         f"{target_hz!r}")
+    if n_vacuum is None:
+        return max(12, 2 * n_modes + 8)
+    if isinstance(n_vacuum, bool) or not isinstance(n_vacuum, int | np.integer) \
+            or n_vacuum < 1:
+        raise ValueError(f"n_vacuum must be an integer >= 1, got {n_vacuum!r}")
+    return int(n_vacuum)
 
 
-def _rayleigh_root(system: CoupledPanel, x: np.ndarray, om: complex) -> complex:
-    """The root of x^T T(omega) x = 0 next to ``om`` (scalar Newton)."""
-    forms = system._forms(x)
-
-    def f(z: complex) -> complex:
-        return system._functional(z, forms, x)
-
-    for _ in range(50):
-        fz = f(om)
-        step = fz / _derivative(f, om)
-        om = om - step
-        if abs(step) <= 1e-15 * abs(om):
-            break
-    return om
-
-
-def _rounding_bound(system: CoupledPanel, om: complex, x: np.ndarray) -> float:
-    """Relative error of omega that rounding alone can cause in the Rayleigh functional:
-    ``eps |x|^T |T| |x| / (|x^T T' x| |omega|)``. A stiff plate makes ``|T|`` large against the
-    functional's slope (its bending terms cancel for a near-rigid mode), so that this bound
-    can exceed ``tol``: then the iteration stagnates at round-off and cannot meet ``tol``."""
-    T = system.matrix(om)
-    num = float(np.abs(x) @ (abs(T) @ np.abs(x)))
-    slope = abs(complex(x @ (system.derivative(om) @ x)))
-    return float(np.finfo(float).eps * num / (slope * abs(om))) if slope > 0 else np.inf
-
-
-def _refine(system: CoupledPanel, om: complex, x: np.ndarray, tol: float, maxiter: int,
-            lock: np.ndarray | None = None) -> tuple[complex, np.ndarray, int, float]:
-    """Rayleigh functional iteration from (om, x). Stops when the relative change of omega
-    is <= ``tol``, or when it stagnates (no longer falls tenfold) at the round-off level of
-    :func:`_rounding_bound` -- the converged answer of a stiff plate, whose omega carries
-    that rounding noise and cannot get closer to ``tol``.
-
-    ``lock``: orthonormal columns (eigenvectors already found at this eigenvalue) projected
-    out of every iterate, so that a multiple eigenvalue (a square panel's two rotations)
-    yields a further eigenvector of its eigenspace instead of the one found first."""
-    change = prev = np.inf
-
-    def project(v: np.ndarray) -> np.ndarray:
-        if lock is not None:
-            v = v - lock @ (lock.conj().T @ v)
-        return v / np.linalg.norm(v)
-
-    x = project(x)
-
-    def converged(it: int) -> bool:
-        if change <= tol:
-            return it > 1
-        return it > 1 and change > 0.1 * prev and change <= _rounding_bound(system, om, x)
-
-    for it in range(1, maxiter + 1):
-        om_new = _rayleigh_root(system, x, om)
-        prev, change = change, abs(om_new - om) / abs(om_new)
-        om = om_new
-        lu = system.factorize(om)
-        x = project(lu.solve(system.derivative(om) @ x))
-        if converged(it):
-            return om, x, it, change
-    om_new = _rayleigh_root(system, x, om)
-    prev, change = change, abs(om_new - om) / abs(om_new)
-    if not (change <= tol or change <= _rounding_bound(system, om_new, x)):
-        raise RuntimeError(f"eigenvalue near {om:.6g} rad/s did not converge to tol = {tol:g} "
-                           f"in {maxiter} iterations (last relative change {change:.2e})")
-    return om_new, x, maxiter, change
-
-
-def _merge(found: list[tuple[complex, np.ndarray]], new: list[tuple[complex, np.ndarray]]
-           ) -> list[tuple[complex, np.ndarray]]:
-    """``found + new`` without the roots of ``new`` that ``found`` holds already (a root near
-    the common edge of two sectors is found in both): same omega to 1e-4 and a vector in the
-    span of the vectors already found there (residual below 0.3 of a unit vector). The
-    independent vectors of a multiple root are kept."""
-    out = list(found)
-    for om, v in new:
-        near = [u for o, u in out if abs(om - o) <= 1e-4 * abs(o)]
-        if near:
-            basis = np.linalg.qr(np.column_stack(near))[0]
-            if np.linalg.norm(v - basis @ (basis.conj().T @ v)) < 0.3:
-                continue
-        out.append((om, v))
-    return out
+def _enclosed(found: list, n_modes: int, target_hz: float | None, r: float) -> bool:
+    """Sort ``found`` and tell whether the requested roots are all below |omega| = r."""
+    if target_hz is None:
+        found.sort(key=lambda c: abs(c[0]))
+        return len(found) >= n_modes
+    wt = 2 * np.pi * target_hz
+    found.sort(key=lambda c: abs(abs(c[0]) - wt))
+    return len(found) >= n_modes and abs(abs(found[n_modes - 1][0]) - wt) <= r - wt
 
 
 def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float | None,
-            n_free_total: int) -> tuple[_Reduced, list[tuple[complex, np.ndarray]]]:
+            report: Progress) -> tuple[VacuumReduction, list[tuple[complex, np.ndarray]]]:
     """Starting values of the requested roots from the reduced problem (module docstring).
 
     Sectors ``[r, 2 r)`` of |omega| are searched upwards from 1/100 of the lowest vacuum
@@ -348,8 +137,10 @@ def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float 
     at 2 mm; higher modes, with less air per modal mass, 1-4), so vacuum modes far above the
     search can still enter it.
     """
+    n_free_total = sum(len(f) for f in system.free)
     while True:
-        red = _Reduced(system, n_vacuum)
+        report.note(f"vacuum-mode reduction, {n_vacuum} modes per plate")
+        red = VacuumReduction(system, n_vacuum)
         if red.m < n_modes:
             raise ValueError(f"n_modes = {n_modes} exceeds the {red.m} vacuum modes the plates "
                              "have")
@@ -357,37 +148,120 @@ def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float 
         if lam_pos.size == 0:
             raise ValueError("the plates have no vibrating vacuum mode: add supports or "
                              "springs (a free plate only moves as a rigid body)")
-        T = red.operator()
         w_top = math.sqrt(red.lam.max())
         complete = red.m >= n_free_total - 2
         r = 0.01 * math.sqrt(lam_pos.min())
         found: list[tuple[complex, np.ndarray]] = []
-        while True:
-            if 2 * r * LOWERING_BOUND > w_top and not complete:
-                break  # enlarge the reduction
-            found = _merge(found, _sector_roots(T, red.m, r, 2 * r))
+        while complete or 2 * r * LOWERING_BOUND <= w_top:
+            report.note(f"contour search {r / (2 * np.pi):.4g}-{r / np.pi:.4g} Hz, "
+                        f"{len(found)} roots so far")
+            found = merge_roots(found, contour_roots(red, red.m, r, 2 * r))
             r *= 2
-            if target_hz is None:
-                if len(found) >= n_modes:
-                    found.sort(key=lambda c: abs(c[0]))
-                    return red, found[:n_modes]
-            else:
-                wt = 2 * np.pi * target_hz
-                found.sort(key=lambda c: abs(abs(c[0]) - wt))
-                if len(found) >= n_modes and abs(abs(found[n_modes - 1][0]) - wt) <= r - wt:
-                    return red, found[:n_modes]
+            if _enclosed(found, n_modes, target_hz, r):
+                return red, found[:n_modes]
             if r > 1e3 * w_top:
                 raise RuntimeError(
                     f"found {len(found)} of the {n_modes} requested oscillatory roots below "
                     f"{r / (2 * np.pi):.4g} Hz; the others may be overdamped (damping "
                     f"ratio above {math.sin(THETA_MAX):.4f})")
-        n_vacuum *= 2
+        n_vacuum *= 2  # the search reached too close to the top of the reduction
+
+
+def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.ndarray,
+              tol: float, maxiter: int, done: list[_Root]):
+    """The full-problem eigenpair from the reduced root ``(om_r, v)``; a further vector of
+    the eigenspace when ``done`` holds this eigenvalue already (a multiple root)."""
+    Y = red.pressure_response(om_r)
+    x0 = np.concatenate([red.phi @ v, Y @ v])
+    x0 = x0 / np.linalg.norm(x0)
+    om, x, its, change = refine_eigenpair(system.operator, om_r, x0, tol, maxiter)
+    same = [r.x for r in done if abs(r.omega - om) <= 1e-7 * abs(om)]
+    if same and max(mac(y, x) for y in same) > 0.99:
+        lock = np.linalg.qr(np.column_stack(same))[0]
+        om, x, its, change = refine_eigenpair(system.operator, om_r, x0, tol, maxiter,
+                                              lock=lock)
+    return om, x, its, change
+
+
+class _Normaliser:
+    """Unit mean-square w over the plate area, largest w real positive (module docstring),
+    and the vacuum mode with the largest share of a coupled mode's plate motion."""
+
+    def __init__(self, system: CoupledPanel, red: VacuumReduction) -> None:
+        self.system, self.red = system, red
+        self.area_forms = [plate_mass(1.0).assemble(pl.basis) for pl in system.plates]
+        self.area = sum(float(r @ (A @ r)) for r, A in
+                        zip(system.rigid_modes, self.area_forms, strict=True))
+
+    def mean_square(self, plates: list[np.ndarray]) -> float:
+        return sum(float(np.vdot(u, A @ u).real)
+                   for u, A in zip(plates, self.area_forms, strict=True))
+
+    def shape(self, x: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
+        plates, P = self.system.split(x)
+        scale = math.sqrt(self.area / self.mean_square(plates))
+        wdofs = np.concatenate([u[pl.w_dofs] for u, pl in zip(plates, self.system.plates,
+                                                              strict=True)])
+        big = wdofs[np.argmax(np.abs(wdofs))]
+        scale *= abs(big) / big
+        return [u * scale for u in plates], P * scale
+
+    def vacuum_match(self, x: np.ndarray) -> tuple[int, float, float, float]:
+        """(index j, share, generalized mass m_gen (kg), frequency (Hz)) of the vacuum mode
+        with the largest share of the plate motion of ``x``."""
+        system, red = self.system, self.red
+        share = np.abs(red.phi.T @ (system.mass_matrix @ x[:system.n_plate])) ** 2
+        j = int(np.argmax(share))
+        phi_vac = system.split(np.concatenate([red.phi[:, j],
+                                               np.zeros(system.n - system.n_plate)]))[0]
+        m_gen = self.area / self.mean_square(phi_vac)
+        return j, float(share[j] / share.sum()), m_gen, math.sqrt(red.lam[j]) / (2 * np.pi)
+
+
+def _check_distinct(roots: list[_Root]) -> None:
+    """Two requested modes converged to one eigenvalue and one shape: an error."""
+    for a, ra in enumerate(roots):
+        for rb in roots[a + 1:]:
+            if abs(ra.omega - rb.omega) <= 1e-7 * abs(ra.omega) and \
+                    mac(np.concatenate(ra.plates), np.concatenate(rb.plates)) > 0.99:
+                raise RuntimeError(
+                    f"two requested modes converged to one eigenvalue {ra.omega:.6g} rad/s "
+                    f"(starting values {ra.om_r:.6g} and {rb.om_r:.6g} rad/s); increase "
+                    "n_vacuum")
+
+
+def _collect(system: CoupledPanel, roots: list[_Root], tol: float) -> CoupledModes:
+    """The roots, sorted by |omega|, as :class:`CoupledModes`."""
+    roots = sorted(roots, key=lambda r: abs(r.omega))
+    oms = np.array([r.omega for r in roots])
+    gap = system.gap
+    s = None
+    if gap.uniform:
+        s = gap.h0 * np.sqrt(gap.gas.density * np.abs(oms) / gap.gas.viscosity)
+    return CoupledModes(
+        omega=oms,
+        vacuum_frequency_hz=np.array([r.f_vac for r in roots]),
+        generalized_mass=np.array([r.m_gen for r in roots]),
+        plate_shapes=[np.column_stack([r.plates[i] for r in roots])
+                      for i in range(len(system.plates))],
+        pressure_shapes=np.column_stack([r.P for r in roots]),
+        shear_wave_number=s,
+        residual=np.array([r.residual for r in roots]),
+        omega_change=np.array([r.change for r in roots]),
+        iterations=np.array([r.its for r in roots]),
+        omega_reduced=np.array([r.om_r for r in roots]),
+        tol=float(tol),
+        vacuum_mode=np.array([r.j for r in roots], dtype=int),
+        vacuum_share=np.array([r.share for r in roots]),
+    )
 
 
 def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | None = None,
                   n_vacuum: int | None = None, tol: float = 1e-10, maxiter: int = 20,
-                  progress: bool | Callable | None = None) -> CoupledModes:
+                  progress: ProgressLike = None) -> CoupledModes:
     """Complex eigenmodes of plates coupled to a narrow gap (module docstring).
+
+    Time dependence ``exp(i omega t)``; frequencies in Hz, omega in rad/s, SI units.
 
     Parameters
     ----------
@@ -408,7 +282,8 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
     maxiter : int
         Full-problem iterations per mode (each one sparse LU).
     progress : None, True or callable(i, n, f_hz)
-        Report each converged mode (True: a line on stderr).
+        Report the search stages and each converged mode
+        (:mod:`skfem_narrowgap.solvers.progress`).
 
     Returns
     -------
@@ -417,95 +292,23 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
     Raises
     ------
     RuntimeError
-        An iteration fails, fewer oscillatory roots exist than requested, or two
-        requested modes converge to one
-        eigenvalue (increase ``n_vacuum``).
+        An iteration fails, fewer oscillatory roots exist than requested, or two requested
+        modes converge to one eigenvalue (increase ``n_vacuum``).
     """
-    if not isinstance(system, CoupledPanel):
-        raise TypeError(f"system must be a CoupledPanel, got {type(system).__name__}")
-    if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or n_modes < 1:
-        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
-    if not (isinstance(tol, float | int) and 0 < tol <= 1e-3):
-        raise ValueError(f"tol must lie in (0, 1e-3], got {tol!r}")
-    if isinstance(maxiter, bool) or not isinstance(maxiter, int | np.integer) or maxiter < 2:
-        raise ValueError(f"maxiter must be an integer >= 2, got {maxiter!r}")
-    if target_hz is not None and not (np.isfinite(target_hz) and target_hz > 0):
-        raise ValueError(f"target_hz must be > 0 Hz (valid range: (0, inf)), got "
-                         f"{target_hz!r}")
-    if n_vacuum is None:
-        n_vacuum = max(12, 2 * n_modes + 8)
-    elif isinstance(n_vacuum, bool) or not isinstance(n_vacuum, int | np.integer) \
-            or n_vacuum < 1:
-        raise ValueError(f"n_vacuum must be an integer >= 1, got {n_vacuum!r}")
-    system._check_plates_unchanged()
-    n_free_total = sum(len(f) for f in system.free)
-    red, candidates = _search(system, int(n_vacuum), n_modes, target_hz, n_free_total)
-    report = _Progress(progress, "coupled modes")
-    area_forms = [plate_mass(1.0).assemble(pl.basis) for pl in system.plates]
-    rigid = system._rigid
-    area = sum(float(r @ (A @ r)) for r, A in zip(rigid, area_forms, strict=True))
-    f_vac = np.sqrt(red.lam) / (2 * np.pi)
-    results = []
+    n_vacuum = _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter)
+    system.check_plates_unchanged()
+    report = Progress(progress, "coupled modes", total=n_modes, unit="Hz")
+    red, candidates = _search(system, n_vacuum, n_modes, target_hz, report)
+    norm = _Normaliser(system, red)
+    roots: list[_Root] = []
     for count, (om_r, v) in enumerate(candidates, start=1):
-        Y = red.load(om_r)[1]
-        x0 = np.concatenate([red.phi @ v, Y @ v])
-        x0 = x0 / np.linalg.norm(x0)
-        om, x, its, change = _refine(system, om_r, x0, tol, maxiter)
-        same = [r["x"] for r in results if abs(r["omega"] - om) <= 1e-7 * abs(om)]
-        if same and max(_mac(y, x) for y in same) > 0.99:
-            # a multiple eigenvalue: iterate again in the complement of the found vectors
-            lock = np.linalg.qr(np.column_stack(same))[0]
-            om, x, its, change = _refine(system, om_r, x0, tol, maxiter, lock=lock)
-        plates, P = system.split(x)
-        ms = sum(float(np.vdot(u, A @ u).real) for u, A in zip(plates, area_forms, strict=True))
-        scale = math.sqrt(area / ms)
-        wdofs = np.concatenate([u[pl.w_dofs] for u, pl in zip(plates, system.plates,
-                                                              strict=True)])
-        big = wdofs[np.argmax(np.abs(wdofs))]
-        scale *= abs(big) / big
-        plates = [u * scale for u in plates]
-        P = P * scale
-        # the vacuum mode with the largest share of the coupled plate motion: its frequency
-        # and generalized mass (unit mean-square w) define the generalized added mass
-        npd = int(system.offsets[-2])
-        share = np.abs(red.phi.T @ (system._Mfree @ x[:npd])) ** 2
-        j = int(np.argmax(share))
-        phi_vac = system.split(np.concatenate([red.phi[:, j], np.zeros(len(Y))]))[0]
-        ms_vac = sum(float(u @ (A @ u)) for u, A in zip(phi_vac, area_forms, strict=True))
-        results.append(dict(omega=om, x=x, plates=plates, P=P, m_gen=area / ms_vac,
-                            f_vac=f_vac[j], j=j, share=float(share[j] / share.sum()),
-                            residual=_scaled_residual(system, om, x),
-                            change=change, its=its, om_r=om_r))
+        report.note(f"mode {count}: full problem from {abs(om_r) / (2 * np.pi):.4g} Hz")
+        om, x, its, change = _converge(system, red, om_r, v, tol, maxiter, roots)
+        plates, P = norm.shape(x)
+        j, share, m_gen, f_vac = norm.vacuum_match(x)
+        roots.append(_Root(om, x, plates, P, m_gen, f_vac, j, share,
+                           system.operator.residual_norm(om, x), change, its, om_r))
         report(count, len(candidates), abs(om) / (2 * np.pi))
-    results.sort(key=lambda r: abs(r["omega"]))
-    oms = np.array([r["omega"] for r in results])
-    for a in range(len(results)):
-        for b in range(a + 1, len(results)):
-            if abs(oms[a] - oms[b]) <= 1e-7 * abs(oms[a]):
-                ua = np.concatenate(results[a]["plates"])
-                ub = np.concatenate(results[b]["plates"])
-                if _mac(ua, ub) > 0.99:
-                    raise RuntimeError(
-                        f"two requested modes converged to one eigenvalue {oms[a]:.6g} rad/s "
-                        f"(starting values {results[a]['om_r']:.6g} and "
-                        f"{results[b]['om_r']:.6g} rad/s); increase n_vacuum")
-    gap = system.gap
-    s = None
-    if gap.uniform:
-        s = gap.h0 * np.sqrt(gap.gas.density * np.abs(oms) / gap.gas.viscosity)
-    return CoupledModes(
-        omega=oms,
-        vacuum_frequency_hz=np.array([r["f_vac"] for r in results]),
-        generalized_mass=np.array([r["m_gen"] for r in results]),
-        plate_shapes=[np.column_stack([r["plates"][i] for r in results])
-                      for i in range(len(system.plates))],
-        pressure_shapes=np.column_stack([r["P"] for r in results]),
-        shear_wave_number=s,
-        residual=np.array([r["residual"] for r in results]),
-        omega_change=np.array([r["change"] for r in results]),
-        iterations=np.array([r["its"] for r in results]),
-        omega_reduced=np.array([r["om_r"] for r in results]),
-        tol=float(tol),
-        vacuum_mode=np.array([r["j"] for r in results], dtype=int),
-        vacuum_share=np.array([r["share"] for r in results]),
-    )
+    report.close()
+    _check_distinct(roots)
+    return _collect(system, roots, tol)

@@ -31,113 +31,72 @@ rows by :math:`\omega^2 \rho_0` gives the complex-symmetric operator used here,
 C_1, \sigma_2 C_2]`. For a uniform gap every matrix is real and frequency-independent, assembled
 once on one sparsity pattern: a frequency costs a linear combination of five data arrays and one
 sparse LU. Supports and open gap edges (P = 0) are eliminated.
+
+The system presents itself to the solvers as a
+:class:`~skfem_narrowgap.solvers.operator.SplitOperator` (:attr:`CoupledPanel.operator`):
+terms ``K`` (coefficient 1), ``M`` (:math:`-\omega^2`), ``C`` (1), ``S`` (:math:`g_K`) and
+``Ma`` (:math:`g_M`), fields ``"plate 0"`` (``"plate 1"``) and ``"pressure"``; a varying gap
+enters as its remainder :math:`G(\omega)`.
 """
 
 from __future__ import annotations
 
 import copy
 import numbers
-import sys
-import time
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import splu
 
 from .._checks import check_finite, check_positive
 from ..fe.gap import GapFE
 from ..fe.plate import Plate
-from .loads import BaseMotion, OuterPressure, PointForce
+from ..solvers.harmonic import sweep
+from ..solvers.linalg import PERMC_SPEC, ScaledLU, check_omega  # noqa: F401 (PERMC_SPEC: 0.1 path)
+from ..solvers.operator import (
+    DofMap,
+    Field,
+    Remainder,
+    SplitOperator,
+    SplitVector,
+    Term,
+    constant,
+    minus_omega_squared,
+)
+from ..solvers.progress import ProgressLike
+from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
 from .results import HarmonicResponse
 
-__all__ = [
-    "CoupledPanel",
-    "PointForce",
-    "OuterPressure",
-    "BaseMotion",
-    "HarmonicResponse",
-    "PERMC_SPEC",
-    "ScaledLU",
-]
+__all__ = ["CoupledPanel", "GapBlock"]
 
-#: SuperLU column ordering: minimum degree on T + T^T. On the symmetrically scaled operator
-#: (:class:`ScaledLU`) it keeps the diagonal pivots; on the 64 x 64 flexible panel it factors
-#: 2.8-3x faster than COLAMD on the same scaled matrix and 4.7-4.9x faster than spsolve's
-#: defaults on the unscaled one (``benchmarks/sweep_speed.py``). Unscaled, the same ordering
-#: is far slower than COLAMD (over 30x): the scaling is what makes it work.
-PERMC_SPEC = "MMD_AT_PLUS_A"
-#: SuperLU diagonal pivot threshold (with ``SymmetricMode``): a diagonal pivot is kept unless
-#: it is 10x smaller than the largest entry of its column in the scaled matrix.
-PIVOT_THRESHOLD = 0.1
+# PERMC_SPEC and ScaledLU, imported above, were defined here in version 0.1; they live in
+# skfem_narrowgap.solvers.linalg (kept importable from here)
+
+#: The loads a harmonic response takes.
+LOADS = (PointForce, OuterPressure, BaseMotion)
 
 
-class ScaledLU:
-    """LU of ``D T D`` (``D = |diag T|^(-1/2)``, SuperLU, :data:`PERMC_SPEC`) solving
-    ``T x = b`` and, T being complex symmetric, ``T^T x = b`` alike.
+class GapBlock:
+    r"""The gap rows of the symmetric operator: :math:`G(\omega) = A(\omega) / (\omega^2
+    \rho_0) = g_K(\omega) (K_a + R) + g_M(\omega) M_a` on the free pressure DOFs (Pa per
+    m^3 ... the units of :math:`\hat C U`, m^3 per unit pressure row).
 
-    The scaling equilibrates the plate's mixed DOFs (w in m, slopes) and the pressure rows, so
-    that the symmetric ordering keeps its diagonal pivots and the fill stays minimal.
+    Attributes
+    ----------
+    gap : GapFE
+    free : ndarray
+        The free pressure DOFs (``gap.free_dofs``).
+    rho0 : float
+        The gas density, kg/m^3.
+    S, Ma : scipy.sparse.csr_matrix or None
+        ``K_a + R`` and ``M_a`` on the free DOFs (uniform gap), else None.
     """
 
-    def __init__(self, lu, d: np.ndarray):
-        self.lu, self.d = lu, d
-
-    def solve(self, b: np.ndarray) -> np.ndarray:
-        """x with ``T x = b``; b of shape (n,) or (n, k)."""
-        b = np.asarray(b, dtype=complex)
-        d = self.d if b.ndim == 1 else self.d[:, None]
-        return d * self.lu.solve(np.ascontiguousarray(d * b))
-
-
-def _check_omega(omega) -> complex:
-    """One angular frequency (rad/s): finite, nonzero; real ones > 0."""
-    arr = np.asarray(omega)
-    if isinstance(omega, bool) or arr.ndim != 0 or not np.issubdtype(arr.dtype, np.number):
-        raise TypeError(f"omega must be one angular frequency (rad/s, real or complex), got "
-                        f"{omega!r}")
-    om = complex(arr)
-    if not np.isfinite(om) or om == 0:
-        raise ValueError(f"omega must be finite and nonzero (rad/s), got {omega!r}")
-    if om.imag == 0 and om.real < 0:
-        raise ValueError(f"omega must be > 0 rad/s when real, got {omega!r}")
-    return om
-
-
-def _derivative(f: Callable[[complex], complex], om: complex) -> complex:
-    """f'(omega) of an analytic scalar function, five-point central difference."""
-    h = 1e-3 * abs(om)
-    return (f(om - 2 * h) - 8 * f(om - h) + 8 * f(om + h) - f(om + 2 * h)) / (12 * h)
-
-
-class _Progress:
-    """Progress reporting: None (silent), True (a stderr line), or callable(i, n, f_hz)."""
-
-    def __init__(self, progress, label: str):
-        if progress is not None and progress is not True and progress is not False \
-                and not callable(progress):
-            raise TypeError(f"progress must be None, True or a callable(i, n, f_hz), got "
-                            f"{progress!r}")
-        self.progress, self.label, self.t0 = progress, label, time.perf_counter()
-
-    def __call__(self, i: int, n: int, f_hz: float) -> None:
-        if callable(self.progress):
-            self.progress(i, n, f_hz)
-        elif self.progress is True:
-            end = "\n" if i == n else ""
-            print(f"\r{self.label}: {i}/{n}, {f_hz:.4g} Hz, "
-                  f"{time.perf_counter() - self.t0:.1f} s", end=end, file=sys.stderr,
-                  flush=True)
-
-
-# ------------------------------------------------------------------------------- gap block
-class _GapBlock:
-    """G(omega) = A(omega) / (omega^2 rho0) on the free pressure DOFs."""
-
-    def __init__(self, gap: GapFE):
+    def __init__(self, gap: GapFE) -> None:
         self.gap = gap
         self.free = gap.free_dofs
         self.rho0 = gap.gas.density
+        self.S = self.Ma = None
         if gap.uniform:
             f = self.free
             self.S = (gap.K + gap.R)[f][:, f].tocsr()
@@ -145,34 +104,77 @@ class _GapBlock:
 
     @property
     def uniform(self) -> bool:
+        """True for a uniform gap (h0 a number)."""
         return self.gap.uniform
 
-    def scalars(self, om: complex) -> tuple[complex, complex]:
-        """(g_K, g_M): G = g_K (K_a + R) + g_M M_a (uniform gap)."""
-        aK, aM = self.gap.coefficients(om)
-        return aK / (om**2 * self.rho0), -aM / self.rho0
+    def with_gap(self, gap: GapFE) -> GapBlock:
+        """The same matrices for another uniform gap width, gas or model of the same mesh."""
+        other = copy.copy(self)
+        other.gap, other.rho0 = gap, gap.gas.density
+        return other
 
-    def scalar_derivatives(self, om: complex) -> tuple[complex, complex]:
-        return (_derivative(lambda z: self.scalars(z)[0], om),
-                _derivative(lambda z: self.scalars(z)[1], om))
+    def g_K(self, omega: complex) -> complex:
+        """``h0 B / (omega^2 rho0)`` (m^4 s^2/kg), the coefficient of ``K_a + R``."""
+        return self.gap.coefficients(omega)[0] / (omega**2 * self.rho0)
 
-    def matrix(self, om: complex) -> sp.csr_matrix:
+    def g_M(self, omega: complex) -> complex:
+        """``-h0 / (n p0)`` (m/Pa), the coefficient of ``M_a``."""
+        return -self.gap.coefficients(omega)[1] / self.rho0
+
+    def scalars(self, omega: complex) -> tuple[complex, complex]:
+        """``(g_K, g_M)`` at ``omega`` (rad/s)."""
+        aK, aM = self.gap.coefficients(omega)
+        return aK / (omega**2 * self.rho0), -aM / self.rho0
+
+    def matrix(self, omega: complex) -> sp.csr_matrix:
+        """``G(omega)`` on the free pressure DOFs."""
         if self.uniform:
-            gK, gM = self.scalars(om)
+            gK, gM = self.scalars(omega)
             return (gK * self.S + gM * self.Ma).tocsr()
         f = self.free
-        return (self.gap.system_matrix(om)[f][:, f] / (om**2 * self.rho0)).tocsr()
+        return (self.gap.system_matrix(omega)[f][:, f] / (omega**2 * self.rho0)).tocsr()
 
-    def derivative(self, om: complex) -> sp.csr_matrix:
-        if self.uniform:
-            dK, dM = self.scalar_derivatives(om)
-            return (dK * self.S + dM * self.Ma).tocsr()
-        h = 1e-3 * abs(om)
-        m = [self.matrix(om + k * h) for k in (-2, -1, 1, 2)]
-        return ((m[0] - 8 * m[1] + 8 * m[2] - m[3]) / (12 * h)).tocsr()
+    def pattern(self) -> sp.csr_matrix:
+        """Every entry G can have (for a varying gap, assembled per frequency)."""
+        f = self.free
+        return (abs(self.gap.K[f][:, f]) + abs(self.gap.M[f][:, f])).tocsr()
 
 
-# ------------------------------------------------------------------------------- the system
+class _Embedded:
+    """``omega -> G(omega)`` placed at rows and columns ``offset...`` of an (n, n) matrix
+    (picklable: no closure)."""
+
+    def __init__(self, block: GapBlock, offset: int, n: int) -> None:
+        self.block, self.offset, self.n = block, offset, n
+
+    def embed(self, G: sp.spmatrix) -> sp.coo_matrix:
+        c = sp.coo_matrix(G)
+        o = self.offset
+        return sp.coo_matrix((c.data, (c.row + o, c.col + o)), shape=(self.n, self.n))
+
+    def __call__(self, omega: complex) -> sp.coo_matrix:
+        return self.embed(self.block.matrix(omega))
+
+
+def _fixed_dofs(plate: Plate, bcs, name: str) -> np.ndarray:
+    """The plate DOFs that ``bcs`` (edge conditions, DOF indices or None) eliminates."""
+    if bcs is None:
+        return np.zeros(0, dtype=int)
+    if isinstance(bcs, dict):
+        return plate.dofs_for(bcs)
+    d = np.asarray(bcs)
+    if d.ndim != 1 or (d.size and not np.issubdtype(d.dtype, np.integer)):
+        raise TypeError(f"{name} must be a dict of edge conditions or a 1-D array of DOF "
+                        f"indices, got {bcs!r}")
+    if d.size and (d.min() < 0 or d.max() >= plate.ndofs):
+        raise ValueError(f"{name}: DOF indices must lie in [0, {plate.ndofs - 1}]")
+    return np.unique(d.astype(int))
+
+
+def _lumped_state(plate: Plate) -> tuple:
+    return (tuple(plate.point_masses), tuple(plate.springs))
+
+
 class CoupledPanel:
     r"""One or two Kirchhoff plates coupled to a narrow gap: the operator T(omega) and the
     harmonic response (module docstring for the equations; ``exp(i omega t)``, SI units).
@@ -199,6 +201,26 @@ class CoupledPanel:
         ``[plate]`` or ``[plate, lower]``.
     sides : tuple of int
         sigma_i: +1 (above the gap) or -1 (below).
+    fixed, free : list of ndarray
+        Per plate, the eliminated and the kept DOFs.
+    operator : SplitOperator
+        :math:`T(\omega)` on the free DOFs: the contract the solvers use.
+    dofs : DofMap
+        The unknowns' layout (``operator.dofs``).
+    gap_block : GapBlock
+        The gap rows :math:`G(\omega)`.
+    coupling : scipy.sparse.csr_matrix
+        :math:`\hat C` (free pressure DOFs x free plate DOFs of all plates), m^2.
+    mass_matrix : scipy.sparse.csr_matrix
+        The plates' mass matrices on their free DOFs, block-diagonal, kg.
+    mass_matrices, stiffness_matrices : list of scipy.sparse.csr_matrix
+        Per plate, on all its DOFs (kg; N/m).
+    rigid_modes : list of ndarray
+        Per plate, the DOF vector of the rigid translation w = 1 (m).
+    reduction_cache : dict
+        Results that depend only on the plates and the coupling (the vacuum-mode reduction of
+        :func:`~skfem_narrowgap.coupled.modes.coupled_modes`), shared with the copies of
+        :meth:`with_gap_parameters`.
     n : int
         Number of unknowns of T(omega) (free plate DOFs, then free pressure DOFs).
 
@@ -207,8 +229,8 @@ class CoupledPanel:
     Point masses and springs must be added to the plates before the system is built (their
     matrices are read once). For a uniform gap the matrices are frequency-independent and
     combined per frequency with the complex scalars of
-    :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`; a gap ``h0(x, y)`` that varies is
-    re-assembled per frequency by :meth:`GapFE.system_matrix`.
+    :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`; a gap ``h0(x, y)`` that
+    varies is re-assembled per frequency by :meth:`GapFE.system_matrix`.
     """
 
     def __init__(self, plate: Plate, plate_bcs, gap: GapFE, *, lower: Plate | None = None,
@@ -225,31 +247,79 @@ class CoupledPanel:
         self.gap = gap
         self.sides = (1, -1)[: len(plates)]
         bcs = [plate_bcs, lower_bcs][: len(plates)]
-        self.fixed = [self._fixed(pl, b, name)
+        self.fixed = [_fixed_dofs(pl, b, name)
                       for pl, b, name in zip(plates, bcs, ("plate_bcs", "lower_bcs"),
                                              strict=False)]
         self.free = [pl.basis.complement_dofs(f) for pl, f in zip(plates, self.fixed,
                                                                   strict=True)]
-        self._K = [pl.stiffness() for pl in plates]
-        self._M = [pl.mass() for pl in plates]
-        self._rigid = []
+        self.stiffness_matrices = [pl.stiffness() for pl in plates]
+        self.mass_matrices = [pl.mass() for pl in plates]
+        self.rigid_modes = []
         for pl in plates:
             r = np.zeros(pl.ndofs)
             r[pl.w_dofs] = 1.0
-            self._rigid.append(r)
-        self._Mfree = sp.block_diag([M[f][:, f] for M, f in zip(self._M, self.free,
-                                                                  strict=True)], format="csr")
-        self._lumped = [self._lumped_state(pl) for pl in plates]
-        self._C = [gap.coupling_matrix(pl.basis).tocsr() for pl in plates]
-        self._gapblock = _GapBlock(gap)
-        sizes = [len(f) for f in self.free] + [len(gap.free_dofs)]
-        self.offsets = np.concatenate([[0], np.cumsum(sizes)]).astype(int)
-        self.n = int(self.offsets[-1])
-        self._assemble()
-        self._components: dict[str, sp.csc_matrix] = {}
-        #: parameter-independent results of eigen.coupled_modes (vacuum-mode reductions),
-        #: shared with the copies of with_gap_parameters()
-        self._eigen_cache: dict = {}
+            self.rigid_modes.append(r)
+        self.mass_matrix = sp.block_diag(
+            [M[f][:, f] for M, f in zip(self.mass_matrices, self.free, strict=True)],
+            format="csr")
+        self.lumped = [_lumped_state(pl) for pl in plates]
+        gf = gap.free_dofs
+        self.coupling = sp.hstack(
+            [s * gap.coupling_matrix(pl.basis).tocsr()[gf][:, f]
+             for s, pl, f in zip(self.sides, plates, self.free, strict=True)]).tocsr()
+        self.gap_block = GapBlock(gap)
+        fields = [Field(f"plate {i}", pl.ndofs, f) for i, (pl, f) in
+                  enumerate(zip(plates, self.free, strict=True))]
+        self.dofs = DofMap([*fields, Field("pressure", gap.basis.N, gf)])
+        self.operator = self._build_operator()
+        self.reduction_cache: dict = {}
+
+    # ---------------------------------------------------------------- the operator
+    def _build_operator(self) -> SplitOperator:
+        """The terms of T on the free DOFs (module docstring), each (n, n)."""
+        ng = len(self.gap.free_dofs)
+        npd = self.n_plate
+
+        def diag(mats, gapmat=None):
+            blocks = [m[f][:, f] for m, f in zip(mats, self.free, strict=True)]
+            blocks.append(sp.csr_matrix((ng, ng)) if gapmat is None else gapmat)
+            return sp.block_diag(blocks, format="csr")
+
+        Chat = self.coupling
+        terms = [Term("K", diag(self.stiffness_matrices), constant(1.0)),
+                 Term("M", diag(self.mass_matrices), minus_omega_squared),
+                 Term("C", sp.bmat([[sp.csr_matrix((npd, npd)), -Chat.T], [-Chat, None]],
+                                   format="csr"), constant(1.0))]
+        g = self.gap_block
+        remainder = None
+        if g.uniform:
+            z = [sp.csr_matrix((len(f), len(f))) for f in self.free]
+            terms += [Term("S", sp.block_diag([*z, g.S], format="csr"), g.g_K),
+                      Term("Ma", sp.block_diag([*z, g.Ma], format="csr"), g.g_M)]
+        else:
+            embedded = _Embedded(g, npd, self.dofs.n)
+            remainder = Remainder(embedded.embed(g.pattern()), embedded)
+        return SplitOperator(terms, self.dofs, remainder=remainder, symmetric=True)
+
+    @property
+    def n(self) -> int:
+        """Number of unknowns."""
+        return self.dofs.n
+
+    @property
+    def n_plate(self) -> int:
+        """Number of plate unknowns (all plates); the pressure unknowns follow."""
+        return int(self.dofs.offsets[-2])
+
+    @property
+    def offsets(self) -> np.ndarray:
+        """Start of each field's unknowns, and n (``dofs.offsets``)."""
+        return self.dofs.offsets
+
+    @property
+    def nnz(self) -> int:
+        """Stored entries of the operator's common sparsity pattern."""
+        return self.operator.nnz
 
     def with_gap_parameters(self, *, h0: float | None = None, gas=None, model=None
                             ) -> CoupledPanel:
@@ -263,105 +333,23 @@ class CoupledPanel:
         if gap.K is self.gap.K and gap.M is self.gap.M and gap.R is self.gap.R:
             other = copy.copy(self)
             other.gap = gap
-            other._gapblock = copy.copy(self._gapblock)
-            other._gapblock.gap = gap
-            other._gapblock.rho0 = gap.gas.density
+            other.gap_block = self.gap_block.with_gap(gap)
+            other.operator = self.operator.with_coefficients(
+                {"S": other.gap_block.g_K, "Ma": other.gap_block.g_M})
             return other
         lower = self.plates[1] if len(self.plates) > 1 else None
         return CoupledPanel(self.plates[0], self.fixed[0], gap, lower=lower,
                             lower_bcs=self.fixed[1] if lower is not None else None)
 
-    @staticmethod
-    def _lumped_state(plate: Plate) -> tuple:
-        return (tuple(plate.point_masses), tuple(plate.springs))
-
-    def _check_plates_unchanged(self) -> None:
+    def check_plates_unchanged(self) -> None:
         """Raise if a point mass or spring was added to a plate after this system was built
         (its matrices were read once, at construction)."""
         for i, pl in enumerate(self.plates):
-            if self._lumped_state(pl) != self._lumped[i]:
+            if _lumped_state(pl) != self.lumped[i]:
                 raise ValueError(
                     f"plate {i} has point masses or springs added after the CoupledPanel was "
                     "built; the system holds the matrices it was built with. Add them first, "
                     "then build the CoupledPanel again")
-
-    @staticmethod
-    def _fixed(plate: Plate, bcs, name: str) -> np.ndarray:
-        if bcs is None:
-            return np.zeros(0, dtype=int)
-        if isinstance(bcs, dict):
-            return plate.dofs_for(bcs)
-        d = np.asarray(bcs)
-        if d.ndim != 1 or (d.size and not np.issubdtype(d.dtype, np.integer)):
-            raise TypeError(f"{name} must be a dict of edge conditions or a 1-D array of DOF "
-                            f"indices, got {bcs!r}")
-        if d.size and (d.min() < 0 or d.max() >= plate.ndofs):
-            raise ValueError(f"{name}: DOF indices must lie in [0, {plate.ndofs - 1}]")
-        return np.unique(d.astype(int))
-
-    # ---------------------------------------------------------------- matrices
-    def _blocks(self) -> dict[str, sp.spmatrix]:
-        """The frequency-independent pieces of T on the free DOFs, each (n, n)."""
-        npl = len(self.plates)
-        g = self._gapblock
-        ng = len(self.gap.free_dofs)
-        gf = self.gap.free_dofs
-
-        def diag(mats, gapmat=None):
-            blocks = [m[f][:, f] for m, f in zip(mats, self.free, strict=True)]
-            blocks.append(sp.csr_matrix((ng, ng)) if gapmat is None else gapmat)
-            return sp.block_diag(blocks, format="csr")
-
-        out = {"K": diag(self._K), "M": diag(self._M)}
-        Chat = sp.hstack([s * C[gf][:, f] for s, C, f in
-                          zip(self.sides, self._C, self.free, strict=True)]).tocsr()
-        npd = int(self.offsets[npl])
-        cpl = sp.bmat([[sp.csr_matrix((npd, npd)), -Chat.T], [-Chat, None]], format="csr")
-        out["C"] = cpl
-        self._Chat = Chat
-        if g.uniform:
-            z = [sp.csr_matrix((len(f), len(f))) for f in self.free]
-            out["S"] = sp.block_diag([*z, g.S], format="csr")
-            out["Ma"] = sp.block_diag([*z, g.Ma], format="csr")
-        return out
-
-    def _assemble(self) -> None:
-        """One CSC sparsity pattern for all pieces, and each piece's data on it."""
-        blocks = self._blocks()
-        n = self.n
-        names = list(blocks)
-        coo = [blocks[k].tocoo() for k in names]
-        if not self._gapblock.uniform:  # room for the gap block assembled per frequency
-            gf = self.gap.free_dofs
-            pat = abs(self.gap.K[gf][:, gf]) + abs(self.gap.M[gf][:, gf])
-            pat = pat.tocoo()
-            o = self.offsets[-2]
-            coo.append(sp.coo_matrix((np.ones(pat.nnz), (pat.row + o, pat.col + o)),
-                                     shape=(n, n)))
-        eye = sp.eye(n, format="coo")
-        coo.append(sp.coo_matrix((np.zeros(n), (eye.row, eye.col)), shape=(n, n)))
-        keys = [c.col.astype(np.int64) * n + c.row for c in coo]
-        uniq, inverse = np.unique(np.concatenate(keys), return_inverse=True)
-        self._indptr = np.searchsorted(uniq // n, np.arange(n + 1)).astype(np.int32)
-        self._indices = (uniq % n).astype(np.int32)
-        self._data = {}
-        start = 0
-        for k, c in zip(names, coo, strict=False):
-            idx = inverse[start:start + c.nnz]
-            self._data[k] = np.bincount(idx, weights=c.data, minlength=uniq.size)
-            start += c.nnz
-        self.nnz = int(uniq.size)
-        self._cols = (uniq // n).astype(np.int64)
-        self._diag_slots = np.searchsorted(uniq, np.arange(n, dtype=np.int64) * (n + 1))
-        if not self._gapblock.uniform:
-            o = int(self.offsets[-2])
-            gkeys = keys[-2]
-            self._gap_slots = np.searchsorted(uniq, gkeys)
-            self._gap_rowcol = ((gkeys % n) - o, (gkeys // n) - o)
-
-    def _csc(self, data: np.ndarray) -> sp.csc_matrix:
-        return sp.csc_matrix((data, self._indices.copy(), self._indptr.copy()),
-                             shape=(self.n, self.n))
 
     def matrix(self, omega: complex, form: str = "symmetric") -> sp.csc_matrix:
         r"""The coupled operator on the free DOFs at angular frequency ``omega`` (rad/s).
@@ -380,88 +368,32 @@ class CoupledPanel:
         scipy.sparse.csc_matrix
             Shape (n, n), unknowns ordered as :meth:`split` expects.
         """
-        om = _check_omega(omega)
-        self._check_plates_unchanged()
+        om = check_omega(omega)
+        self.check_plates_unchanged()
         if form not in ("symmetric", "paper"):
             raise ValueError(f"form must be 'symmetric' or 'paper', got {form!r}")
-        T = self._csc(self._combine(om))
+        T = self.operator.matrix(om)
         if form == "paper":
-            o = int(self.offsets[-2])
             scale = np.ones(self.n, dtype=complex)
-            scale[o:] = om**2 * self._gapblock.rho0
+            scale[self.n_plate:] = om**2 * self.gap_block.rho0
             T = (sp.diags(scale) @ T).tocsc()
         return T
 
-    def _combine(self, om: complex, coefficients=None) -> np.ndarray:
-        d = self._data
-        c = self.coefficients(om) if coefficients is None else coefficients
-        data = c["K"] * d["K"] + c["M"] * d["M"] + d["C"]
-        if self._gapblock.uniform:
-            data = data + c["S"] * d["S"] + c["Ma"] * d["Ma"]
-        else:
-            data = data.astype(complex)
-            G = self._gapblock.matrix(om)
-            r, col = self._gap_rowcol
-            data[self._gap_slots] += np.asarray(G[r, col]).ravel()
-        return data
-
     def coefficients(self, omega: complex) -> dict[str, complex]:
-        """The complex scalars of T(omega) = K - omega^2 M + C + g_K S + g_M M_a (uniform gap):
-        ``{"K": 1, "M": -omega^2, "S": g_K (m^3/kg ... 1/(Pa m^-1)), "Ma": g_M}``; see the
-        module docstring for g_K = h0 B / (omega^2 rho0) and g_M = -h0 / (n p0)."""
+        """The complex scalars of T(omega) = K - omega^2 M + C + g_K S + g_M M_a (uniform gap),
+        by term name: ``{"K": 1, "M": -omega^2, "C": 1, "S": g_K, "Ma": g_M}``; see the module
+        docstring for g_K = h0 B / (omega^2 rho0) and g_M = -h0 / (n p0)."""
         om = complex(omega)
-        c = {"K": 1.0, "M": -om**2}
-        if self._gapblock.uniform:
-            c["S"], c["Ma"] = self._gapblock.scalars(om)
-        return c
+        return dict(zip(self.operator.names, self.operator.coefficients(om), strict=True))
 
     def derivative(self, omega: complex) -> sp.csc_matrix:
         """dT/domega (s, per unit of T) at ``omega`` (rad/s), for Newton-type eigen solvers."""
-        om = _check_omega(omega)
-        d = self._data
-        data = -2 * om * d["M"]
-        g = self._gapblock
-        if g.uniform:
-            dK, dM = g.scalar_derivatives(om)
-            data = data + dK * d["S"] + dM * d["Ma"]
-        else:
-            data = data.astype(complex)
-            G = g.derivative(om)
-            r, col = self._gap_rowcol
-            data[self._gap_slots] += np.asarray(G[r, col]).ravel()
-        return self._csc(data)
-
-    def _component(self, name: str) -> sp.csc_matrix:
-        if name not in self._components:
-            self._components[name] = self._csc(self._data[name])
-        return self._components[name]
-
-    def _forms(self, x: np.ndarray) -> dict[str, complex]:
-        """The bilinear forms x^T M_k x of the frequency-independent pieces (no conjugate)."""
-        return {k: complex(x @ (self._component(k) @ x)) for k in self._data}
-
-    def _functional(self, om: complex, forms: dict[str, complex], x: np.ndarray) -> complex:
-        """x^T T(omega) x from the forms of :meth:`_forms`."""
-        c = self.coefficients(om)
-        out = forms["C"] + sum(c[k] * forms[k] for k in c)
-        if not self._gapblock.uniform:
-            xp = x[self.offsets[-2]:]
-            out += complex(xp @ (self._gapblock.matrix(om) @ xp))
-        return out
+        return self.operator.derivative(omega)
 
     def factorize(self, omega: complex) -> ScaledLU:
         """Sparse LU of T(omega) (``omega`` in rad/s), symmetrically scaled; see
-        :class:`ScaledLU`."""
-        return self._factor(self._combine(_check_omega(omega)))
-
-    def _factor(self, data: np.ndarray) -> ScaledLU:
-        diag = np.abs(data[self._diag_slots])
-        diag = np.maximum(diag, 1e-300 + 1e-14 * diag.max())
-        d = 1.0 / np.sqrt(diag)
-        scaled = data * (d[self._indices] * d[self._cols])
-        lu = splu(self._csc(scaled), permc_spec=PERMC_SPEC, diag_pivot_thresh=PIVOT_THRESHOLD,
-                  options={"SymmetricMode": True})
-        return ScaledLU(lu, d)
+        :class:`~skfem_narrowgap.solvers.linalg.ScaledLU`."""
+        return self.operator.factorize(omega)
 
     # ---------------------------------------------------------------- DOF bookkeeping
     def split(self, x: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
@@ -470,61 +402,72 @@ class CoupledPanel:
         Eliminated DOFs are zero: supports (w = 0 relative to the base) and open gap edges
         (P = 0). Plate vectors have ``plate.ndofs`` rows, the pressure ``gap.basis.N``.
         """
-        x = np.asarray(x)
-        if x.shape[0] != self.n:
-            raise ValueError(f"x must have {self.n} rows (the free DOFs), got {x.shape}")
-        tail = x.shape[1:]
-        plates = []
-        for i, pl in enumerate(self.plates):
-            u = np.zeros((pl.ndofs, *tail), dtype=x.dtype)
-            u[self.free[i]] = x[self.offsets[i]:self.offsets[i + 1]]
-            plates.append(u)
-        P = np.zeros((self.gap.basis.N, *tail), dtype=x.dtype)
-        P[self.gap.free_dofs] = x[self.offsets[-2]:]
-        return plates, P
+        parts = self.dofs.split(x)
+        return [parts[f"plate {i}"] for i in range(len(self.plates))], parts["pressure"]
 
     def join(self, plates: Sequence[np.ndarray], pressure: np.ndarray | None = None
              ) -> np.ndarray:
         """Inverse of :meth:`split`: full plate DOF vectors (and pressure) -> free vector."""
         if len(plates) != len(self.plates):
             raise ValueError(f"need {len(self.plates)} plate vectors, got {len(plates)}")
-        parts = [np.asarray(u)[f] for u, f in zip(plates, self.free, strict=True)]
-        ng = len(self.gap.free_dofs)
-        parts.append(np.zeros((ng, *np.shape(parts[0])[1:]), dtype=parts[0].dtype)
-                     if pressure is None else np.asarray(pressure)[self.gap.free_dofs])
-        return np.concatenate(parts)
+        parts = {f"plate {i}": u for i, u in enumerate(plates)}
+        if pressure is not None:
+            parts["pressure"] = pressure
+        return self.dofs.join(parts)
 
     def gap_pressure(self, omega: complex, plates: Sequence[np.ndarray]) -> np.ndarray:
         """The pressure DOFs (Pa) that the plate motion ``plates`` (full DOF vectors, m)
         drives in the gap at ``omega`` (rad/s): ``G(omega) P = C_hat U``."""
-        om = _check_omega(omega)
+        om = check_omega(omega)
         x = self.join(plates)
-        npd = int(self.offsets[-2])
-        rhs = self._Chat @ x[:npd]
-        Pf = splu(self._gapblock.matrix(om).tocsc()).solve(np.asarray(rhs, dtype=complex))
+        rhs = self.coupling @ x[:self.n_plate]
+        Pf = ScaledLU(self.gap_block.matrix(om)).solve(np.asarray(rhs, dtype=complex))
         P = np.zeros(self.gap.basis.N, dtype=complex)
         P[self.gap.free_dofs] = Pf
         return P
 
     # ---------------------------------------------------------------- harmonic response
-    def _load_rhs(self, loads, om: complex) -> np.ndarray:
+    def load_vector(self, load, omega: complex = 1.0) -> np.ndarray:
+        """The right-hand side of T(omega) x = b for one load or a sequence of loads (the
+        free-DOF vector, N per unit w-DOF); ``omega`` (rad/s) matters for a base motion."""
+        loads = self._loads(load)
         plates = [np.zeros(pl.ndofs, dtype=complex) for pl in self.plates]
         for ld in loads:
-            if isinstance(ld, BaseMotion):
-                for i in range(len(self.plates)):
-                    plates[i] += ld.vector(self, i, om)
-            else:
-                i = ld.plate
-                if isinstance(i, bool) or not isinstance(i, numbers.Integral) \
-                        or not 0 <= i < len(self.plates):
-                    raise ValueError(f"{type(ld).__name__}.plate must be an index in "
-                                     f"[0, {len(self.plates) - 1}], got {i!r}")
-                plates[i] += ld.vector(self, int(i), om)
+            for i in self._load_plates(ld):
+                plates[i] += ld.vector(self, i, omega)
         return self.join(plates)
+
+    def _load_plates(self, ld) -> range:
+        if isinstance(ld, BaseMotion):
+            return range(len(self.plates))
+        i = ld.plate
+        if isinstance(i, bool) or not isinstance(i, numbers.Integral) \
+                or not 0 <= i < len(self.plates):
+            raise ValueError(f"{type(ld).__name__}.plate must be an index in "
+                             f"[0, {len(self.plates) - 1}], got {i!r}")
+        return range(int(i), int(i) + 1)
+
+    @staticmethod
+    def _loads(load) -> list:
+        loads = [load] if isinstance(load, LOADS) else list(load) \
+            if isinstance(load, Sequence) else []
+        if not loads or not all(isinstance(ld, LOADS) for ld in loads):
+            raise TypeError("load must be a PointForce, OuterPressure, BaseMotion or a "
+                            f"non-empty sequence of them, got {load!r}")
+        if any(isinstance(ld, BaseMotion) for ld in loads) and len(loads) > 1:
+            raise ValueError("a BaseMotion cannot be combined with other loads (its "
+                             "displacements are absolute); run two sweeps and add them")
+        return loads
+
+    def _rhs(self, loads: list) -> SplitVector:
+        """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion)."""
+        if isinstance(loads[0], BaseMotion):
+            return SplitVector((self.load_vector(loads, 1.0),), (omega_squared,))
+        return SplitVector.fixed(self.load_vector(loads))
 
     def harmonic_response(self, frequency_hz, load, *, plate_points=None,
                           pressure_points=None, fields: bool = True,
-                          progress=None) -> HarmonicResponse:
+                          progress: ProgressLike = None) -> HarmonicResponse:
         """Steady-state response to a harmonic load over a frequency sweep.
 
         Parameters
@@ -542,8 +485,8 @@ class CoupledPanel:
         fields : bool
             Keep the full displacement and pressure fields (memory: n_f x DOFs complex).
         progress : None, True or callable(i, n, f_hz)
-            True prints a progress line on stderr; a callable is called after every
-            frequency.
+            True prints progress on stderr (:mod:`skfem_narrowgap.solvers.progress`); a
+            callable is called after every frequency.
 
         Returns
         -------
@@ -554,55 +497,45 @@ class CoupledPanel:
             raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
                              f"{f.shape}")
         check_positive("frequency_hz", f, "Hz")
-        self._check_plates_unchanged()
-        loads = [load] if isinstance(load, PointForce | OuterPressure | BaseMotion) \
-            else list(load)
-        if not loads or not all(isinstance(ld, PointForce | OuterPressure | BaseMotion)
-                                for ld in loads):
-            raise TypeError("load must be a PointForce, OuterPressure, BaseMotion or a "
-                            f"non-empty sequence of them, got {load!r}")
-        bases = [ld for ld in loads if isinstance(ld, BaseMotion)]
-        if bases and len(loads) > 1:
-            raise ValueError("a BaseMotion cannot be combined with other loads (its "
-                             "displacements are absolute); run two sweeps and add them")
-        probes = self._plate_probes(plate_points)
-        pprobe = None
+        self.check_plates_unchanged()
+        loads = self._loads(load)
+        outputs, rigid_w = self._outputs(plate_points, pressure_points)
+        result = sweep(self.operator, 2 * np.pi * f, self._rhs(loads), outputs=outputs,
+                       keep_states=fields, progress=progress, label="harmonic response")
+        base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
+        U = P = None
+        if fields:
+            plates, P = self.split(result.states.T)
+            U = [(u + base * r[:, None]).T for u, r in zip(plates, self.rigid_modes,
+                                                            strict=True)]
+            P = P.T
+        w = []
+        for i in range(len(self.plates)):
+            key = f"w {i}"
+            wi = result.outputs.get(key, np.zeros((f.size, 0), dtype=complex))
+            if key in rigid_w:  # absolute displacement: relative plus base
+                wi = wi + base * rigid_w[key]
+            w.append(wi)
+        p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
+        amp = loads[0].amplitude if len(loads) == 1 else 1.0
+        return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp))
+
+    def _outputs(self, plate_points, pressure_points) -> tuple[dict, dict]:
+        """Probe matrices on the unknowns, ``"w i"`` (plate i) and ``"p"`` (pressure), and the
+        probes' values of each plate's rigid translation (for absolute displacements)."""
+        out, rigid = {}, {}
+        for i, pr in enumerate(self._plate_probes(plate_points)):
+            if pr is not None:
+                out[f"w {i}"] = (pr @ self.dofs.restriction(f"plate {i}")).tocsr()
+                rigid[f"w {i}"] = pr @ self.rigid_modes[i]
         if pressure_points is not None:
             pts = np.asarray(check_finite("pressure_points", pressure_points), dtype=float)
             if pts.ndim != 2 or pts.shape[0] != 2:
                 raise ValueError(f"pressure_points must have shape (2, k) (m), got "
                                  f"{pts.shape}")
-            pprobe = self.gap.basis.probes(pts).tocsr()
-        base_amp = bases[0].amplitude if bases else 0.0
-        report = _Progress(progress, "harmonic response")
-        nf = f.size
-        U = [np.zeros((nf, pl.ndofs), dtype=complex) for pl in self.plates] if fields else None
-        P = np.zeros((nf, self.gap.basis.N), dtype=complex) if fields else None
-        w = [np.zeros((nf, 0 if pr is None else pr.shape[0]), dtype=complex) for pr in probes]
-        p = np.zeros((nf, 0 if pprobe is None else pprobe.shape[0]), dtype=complex)
-        static = {i for i, ld in enumerate(loads) if not isinstance(ld, BaseMotion)}
-        rhs_static = self._load_rhs([loads[i] for i in static], 1.0) if static else None
-        t0 = time.perf_counter()
-        for k, fk in enumerate(f):
-            om = 2 * np.pi * fk
-            rhs = rhs_static if rhs_static is not None else self._load_rhs(loads, om)
-            x = self._factor(self._combine(om)).solve(rhs)
-            plates, pk = self.split(x)
-            if bases:
-                plates = [u + base_amp * r for u, r in zip(plates, self._rigid, strict=True)]
-            for i, u in enumerate(plates):
-                if fields:
-                    U[i][k] = u
-                if probes[i] is not None:
-                    w[i][k] = probes[i] @ u
-            if fields:
-                P[k] = pk
-            if pprobe is not None:
-                p[k] = pprobe @ pk
-            report(k + 1, nf, fk)
-        amp = loads[0].amplitude if len(loads) == 1 else 1.0
-        return HarmonicResponse(f, U, P, w, p, loads[0].unit, time.perf_counter() - t0,
-                                complex(amp))
+            out["p"] = (self.gap.basis.probes(pts).tocsr()
+                        @ self.dofs.restriction("pressure")).tocsr()
+        return out, rigid
 
     def _plate_probes(self, plate_points) -> list:
         npl = len(self.plates)

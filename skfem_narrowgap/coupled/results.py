@@ -5,9 +5,14 @@ SI units, time dependence ``exp(i omega t)``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from os import PathLike
+from pathlib import Path
 
 import numpy as np
+
+from ..io.tables import complex_columns, format_table, jsonable, write_csv
 
 __all__ = ["HarmonicResponse", "CoupledModes", "OverdampedModeError"]
 
@@ -51,6 +56,164 @@ class HarmonicResponse:
     def transfer(self, plate: int = 0) -> np.ndarray:
         """w at plate ``plate``'s points per unit load amplitude (m/N, m/Pa or m/m)."""
         return self.w[plate] / self.load_amplitude
+
+    # ---------------------------------------------------------------- reading the results
+    @property
+    def transfer_unit(self) -> str:
+        """Unit of :meth:`transfer`: ``"m/N"``, ``"m/Pa"`` or ``"m/m"``."""
+        return f"m/{self.load_unit}"
+
+    def __repr__(self) -> str:
+        """Summary: sweep, load, output points, wall time, and a few rows of the transfer
+        function at the first output point (``|w / amplitude|`` to 4 significant digits,
+        phase in degrees to 0.1 degree; all rows up to 6 frequencies, else the first 3 and
+        the last 2)."""
+        f = np.asarray(self.frequency_hz, dtype=float)
+        npts = [int(np.shape(wi)[1]) for wi in self.w]
+        amp = complex(self.load_amplitude)
+        amp_s = f"{amp.real:.6g}" if amp.imag == 0 else f"{amp:.6g}"
+        fields = "fields kept" if self.displacement is not None else "no fields"
+        head = (f"HarmonicResponse: {f.size} frequenc{'ies' if f.size != 1 else 'y'}, "
+                f"{f.min():.6g} - {f.max():.6g} Hz, "
+                f"load in {self.load_unit} (amplitude {amp_s}), {self.seconds:.3g} s\n"
+                f"  output points: {npts} per plate, {int(np.shape(self.p)[1])} pressure; "
+                f"{fields}")
+        plate = next((i for i, n in enumerate(npts) if n), None)
+        if plate is None:
+            return head
+        h = self.transfer(plate)[:, 0]
+        idx = list(range(f.size)) if f.size <= 6 else [0, 1, 2, None, f.size - 2, f.size - 1]
+        rows = [("...", "", "") if i is None else (f[i], abs(h[i]), np.degrees(np.angle(h[i])))
+                for i in idx]
+        table = format_table(
+            ["f (Hz)", f"|w{plate}_p0| ({self.transfer_unit})", "phase (deg)"], rows,
+            [".6g", ".3e", ".1f"])
+        return f"{head}\n  transfer at plate {plate}, point 0:\n{table}"
+
+    def _columns(self) -> dict[str, np.ndarray]:
+        cols: dict[str, np.ndarray] = {"frequency_hz": np.asarray(self.frequency_hz, float)}
+        for i, wi in enumerate(self.w):
+            for k in range(np.shape(wi)[1]):
+                cols.update(complex_columns(f"w{i}_p{k}", np.asarray(wi)[:, k], "m"))
+        for k in range(np.shape(self.p)[1]):
+            cols.update(complex_columns(f"pressure_p{k}", np.asarray(self.p)[:, k], "pa"))
+        return cols
+
+    def to_dict(self) -> dict:
+        """The sweep as plain, JSON-ready Python objects, without the displacement and
+        pressure fields (``displacement``, ``pressure``: write those with
+        :func:`~skfem_narrowgap.io.export.write_response`).
+
+        Returns
+        -------
+        dict
+            ``frequency_hz`` (list, Hz); ``load_unit``; ``load_amplitude_re`` and
+            ``load_amplitude_im`` (N, Pa or m); ``transfer_unit`` (``"m/N"``, ...);
+            ``seconds``; ``n_plate_points`` (list, per plate); ``n_pressure_points``;
+            ``fields_kept`` (bool); ``w_re_m`` and ``w_im_m``: per plate a list over the
+            frequencies of lists over the points (m, ``exp(i omega t)``); ``pressure_re_pa``
+            and ``pressure_im_pa``: a list over the frequencies of lists over the pressure
+            points (Pa). Complex values are always split into ``_re`` / ``_im`` keys of the
+            same nesting; non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
+            works. The transfer function is ``(w_re + i w_im) / load_amplitude``.
+
+        Examples
+        --------
+        >>> from skfem_narrowgap import HarmonicResponse
+        >>> h = HarmonicResponse(np.array([10.0, 20.0]), None, None,
+        ...                      [np.array([[1e-3j], [np.nan]])], np.zeros((2, 0)), "N")
+        >>> d = h.to_dict()
+        >>> d["w_re_m"], d["w_im_m"]
+        ([[[0.0], [None]]], [[[0.001], [0.0]]])
+        >>> print(h)
+        HarmonicResponse: 2 frequencies, 10 - 20 Hz, load in N (amplitude 1), 0 s
+          output points: [1] per plate, 0 pressure; no fields
+          transfer at plate 0, point 0:
+          f (Hz)  |w0_p0| (m/N)  phase (deg)
+              10      1.000e-03         90.0
+              20            nan          nan
+        """
+        amp = complex(self.load_amplitude)
+        w = [np.asarray(wi, dtype=complex) for wi in self.w]
+        p = np.asarray(self.p, dtype=complex)
+        return jsonable({
+            "frequency_hz": np.asarray(self.frequency_hz, dtype=float),
+            "load_unit": self.load_unit,
+            "load_amplitude_re": amp.real, "load_amplitude_im": amp.imag,
+            "transfer_unit": self.transfer_unit,
+            "seconds": float(self.seconds),
+            "n_plate_points": [int(wi.shape[1]) for wi in w],
+            "n_pressure_points": int(p.shape[1]),
+            "fields_kept": self.displacement is not None,
+            "w_re_m": [wi.real for wi in w], "w_im_m": [wi.imag for wi in w],
+            "pressure_re_pa": p.real, "pressure_im_pa": p.imag,
+        })
+
+    def to_csv(self, path: str | PathLike) -> Path:
+        """Write one row per frequency to the CSV file ``path``; returns its Path.
+
+        Columns: ``frequency_hz`` (Hz); for plate ``i`` and its output point ``k``
+        (``plate_points`` order) ``w<i>_p<k>_re_m`` and ``w<i>_p<k>_im_m``, the displacement
+        w in m (absolute, ``exp(i omega t)``; divide by ``load_amplitude`` for the transfer
+        function); for gap pressure point ``k`` ``pressure_p<k>_re_pa`` and
+        ``pressure_p<k>_im_pa`` (Pa). The fields are not written. NaN is written ``nan``
+        (:func:`~skfem_narrowgap.io.tables.write_csv`); read back with
+        ``numpy.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)``.
+        """
+        return write_csv(path, self._columns())
+
+    def plot(self, plate: int = 0, points: Sequence[int] | None = None, ax=None):
+        """Magnitude (log scale) and phase (degrees) of the transfer functions vs frequency.
+
+        Needs matplotlib (``pip install "skfem-narrowgap[figures]"``).
+
+        Parameters
+        ----------
+        plate : int
+            The plate whose output points are drawn.
+        points : sequence of int, optional
+            Positions among that plate's ``plate_points``; default all.
+        ax : pair of matplotlib Axes, optional
+            ``(magnitude_axes, phase_axes)`` to draw into; default a new figure with two
+            axes, one above the other, sharing the frequency axis.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+            The figure: ``|w / amplitude|`` in m/N, m/Pa or m/m (one line per point,
+            labelled ``point k``) above the phase ``angle(w / amplitude)`` in degrees, in
+            (-180, 180], against the frequency in Hz.
+        """
+        try:
+            import matplotlib.pyplot as plt
+        except ImportError as exc:
+            raise ImportError('HarmonicResponse.plot needs matplotlib: pip install '
+                              '"skfem-narrowgap[figures]"') from exc
+        if isinstance(plate, bool) or not isinstance(plate, int | np.integer) \
+                or not 0 <= plate < len(self.w):
+            raise ValueError(f"plate must be an index in [0, {len(self.w) - 1}], got {plate!r}")
+        h = self.transfer(plate)
+        if h.shape[1] == 0:
+            raise ValueError(f"plate {plate} has no output points (plate_points)")
+        pts = list(range(h.shape[1])) if points is None else [int(k) for k in points]
+        if not pts or min(pts) < 0 or max(pts) >= h.shape[1]:
+            raise ValueError(f"points must be positions in [0, {h.shape[1] - 1}], got "
+                             f"{points!r}")
+        if ax is None:
+            fig, (ax_mag, ax_ph) = plt.subplots(2, 1, sharex=True, constrained_layout=True)
+        else:
+            ax_mag, ax_ph = ax
+            fig = ax_mag.figure
+        f = np.asarray(self.frequency_hz, dtype=float)
+        for k in pts:
+            ax_mag.plot(f, np.abs(h[:, k]), label=f"point {k}")
+            ax_ph.plot(f, np.degrees(np.angle(h[:, k])), label=f"point {k}")
+        ax_mag.set_yscale("log")
+        ax_mag.set_ylabel(f"|w{plate}| / load ({self.transfer_unit})")
+        ax_ph.set_ylabel("phase (deg)")
+        ax_ph.set_xlabel("frequency (Hz)")
+        ax_mag.legend()
+        return fig
 
 
 class OverdampedModeError(RuntimeError):
@@ -149,6 +312,82 @@ class CoupledModes:
 
     def __len__(self) -> int:
         return len(self.omega)
+
+    # ---------------------------------------------------------------- reading the results
+    _REPR_ROWS = 20
+
+    def __repr__(self) -> str:
+        """One line per mode: frequency and damped frequency (Hz, 6 significant digits),
+        damping (%, 4 significant digits), added mass (kg, 5 significant digits), vacuum
+        frequency (Hz, 6 digits), vacuum mode index and vacuum share (3 decimals). With more
+        than 20 modes, the first 15 and the last 4 (all in :meth:`to_csv`)."""
+        n = len(self)
+        head = f"CoupledModes: {n} mode{'s' if n != 1 else ''} (tol {self.tol:.3g})"
+        if n == 0:
+            return head
+        f, fd, xi = self.frequency_hz, self.damped_frequency_hz, self.damping_ratio
+        ma, fv = self.added_mass, self.vacuum_frequency_hz
+        idx = list(range(n)) if n <= self._REPR_ROWS else [*range(15), None,
+                                                             *range(n - 4, n)]
+        rows = ["..." if i is None else
+                (i, f[i], fd[i], 100 * xi[i], ma[i], fv[i], int(self.vacuum_mode[i]),
+                 self.vacuum_share[i]) for i in idx]
+        table = format_table(
+            ["mode", "f (Hz)", "f_damped (Hz)", "damping (%)", "added mass (kg)",
+             "f_vacuum (Hz)", "vacuum mode", "vacuum share"], rows,
+            ["d", ".6g", ".6g", ".4g", ".5g", ".6g", "d", ".3f"])
+        return f"{head}\n{table}"
+
+    def _columns(self) -> dict[str, np.ndarray | None]:
+        cols: dict[str, np.ndarray | None] = {
+            "mode": np.arange(len(self)),
+            "frequency_hz": self.frequency_hz,
+            "damped_frequency_hz": self.damped_frequency_hz,
+            "damping_ratio": self.damping_ratio,
+            "added_mass_kg": self.added_mass,
+            "vacuum_frequency_hz": np.asarray(self.vacuum_frequency_hz, dtype=float),
+            "vacuum_mode": np.asarray(self.vacuum_mode, dtype=int),
+            "vacuum_share": np.asarray(self.vacuum_share, dtype=float),
+            "generalized_mass_kg": np.asarray(self.generalized_mass, dtype=float),
+        }
+        cols.update(complex_columns("omega", self.omega, "rad_s"))
+        cols["shear_wave_number"] = (None if self.shear_wave_number is None
+                                     else np.asarray(self.shear_wave_number, dtype=float))
+        cols["residual"] = np.asarray(self.residual, dtype=float)
+        cols["omega_change"] = np.asarray(self.omega_change, dtype=float)
+        cols["iterations"] = np.asarray(self.iterations, dtype=int)
+        cols.update(complex_columns("omega_reduced", self.omega_reduced, "rad_s"))
+        return cols
+
+    def to_dict(self) -> dict:
+        """The per-mode numbers as plain, JSON-ready Python objects, without the mode shapes
+        (``plate_shapes``, ``pressure_shapes``: write those with
+        :func:`~skfem_narrowgap.io.export.write_modes`).
+
+        Returns
+        -------
+        dict
+            ``n_modes``, ``tol``, and one list over the modes for each column of
+            :meth:`to_csv` (same keys, same units). Complex values are split into ``_re`` /
+            ``_im`` keys (``omega_re_rad_s``, ``omega_im_rad_s``, ...); ``shear_wave_number``
+            is None for a non-uniform gap; non-finite numbers are None, so
+            ``json.dumps(d, allow_nan=False)`` works.
+        """
+        return jsonable({"n_modes": len(self), "tol": float(self.tol), **self._columns()})
+
+    def to_csv(self, path: str | PathLike) -> Path:
+        """Write one row per mode to the CSV file ``path``; returns its Path.
+
+        Columns: ``mode`` (position), ``frequency_hz``, ``damped_frequency_hz`` (Hz),
+        ``damping_ratio`` (dimensionless, not %), ``added_mass_kg``, ``vacuum_frequency_hz``
+        (Hz), ``vacuum_mode``, ``vacuum_share``, ``generalized_mass_kg``, ``omega_re_rad_s``,
+        ``omega_im_rad_s`` (rad/s, ``exp(i omega t)``), ``shear_wave_number`` (``nan`` for a
+        non-uniform gap), ``residual``, ``omega_change``, ``iterations``,
+        ``omega_reduced_re_rad_s``, ``omega_reduced_im_rad_s``. The mode shapes are not
+        written. NaN is written ``nan``; read back with
+        ``numpy.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)``.
+        """
+        return write_csv(path, self._columns(), n_rows=len(self))
 
     def select(self, indices) -> CoupledModes:
         """The modes ``indices`` (a sequence of positions) as a new :class:`CoupledModes`."""

@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import numpy as np
 from skfem import BilinearForm, LinearForm
-from skfem.helpers import dot, grad
+from skfem.helpers import dd, dot, grad
 
 from ..physics.gas import Gas
 from ..physics.narrow_gap import Model, gap_coefficients
@@ -148,3 +148,32 @@ def variable_gap_edge(omega: complex, gas: Gas, model: Model | str) -> BilinearF
         return w.h0 * B / w.dl * u * v
 
     return end_correction
+
+
+# ------------------------------------------------------------------ Kirchhoff plates
+def curvature(w):
+    """Curvatures (w_xx, w_yy, 2 w_xy) in 1/m, Voigt form, of a plate field."""
+    H = dd(w)
+    return np.array([H[0, 0], H[1, 1], 2.0 * H[0, 1]])
+
+
+def plate_bending(D: np.ndarray) -> BilinearForm:
+    """Kirchhoff bending form (paper eq. 32, the plate equation in weak form),
+    kappa(v) . D kappa(u), for the bending stiffness matrix D (N m)."""
+
+    @BilinearForm
+    def bending(u, v, _):
+        moment = np.einsum("ij,j...->i...", D, curvature(u))
+        return np.sum(curvature(v) * moment, axis=0)
+
+    return bending
+
+
+def plate_mass(mass_per_area: float) -> BilinearForm:
+    """Plate inertia form (paper eq. 32), mu u v, for mass per area mu (kg/m^2)."""
+
+    @BilinearForm
+    def inertia(u, v, _):
+        return mass_per_area * u * v
+
+    return inertia

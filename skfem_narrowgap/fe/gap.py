@@ -52,115 +52,24 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 import skfem
-from scipy.sparse.linalg import splu
 from skfem import Basis, asm
-from skfem.mesh.mesh_2d_2 import Mesh2D2
 
 from .._checks import check_positive, warn_validity
 from ..physics.gas import PAPER_AIR, Gas
 from ..physics.narrow_gap import Model, gap_coefficients
 from ..physics.parameters import NARROWNESS_LIMIT
+from ..solvers.linalg import ScaledLU, check_omega
+from ..solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
 from . import forms
-from .mesh import mesh_area, require_boundaries
+from .edges import VEIJOLA, classify_edges, edge_elongation
+from .mesh import mesh_area
+from .probes import probes, quadrature_coupling, same_mesh
 
 __all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
 
-#: ``end_correction`` value selecting the elongation of :func:`edge_elongation`.
-VEIJOLA = "veijola"
 
-# Veijola, Pursula, Raback, J. Micromech. Microeng. 15 (2005) 1624: dl = 0.8488 (1 +
-# 2.676 Kn^0.659) h0. The same constants are in Elmer's ReynoldsSolver ("Open Side"
-# boundary condition, P. Raback), the Robin term h^3/(12 mu dl) of the Reynolds equation.
-_DL_CONTINUUM = 0.8488
-_DL_KN_FACTOR = 2.676
-_DL_KN_POWER = 0.659
-
-
-def edge_elongation(h0, gas: Gas = PAPER_AIR):
-    """Equivalent elongation dl of a gap beyond an open edge (end correction), m.
-
-    ``dl = 0.8488 (1 + 2.676 Kn^0.659) h0`` with the Knudsen number ``Kn = l / h0``
-    (``l``: :meth:`Gas.mean_free_path`): the approximate design formula of Veijola, Pursula
-    and Raback, "Extending the validity of squeezed-film damper models with elongations of
-    surface dimensions", J. Micromech. Microeng. 15 (2005) 1624, for the open-end elongation
-    of a squeezed-film gap, continuum to rarefied flow.
-
-    Parameters
-    ----------
-    h0 : float or array_like
-        Gap width at the edge, m, > 0.
-    gas : Gas
-        The gas (for the mean free path).
-
-    Returns
-    -------
-    float or ndarray
-        dl, m. For air at 1 atm and h0 = 1 mm, dl = 0.85 mm.
-
-    Notes
-    -----
-    The formula was derived for the viscous (Reynolds) regime, s << 1; at large shear wave
-    numbers the end correction of the inertial flow differs and dl is an estimate.
-    """
-    check_positive("h0", h0, "m")
-    h0 = np.asarray(h0, dtype=float)
-    kn = gas.mean_free_path() / h0
-    out = _DL_CONTINUUM * (1.0 + _DL_KN_FACTOR * kn**_DL_KN_POWER) * h0
-    return float(out) if out.ndim == 0 else out
-
-
-def _check_omega(omega) -> complex:
-    arr = np.asarray(omega)
-    if isinstance(omega, bool) or arr.ndim != 0 or not np.issubdtype(arr.dtype, np.number):
-        raise TypeError(
-            f"omega must be one angular frequency (rad/s, a real or complex scalar), got "
-            f"{omega!r}; loop over frequencies: the matrices are assembled once")
-    om = complex(arr)
-    if not (np.isfinite(om.real) and np.isfinite(om.imag)) or om == 0:
-        raise ValueError(f"omega must be finite and nonzero (rad/s), got {omega!r}")
-    if om.imag == 0 and om.real < 0:
-        raise ValueError(f"omega must be > 0 rad/s for a harmonic response (complex values "
-                         f"are accepted for eigenvalue searches), got {omega!r}")
-    return om
-
-
-def _names(label: str, value) -> tuple[str, ...]:
-    if value is None:
-        return ()
-    names = (value,) if isinstance(value, str) else tuple(value)
-    for n in names:
-        if not isinstance(n, str):
-            raise TypeError(f"{label} must list boundary names (str), got {value!r}")
-    return names
-
-
-def _same_mesh(a: skfem.Mesh, b: skfem.Mesh) -> bool:
-    return a is b or (type(a) is type(b) and a.p.shape == b.p.shape and a.t.shape == b.t.shape
-                      and np.array_equal(a.p, b.p) and np.array_equal(a.t, b.t))
-
-
-def _probes(basis: skfem.CellBasis, pts: np.ndarray) -> sp.csr_matrix:
-    """``basis.probes(pts)`` (values at points, shape (n_points, N)), also on quadratic meshes.
-
-    scikit-fem has no element finder on MeshTri2/MeshQuad2: the cell is found on the
-    straight-sided mesh of the same vertices, the point mapped back through the curved cell.
-    Points between a curved edge and its chord are outside the straight-sided mesh.
-    """
-    mesh = basis.mesh
-    if not isinstance(mesh, Mesh2D2):
-        return basis.probes(pts).tocsr()
-    if np.asarray(basis.basis[0][0]).ndim != 2:
-        raise ValueError(f"basis: {type(basis.elem).__name__} is not a scalar element; the "
-                         "wall displacement w and the gap pressure are scalar fields")
-    linear = (skfem.MeshTri1 if isinstance(mesh, skfem.MeshTri1) else skfem.MeshQuad1)
-    cells = linear(mesh.p, mesh.t).element_finder()(*pts)
-    X = basis.mapping.invF(pts[:, :, np.newaxis], tind=cells)
-    phis = np.array([np.asarray(basis.elem.gbasis(basis.mapping, X, k, tind=cells)[0])
-                     for k in range(basis.Nbfun)]).ravel()
-    rows = np.tile(np.arange(pts.shape[1]), basis.Nbfun)
-    cols = basis.element_dofs[:, cells].ravel()
-    return sp.coo_matrix((phis, (rows, cols)), shape=(pts.shape[1], basis.N)).tocsr()
-
+def _omega_squared(omega: complex) -> complex:
+    return omega * omega
 
 @dataclass(frozen=True, eq=False)
 class GapPressure:
@@ -190,7 +99,7 @@ class GapPressure:
         """Pressure (Pa, complex) at the points ``(x, y)`` (m, arrays of one shape)."""
         x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
         pts = np.vstack([x.ravel(), y.ravel()])
-        return (_probes(self.basis, pts) @ self.dofs).reshape(x.shape)
+        return (probes(self.basis, pts) @ self.dofs).reshape(x.shape)
 
 
 class GapFE:
@@ -298,7 +207,11 @@ class GapFE:
         self._open_names = open
         self._end_correction_spec = dict(end_correction or {})
         self._intorder = intorder
-        self._set_boundaries(open, closed, end_correction or {})
+        edges = classify_edges(mesh, self.basis, open, closed, end_correction or {},
+                               self.h0 if self.uniform else None, gas)
+        self.open, self.closed = edges.open, edges.closed
+        self.end_correction: dict[str, float | str] = edges.end_correction
+        self.open_dofs, self.free_dofs = edges.open_dofs, edges.free_dofs
         self._assemble()
         self._lu_cache: tuple[complex, object] | None = None
         self._shared: dict = {}  # geometry-only results shared with with_parameters() copies
@@ -401,54 +314,6 @@ class GapFE:
                              f"{x[1]:.6g}) m")
         return np.array(h)
 
-    def _set_boundaries(self, open_, closed, end_correction) -> None:
-        if not isinstance(end_correction, Mapping):
-            raise TypeError(f"end_correction must map boundary names to dl (m) or "
-                            f"'{VEIJOLA}', got {end_correction!r}")
-        kinds = {"open": _names("open", open_), "closed": _names("closed", closed),
-                 "end_correction": _names("end_correction", end_correction.keys())}
-        seen: dict[str, str] = {}
-        for kind, names in kinds.items():
-            for n in names:
-                if n in seen:
-                    raise ValueError(f"boundary {n!r} is named twice ({seen[n]} and {kind})")
-                seen[n] = kind
-        require_boundaries(self.mesh, list(seen))
-        on_boundary = set(self.mesh.boundary_facets().tolist())
-        owner: dict[int, str] = {}
-        for n, kind in seen.items():
-            facets = np.asarray(self.mesh.boundaries[n])
-            if not on_boundary.issuperset(facets.tolist()):
-                raise ValueError(f"boundary {n!r} ({kind}) has facets inside the mesh; open, "
-                                 "closed and lengthened edges must lie on its boundary")
-            for f in facets.tolist():
-                if f in owner and seen[owner[f]] != kind:
-                    raise ValueError(f"boundaries {owner[f]!r} ({seen[owner[f]]}) and {n!r} "
-                                     f"({kind}) share facet {f}: an edge is open, closed or "
-                                     "lengthened, not two of these (the default is "
-                                     "open=('perimeter',): name the open edges explicitly)")
-                owner[f] = n
-        self.open = kinds["open"]
-        self.closed = kinds["closed"]
-        self.end_correction: dict[str, float | str] = {}
-        for n, dl in end_correction.items():
-            if isinstance(dl, str):
-                if dl.lower() != VEIJOLA:
-                    raise ValueError(f"end_correction[{n!r}] must be dl in m (> 0) or "
-                                     f"'{VEIJOLA}', got {dl!r}")
-                dl = VEIJOLA if not self.uniform else edge_elongation(self.h0, self.gas)
-            else:
-                check_positive(f"end_correction[{n!r}] (dl)", dl, "m")
-                dl = float(dl)
-            self.end_correction[n] = dl
-        if self.open:
-            facets = np.unique(np.concatenate(
-                [np.asarray(self.mesh.boundaries[n]) for n in self.open]))
-            self.open_dofs = np.unique(self.basis.get_dofs(facets=facets).all())
-        else:
-            self.open_dofs = np.zeros(0, dtype=np.int64)
-        self.free_dofs = self.basis.complement_dofs(self.open_dofs)
-
     def _set_edges(self) -> None:
         """FacetBasis of each lengthened edge, with h0 and dl at its quadrature points."""
         self._edges = []
@@ -520,7 +385,7 @@ class GapFE:
         if not self.uniform:
             raise ValueError("coefficients() needs a uniform gap (h0 a number); for a field "
                              "h0(x, y) use system_matrix(omega)")
-        om = _check_omega(omega)
+        om = check_omega(omega)
         B, n = gap_coefficients(om, self.h0, self.gas, self.model)
         return complex(self.h0 * B), complex(self.h0 * self.gas.density
                                              / (n * self.gas.mean_pressure))
@@ -550,7 +415,7 @@ class GapFE:
 
         ``A P = omega^2 rho0 C W`` (``exp(i omega t)``); see the module docstring.
         """
-        om = _check_omega(omega)
+        om = check_omega(omega)
         aK, aM = self._scalars(om)
         stiff, mass = self._varying(om)
         A = (aK * self._fixed_stiffness if stiff is None else stiff)
@@ -565,14 +430,48 @@ class GapFE:
         Mm = aM * self._fixed_ff["mass"] if mass is None else mass[free][:, free]
         return (S - om**2 * Mm).tocsc()
 
-    def _lu(self, om: complex):
+    def _lu(self, om: complex) -> ScaledLU:
         if self._lu_cache is None or self._lu_cache[0] != om:
-            # A is complex symmetric: a symmetric fill-reducing ordering and preferred
-            # diagonal pivots (COLAMD, SuperLU's default, is 10-100 times slower here)
-            self._lu_cache = (om, splu(self._free_matrix(om), permc_spec="MMD_AT_PLUS_A",
-                                       diag_pivot_thresh=0.01,
-                                       options={"SymmetricMode": True}))
+            self._lu_cache = None  # freed before the next factorization
+            self._lu_cache = (om, ScaledLU(self._free_matrix(om)))
         return self._lu_cache[1]
+
+    # ---------------------------------------------------------------- the solver contract
+    def stiffness_coefficient(self, omega: complex) -> complex:
+        """The factor of the fixed stiffness matrix in A(omega): ``h0 B`` (m; uniform gap) or
+        ``B`` (varying gap with a factorable model)."""
+        return self._scalars(omega)[0]
+
+    def mass_coefficient(self, omega: complex) -> complex:
+        """The factor of the fixed mass matrix in A(omega): ``-omega^2 h0 rho0 / (n p0)``
+        (s^0 m^-1 ... per unit of M; uniform gap) or its h0-free part (varying gap)."""
+        return -omega**2 * self._scalars(omega)[1]
+
+    def _free_varying(self, omega: complex) -> sp.coo_matrix:
+        free = self.free_dofs
+        return sp.coo_matrix(self.system_matrix(omega)[free][:, free])
+
+    def operator(self) -> SplitOperator:
+        """``A(omega)`` on the free pressure DOFs as a split-form operator: terms
+        ``"stiffness"`` (``K + R``, factor :meth:`stiffness_coefficient`) and ``"mass"``
+        (``M``, factor :meth:`mass_coefficient`); a gap whose matrices cannot be fixed (a
+        varying gap with the viscothermal, isothermal or adiabatic model) is a remainder.
+        Field ``"pressure"``; right-hand sides by :meth:`operator_load`.
+        """
+        dofs = DofMap([Field("pressure", self.basis.N, self.free_dofs)])
+        if self.factorable:
+            terms = [Term("stiffness", self._fixed_ff["stiffness"], self.stiffness_coefficient),
+                     Term("mass", self._fixed_ff["mass"], self.mass_coefficient)]
+            return SplitOperator(terms, dofs)
+        free = self.free_dofs
+        pattern = abs(self.K[free][:, free]) + abs(self.M[free][:, free])
+        return SplitOperator([], dofs, remainder=Remainder(pattern, self._free_varying))
+
+    def operator_load(self, W, basis: skfem.CellBasis | None = None) -> SplitVector:
+        """The right-hand side of :meth:`operator` for the wall motion W (see
+        :meth:`wall_load_vector`): ``omega^2 rho0 f`` on the free DOFs (N/m)."""
+        f = self.wall_load_vector(W, basis)[self.free_dofs]
+        return SplitVector((self.gas.density * f,), (_omega_squared,))
 
     @property
     def factorable(self) -> bool:
@@ -609,7 +508,7 @@ class GapFE:
 
     def modal_scalars(self, omega: complex) -> tuple[complex, complex]:
         """``(a_K, a_M)`` multiplying the fixed matrices of :meth:`modes` at ``omega``."""
-        return self._scalars(_check_omega(omega))
+        return self._scalars(check_omega(omega))
 
     def solve(self, omega: complex, rhs: np.ndarray) -> np.ndarray:
         """Solve ``A(omega) P = rhs`` with P = 0 on the open edges.
@@ -627,7 +526,7 @@ class GapFE:
             Pressure DOFs (Pa), shape of ``rhs``. One LU factorization per frequency,
             kept for the next call at the same omega.
         """
-        om = _check_omega(omega)
+        om = check_omega(omega)
         rhs = np.asarray(rhs)
         if rhs.shape[0] != self.basis.N or rhs.ndim > 2:
             raise ValueError(f"rhs must have shape (N,) or (N, k) with N = {self.basis.N}, "
@@ -662,34 +561,17 @@ class GapFE:
         key = id(basis)
         if key in self._coupling_cache:
             return self._coupling_cache[key][1]
-        if _same_mesh(basis.mesh, self.mesh):
+        if same_mesh(basis.mesh, self.mesh):
             # share the richer of the two quadratures; DOF numbering follows mesh + element
             if self.basis.X.shape[-1] >= basis.X.shape[-1]:
                 C = asm(forms.wall_coupling, self.basis.with_element(basis.elem), self.basis)
             else:
                 C = asm(forms.wall_coupling, basis, basis.with_element(self.element))
         else:
-            C = self._cross_mesh_coupling(basis)
+            C = quadrature_coupling(self.basis, basis)
         C = sp.csr_matrix(C)
         self._coupling_cache[key] = (basis, C)
         return C
-
-    def _cross_mesh_coupling(self, basis: skfem.CellBasis) -> sp.csr_matrix:
-        b = self.basis
-        nel, nqp = b.dx.shape
-        pts = np.asarray(b.global_coordinates()).reshape(2, -1)
-        try:
-            Phi = _probes(basis, pts)
-        except ValueError as exc:
-            raise ValueError("the displacement mesh must cover the gap mesh: a quadrature "
-                             f"point of the gap lies outside it ({exc})") from exc
-        rows = np.arange(nel * nqp).reshape(nel, nqp)
-        V = sp.coo_matrix(
-            (np.concatenate([np.asarray(b.basis[i][0]).ravel() for i in range(b.Nbfun)]),
-             (np.concatenate([rows.ravel()] * b.Nbfun),
-              np.concatenate([np.repeat(b.element_dofs[i], nqp) for i in range(b.Nbfun)]))),
-            shape=(nel * nqp, b.N)).tocsr()
-        return (V.T @ sp.diags(b.dx.ravel()) @ Phi).tocsr()
 
     def wall_load_vector(self, W, basis: skfem.CellBasis | None = None) -> np.ndarray:
         """``f = int W v dA`` (m^3), frequency-independent; the load is ``omega^2 rho0 f``.
@@ -738,7 +620,7 @@ class GapFE:
     def load_vector(self, omega: complex, W, basis: skfem.CellBasis | None = None) -> np.ndarray:
         """Right-hand side ``omega^2 rho0 int W v dA`` (N/m) for the wall motion W, see
         :meth:`wall_load_vector`."""
-        om = _check_omega(omega)
+        om = check_omega(omega)
         return om**2 * self.gas.density * self.wall_load_vector(W, basis)
 
     # ---------------------------------------------------------------- results
@@ -760,7 +642,7 @@ class GapFE:
         GapPressure
             Pressure DOFs (Pa, complex) with ``.force`` (N), ``.loads`` and point values.
         """
-        om = _check_omega(omega)
+        om = check_omega(omega)
         return GapPressure(self, om, self.solve(om, self.load_vector(om, W, basis)))
 
     def force(self, omega: complex, W, basis: skfem.CellBasis | None = None) -> complex:

@@ -26,10 +26,9 @@ from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
-from scipy.sparse.linalg import LinearOperator, eigsh, splu
+from scipy.sparse.linalg import LinearOperator, eigsh
 from skfem import (
     Basis,
-    BilinearForm,
     ElementQuadBFS,
     ElementTriArgyris,
     ElementTriMorley,
@@ -38,12 +37,10 @@ from skfem import (
     MeshTri1,
     MeshTri2,
 )
-from skfem.helpers import dd
 
-from skfem_narrowgap._checks import check_finite, check_in_range, check_nonnegative, check_positive
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, TABLE_III
-from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
+from .._checks import check_finite, check_in_range, check_nonnegative, check_positive
+from ..solvers.linalg import ScaledLU
+from .forms import curvature, plate_bending, plate_mass
 
 __all__ = [
     "PlateMaterial",
@@ -52,7 +49,6 @@ __all__ = [
     "plate_bending",
     "plate_mass",
     "vacuum_modes",
-    "table3",
 ]
 
 CONDITIONS = ("clamped", "simply_supported", "free")
@@ -164,33 +160,6 @@ class PlateMaterial:
         c = thickness**3 / (12.0 * (1.0 - nu12**2 * E2 / E1))
         return cls.orthotropic(E1 * c, E2 * c, nu12 * E2 * c, G12 * thickness**3 / 12.0,
                                density * thickness + nonstructural_mass, thickness)
-
-
-def curvature(w):
-    """Curvatures (w_xx, w_yy, 2 w_xy) in 1/m, Voigt form, of a plate field."""
-    H = dd(w)
-    return np.array([H[0, 0], H[1, 1], 2.0 * H[0, 1]])
-
-
-def plate_bending(D: np.ndarray) -> BilinearForm:
-    """Kirchhoff bending form, kappa(v) . D kappa(u), for bending stiffness matrix D (N m)."""
-
-    @BilinearForm
-    def bending(u, v, _):
-        moment = np.einsum("ij,j...->i...", D, curvature(u))
-        return np.sum(curvature(v) * moment, axis=0)
-
-    return bending
-
-
-def plate_mass(mass_per_area: float) -> BilinearForm:
-    """Plate inertia form, mu u v, for mass per area mu (kg/m^2)."""
-
-    @BilinearForm
-    def inertia(u, v, _):
-        return mass_per_area * u * v
-
-    return inertia
 
 
 # DOFs to fix on an edge, by element, condition, and edge direction ("x": the edge runs along
@@ -377,19 +346,12 @@ class Plate:
 
 
 def _shift_invert(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> LinearOperator:
-    """``(K - sigma M)^-1`` for shift-invert Lanczos: SuperLU of the symmetrically scaled
-    ``D (K - sigma M) D`` (``D = diag^-1/2``; the BFS DOFs w, slopes and twist differ by orders
-    of magnitude) with the minimum-degree ordering on ``A + A^T`` and diagonal pivots: about
-    a third of the fill of SciPy's default (COLAMD, unscaled) and several times faster for
-    large plates. Unscaled, that ordering would be far slower: the scaling is what makes it
-    work."""
-    A = (K - sigma * M).tocsc()
-    d = 1.0 / np.sqrt(np.abs(A.diagonal()))
-    scaled = (sp.diags(d) @ A @ sp.diags(d)).tocsc()
-    lu = splu(scaled, permc_spec="MMD_AT_PLUS_A", diag_pivot_thresh=0.1,
-              options={"SymmetricMode": True})
-    return LinearOperator(A.shape, matvec=lambda b: d * lu.solve(d * np.ravel(b)),
-                          dtype=float)
+    """``(K - sigma M)^-1`` for shift-invert Lanczos, by the package's one scaled sparse LU
+    (:class:`~skfem_narrowgap.solvers.linalg.ScaledLU`: the BFS DOFs w, slopes and twist
+    differ by orders of magnitude; scaled, the minimum-degree ordering has about a third of
+    the fill of SciPy's default and is several times faster for large plates)."""
+    lu = ScaledLU((K - sigma * M).tocsc())
+    return LinearOperator(K.shape, matvec=lambda b: lu.solve(np.ravel(b)), dtype=float)
 
 
 def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
@@ -437,48 +399,3 @@ def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
     modes = np.zeros((plate.ndofs, n_modes))
     modes[free] = vec
     return np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi), modes
-
-
-def table3(n_elements=(16, 32, 64)) -> list[dict]:
-    """Reproduce Table III: vacuum eigenfrequencies of the solar panel of eq. (37).
-
-    The panel (1.675 m x 1.25 m, centred at the origin) is simply supported on the short
-    sides x = +-l_x and free on the long sides y = +-l_y; BFS meshes of n x n elements.
-
-    Parameters
-    ----------
-    n_elements : sequence of int
-        Elements per side; ``n_elements[0]`` (16, as in the paper) gives ``fe_hz`` and
-        ``n_elements[-1]`` gives ``fe_fine_hz``.
-
-    Returns
-    -------
-    list of dict
-        One per mode 1..4 with keys ``mode``, ``label`` ((m, symmetry, n) of the Levy
-        solution), ``blevins_hz``, ``b2000_hz``, ``fe_hz``, ``fe_fine_hz``, ``fe_hz_by_mesh``
-        (dict n -> Hz) and ``exact_hz`` (Levy solution), frequencies in Hz.
-    """
-    p = FLEXIBLE_PANEL
-    E, nu, t, rho = p["youngs_modulus"], p["poisson_ratio"], p["thickness"], p["density"]
-    material = PlateMaterial.isotropic(E, nu, t, rho)
-    bcs = {"left": "simply_supported", "right": "simply_supported"}  # short sides x = +-l_x
-    n_paper = len(TABLE_III)
-    fe = {}
-    for n in n_elements:
-        plate = Plate(rectangle_mesh(p["lx"], p["ly"], int(n), int(n)), material)
-        fe[int(n)] = vacuum_modes(plate, bcs, n_paper)[0]
-    exact, labels = levy_ss_free_frequencies(2 * p["lx"], 2 * p["ly"], E, nu, t, rho, n_paper)
-    first, last = int(n_elements[0]), int(n_elements[-1])
-    return [
-        {
-            "mode": mode,
-            "label": labels[i],
-            "blevins_hz": blevins,
-            "b2000_hz": b2000,
-            "fe_hz": float(fe[first][i]),
-            "fe_fine_hz": float(fe[last][i]),
-            "fe_hz_by_mesh": {n: float(f[i]) for n, f in fe.items()},
-            "exact_hz": float(exact[i]),
-        }
-        for i, (mode, blevins, b2000) in enumerate(TABLE_III)
-    ]

@@ -37,7 +37,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from .gap import GapFE, _check_omega
+from ..solvers.linalg import check_omega as _check_omega
+from .gap import GapFE
 
 __all__ = ["RigidGapFE"]
 

@@ -40,11 +40,14 @@ import cmath
 import math
 from collections.abc import Callable
 from dataclasses import dataclass
+from os import PathLike
+from pathlib import Path
 
 import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .._checks import check_positive
+from ..io.tables import complex_columns, format_table, format_value, jsonable, write_csv
 
 __all__ = ["RigidPanel", "RigidPanelResponse", "CriticalDampingError"]
 
@@ -71,6 +74,74 @@ class RigidPanelResponse:
     f_amplitude_hz: float | None
     added_mass: float
     omega_eig: complex | None
+
+    def _columns(self) -> dict:
+        we = self.omega_eig
+        cols = {"f_vacuum_hz": self.f_vacuum_hz, "f_phase_hz": self.f_phase_hz,
+                "xi_phase": self.xi_phase, "f_eig_hz": self.f_eig_hz,
+                "f_damped_hz": self.f_damped_hz, "xi_eig": self.xi_eig,
+                "f_amplitude_hz": self.f_amplitude_hz, "added_mass": self.added_mass}
+        parts = complex_columns("omega_eig", None if we is None else [we], "rad_s")
+        cols.update({k: None if v is None else float(v[0]) for k, v in parts.items()})
+        return cols
+
+    def __repr__(self) -> str:
+        """A table of the characteristics: frequencies in Hz (6 significant digits), damping
+        ratios in percent (4 significant digits), the added mass (kg, or kg m^2 for a
+        rotating panel; 5 significant digits); ``-`` where the eigenvalue does not exist."""
+        def pct(x: float | None) -> float | None:
+            return None if x is None else 100 * x
+
+        rows = [("vacuum frequency", self.f_vacuum_hz, "Hz"),
+                ("phase resonance", self.f_phase_hz, "Hz"),
+                ("damping at phase resonance", pct(self.xi_phase), "%"),
+                ("eigenfrequency |omega_e|/2pi", self.f_eig_hz, "Hz"),
+                ("damped eigenfrequency", self.f_damped_hz, "Hz"),
+                ("damping ratio (eigenvalue)", pct(self.xi_eig), "%"),
+                ("amplitude resonance", self.f_amplitude_hz, "Hz"),
+                ("added mass (inertia)", self.added_mass, "kg (kg m^2)")]
+        digits = {"Hz": ".6g", "%": ".4g"}
+        cells = [(name, format_value(v, digits.get(unit, ".5g")), unit)
+                 for name, v, unit in rows]
+        return "RigidPanelResponse\n" + format_table(["quantity", "value", "unit"], cells,
+                                                    align="<><")
+
+    def to_dict(self) -> dict:
+        """The characteristics as plain, JSON-ready Python objects.
+
+        Keys are the field names (units in their suffixes; ``xi_*`` dimensionless, not %;
+        ``added_mass`` in kg, or kg m^2 for a rotating panel, a unit the result does not
+        know, hence no suffix), with ``omega_eig`` split into ``omega_eig_re_rad_s`` and
+        ``omega_eig_im_rad_s`` (rad/s, ``exp(i omega t)``). Missing values (a critically
+        damped mode) and non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
+        works.
+
+        Examples
+        --------
+        >>> from skfem_narrowgap import RigidPanelResponse
+        >>> r = RigidPanelResponse(f_vacuum_hz=10.0, f_phase_hz=4.0, xi_phase=1.2,
+        ...                        f_eig_hz=None, f_damped_hz=None, xi_eig=None,
+        ...                        f_amplitude_hz=None, added_mass=15.25, omega_eig=None)
+        >>> r.to_dict()["xi_phase"], r.to_dict()["omega_eig_re_rad_s"]
+        (1.2, None)
+        >>> print(r)
+        RigidPanelResponse
+          quantity                      value  unit
+          vacuum frequency                 10  Hz
+          phase resonance                   4  Hz
+          damping at phase resonance      120  %
+          eigenfrequency |omega_e|/2pi      -  Hz
+          damped eigenfrequency             -  Hz
+          damping ratio (eigenvalue)        -  %
+          amplitude resonance               -  Hz
+          added mass (inertia)          15.25  kg (kg m^2)
+        """
+        return jsonable(self._columns())
+
+    def to_csv(self, path: str | PathLike) -> Path:
+        """Write the keys of :meth:`to_dict` as a header and one row to the CSV file ``path``
+        (missing values as ``nan``); returns its Path."""
+        return write_csv(path, {k: [v] for k, v in self._columns().items()})
 
 
 @dataclass

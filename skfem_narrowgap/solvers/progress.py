@@ -42,8 +42,8 @@ class Progress:
     def __init__(self, progress: ProgressLike, label: str, total: int | None = None,
                  unit: str = "") -> None:
         if progress is not None and not isinstance(progress, bool) and not callable(progress):
-            raise TypeError(f"progress must be None, True, False or a callable(i, n, value), "
-                            f"got {progress!r}")
+            raise TypeError(f"progress must be None, True or a callable(i, n, value) "
+                            f"(False: silent), got {progress!r}")
         self.progress, self.label, self.total, self.unit = progress, label, total, unit
         self.t0 = time.perf_counter()
         self._bar = None

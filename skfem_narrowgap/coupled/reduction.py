@@ -1,0 +1,127 @@
+r"""The vacuum-mode reduction of a coupled panel: :math:`T_r(\omega) = \Lambda - \omega^2 I -
+Z(\omega)`, exact in the gap.
+
+The plates' vacuum modes :math:`\Phi` (:func:`~skfem_narrowgap.fe.plate.vacuum_modes`,
+mass-normalised, :math:`\Lambda = \mathrm{diag}(\omega_{vac}^2)`) and the modal air load
+:math:`Z = Q^T G(\omega)^{-1} Q`, :math:`Q = \hat C \Phi`. For a uniform gap Z comes from the
+gap's acoustic modes (:class:`FastAirLoad`); otherwise from one sparse LU of G per omega.
+Time dependence ``exp(i omega t)``, omega in rad/s; Z in N/m per unit modal amplitude.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import eigsh
+
+from ..fe.plate import vacuum_modes
+from ..solvers.linalg import ScaledLU
+from .panel import CoupledPanel, GapBlock
+
+__all__ = ["VacuumReduction", "FastAirLoad", "DENSE_GAP_LIMIT", "GAP_MODES"]
+
+#: Free pressure DOFs up to which the fast air load uses all acoustic modes of the gap.
+DENSE_GAP_LIMIT = 1500
+#: Acoustic modes of a larger gap in the fast air load (plus a static correction).
+GAP_MODES = 120
+
+
+class FastAirLoad:
+    """Z(omega) of a uniform gap from its acoustic modes: with ``S psi = mu M_a psi``
+    (``Psi^T M_a Psi = I``), ``G^-1 = Psi diag(1 / (g_K mu + g_M)) Psi^T`` exactly, so that
+    ``Z = Qt^T diag(1 / (g_K mu + g_M)) Qt`` (``Qt = Psi^T Q``) costs O(m^2 k) per omega.
+
+    Up to :data:`DENSE_GAP_LIMIT` free pressure DOFs all modes are used (exact); above, the
+    :data:`GAP_MODES` lowest (shift-invert Lanczos) plus the static correction of the others,
+    ``R0 / g_K`` with ``R0 = Q^T (S + c M_a)^-1 Q - Qt^T diag(1 / (mu + c)) Qt`` (``c`` a
+    small shift that keeps a gap without open edges, S singular, factorable): their relative
+    error is of order ``|g_M / (g_K mu_(k+1))|``, small where the searched roots lie.
+    """
+
+    def __init__(self, block: GapBlock, Q: np.ndarray) -> None:
+        S, Ma = block.S, block.Ma
+        n = S.shape[0]
+        if n <= DENSE_GAP_LIMIT:
+            self.mu, psi = block.gap.modes()  # GapFE's dense decomposition, shared by copies
+            self.Qt, self.R0 = psi.T @ Q, None
+        else:
+            c = 1e-8 * float(S.diagonal().max() / Ma.diagonal().max())
+            self.mu, psi = eigsh(S.tocsc(), min(n - 2, GAP_MODES), M=Ma.tocsc(), sigma=-c,
+                                 which="LM")
+            self.Qt = psi.T @ Q
+            static = Q.T @ ScaledLU(sp.csc_matrix(S + c * Ma)).solve(Q)
+            self.R0 = static - (self.Qt.T / (self.mu + c)) @ self.Qt
+
+    def __call__(self, gK: complex, gM: complex) -> np.ndarray:
+        """Z for the scalars (g_K, g_M) of G = g_K S + g_M M_a at one omega."""
+        Z = (self.Qt.T / (gK * self.mu + gM)) @ self.Qt
+        if self.R0 is not None:
+            Z = Z + self.R0 / gK
+        return Z
+
+
+class VacuumReduction:
+    """The reduction of ``system`` onto ``n_vacuum`` vacuum modes per plate (module docstring).
+
+    Lambda, Phi and Q depend on the plates and the coupling only, not on h0, the gas or the
+    model: they are kept in ``system.reduction_cache``, which the copies made by
+    :meth:`CoupledPanel.with_gap_parameters` share, so that a sweep over gap widths or models
+    computes them once per reduction size.
+
+    Attributes
+    ----------
+    lam : ndarray
+        Vacuum eigenvalues omega_vac^2, (rad/s)^2, ascending.
+    phi : ndarray
+        Shape (free plate DOFs, m): the vacuum modes, ``Phi^T M Phi = I``.
+    Q : ndarray
+        ``C_hat Phi``, shape (free pressure DOFs, m).
+    """
+
+    def __init__(self, system: CoupledPanel, n_vacuum: int) -> None:
+        cache = system.reduction_cache
+        if n_vacuum not in cache:
+            cache[n_vacuum] = self._vacuum(system, n_vacuum)
+        self.shared = cache[n_vacuum]
+        self.lam, self.phi, self.Q = (self.shared[k] for k in ("lam", "phi", "Q"))
+        self.block = system.gap_block
+        self._last: tuple[complex, np.ndarray] | None = None
+
+    @staticmethod
+    def _vacuum(system: CoupledPanel, n_vacuum: int) -> dict:
+        phis, lams = [], []
+        for i, pl in enumerate(system.plates):
+            k = min(n_vacuum, len(system.free[i]) - 1)
+            f, modes = vacuum_modes(pl, system.fixed[i], k)
+            block = np.zeros((system.n_plate, k))
+            block[system.offsets[i]:system.offsets[i + 1]] = modes[system.free[i]]
+            phis.append(block)
+            lams.append((2 * np.pi * f) ** 2)
+        lam = np.concatenate(lams)
+        order = np.argsort(lam, kind="stable")
+        phi = np.hstack(phis)[:, order]  # free plate DOFs x m, Phi^T M Phi = I
+        return {"lam": lam[order], "phi": phi, "Q": np.asarray(system.coupling @ phi)}
+
+    @property
+    def m(self) -> int:
+        """Size of the reduction."""
+        return len(self.lam)
+
+    def pressure_response(self, om: complex) -> np.ndarray:
+        """``Y = G(omega)^-1 Q``: the free pressure DOFs of each vacuum mode (one sparse LU,
+        kept for the next call at the same omega)."""
+        if self._last is None or self._last[0] != om:
+            self._last = (om, ScaledLU(self.block.matrix(om)).solve(self.Q.astype(complex)))
+        return self._last[1]
+
+    def air_load(self, om: complex) -> np.ndarray:
+        """``Z(omega) = Q^T G(omega)^-1 Q`` (m x m)."""
+        if self.block.uniform:
+            if "fast" not in self.shared:
+                self.shared["fast"] = FastAirLoad(self.block, self.Q)
+            return self.shared["fast"](*self.block.scalars(om))
+        return self.Q.T @ self.pressure_response(om)
+
+    def __call__(self, om: complex) -> np.ndarray:
+        """``T_r(omega) = Lambda - omega^2 I - Z(omega)``."""
+        return np.diag(self.lam - om**2) - self.air_load(om)

@@ -1,0 +1,119 @@
+"""The linear algebra every solver shares: one scaled sparse LU, omega checks, derivatives.
+
+Matrices only: nothing here knows a gas, a mesh or a plate.
+
+Why one factorization for everything
+------------------------------------
+The operators of this package (the gap matrix, the coupled plate-gap operator, a plate's
+``K - sigma M``) are symmetric or complex symmetric, with unknowns of very different scales
+(plate deflections in m, slopes in rad, pressures in Pa). :class:`ScaledLU` equilibrates them
+symmetrically, ``D A D`` with ``D = |diag A|^(-1/2)``, and factors the result with SuperLU
+using the minimum-degree ordering of ``A + A^T`` (:data:`PERMC_SPEC`) and preferred diagonal
+pivots (:data:`PIVOT_THRESHOLD`, ``SymmetricMode``). Scaled, that ordering keeps the diagonal
+pivots and a fill close to a symmetric factorization: on the 64 x 64 flexible panel it factors
+2.8-3x faster than COLAMD on the same scaled matrix; unscaled, the same ordering is over 30x
+slower than COLAMD, so the scaling is what makes it work (``benchmarks/sweep_speed.py``).
+Earlier versions used three set-ups with thresholds 0.01 (gap, unscaled) and 0.1 (coupled,
+plate); on the scaled matrix one threshold serves all three.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import splu
+
+__all__ = ["PERMC_SPEC", "PIVOT_THRESHOLD", "ScaledLU", "check_omega", "derivative"]
+
+#: SuperLU column ordering: minimum degree on ``A + A^T`` (module docstring).
+PERMC_SPEC = "MMD_AT_PLUS_A"
+#: SuperLU diagonal pivot threshold (with ``SymmetricMode``): a diagonal pivot is kept unless
+#: it is 10x smaller than the largest entry of its column in the scaled matrix.
+PIVOT_THRESHOLD = 0.1
+
+
+class ScaledLU:
+    """Sparse LU of the symmetrically scaled ``D A D`` (module docstring), solving ``A x = b``.
+
+    Parameters
+    ----------
+    A : scipy.sparse matrix
+        Square, real or complex, with a nonzero diagonal (a zero diagonal entry is scaled as
+        if it were 1e-14 of the largest).
+
+    Attributes
+    ----------
+    d : ndarray
+        The scaling ``|diag A|^(-1/2)``.
+    lu : scipy.sparse.linalg.SuperLU
+        The factorization of ``D A D``.
+    """
+
+    def __init__(self, A: sp.spmatrix) -> None:
+        A = sp.csc_matrix(A)
+        if A.shape[0] != A.shape[1]:
+            raise ValueError(f"A must be square, got shape {A.shape}")
+        diag = np.abs(A.diagonal())
+        diag = np.maximum(diag, 1e-300 + 1e-14 * (diag.max() if diag.size else 0.0))
+        self.d = 1.0 / np.sqrt(diag)
+        cols = np.repeat(np.arange(A.shape[1]), np.diff(A.indptr))
+        scaled = sp.csc_matrix((A.data * (self.d[A.indices] * self.d[cols]), A.indices,
+                                A.indptr), shape=A.shape)
+        self.lu = splu(scaled, permc_spec=PERMC_SPEC, diag_pivot_thresh=PIVOT_THRESHOLD,
+                       options={"SymmetricMode": True})
+        self.dtype = np.result_type(A.dtype, np.float64)
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """Shape of A."""
+        return self.lu.shape
+
+    @property
+    def fill(self) -> int:
+        """Nonzeros of the factors L and U."""
+        return int(self.lu.L.nnz + self.lu.U.nnz)
+
+    def solve(self, b: np.ndarray, trans: str = "N") -> np.ndarray:
+        """x with ``A x = b`` (``trans="T"``: ``A^T x = b``); b of shape (n,) or (n, k)."""
+        b = np.asarray(b)
+        d = self.d if b.ndim == 1 else self.d[:, None]
+        if np.iscomplexobj(b) and not np.issubdtype(self.dtype, np.complexfloating):
+            # a real factorization solves the real and imaginary parts separately
+            return d * (self.lu.solve(np.ascontiguousarray(d * b.real), trans=trans)
+                        + 1j * self.lu.solve(np.ascontiguousarray(d * b.imag), trans=trans))
+        return d * self.lu.solve(np.ascontiguousarray(d * b, dtype=self.dtype), trans=trans)
+
+
+def check_omega(omega, name: str = "omega") -> complex:
+    """One angular frequency (rad/s) as a complex number: finite, nonzero, and > 0 when real.
+
+    Complex values (``exp(i omega t)``: Im > 0 decays) are accepted for eigenvalue searches.
+
+    Raises
+    ------
+    TypeError
+        Not one real or complex number (an array, a string, a bool).
+    ValueError
+        NaN, infinite, zero, or real and negative.
+    """
+    arr = np.asarray(omega) if not isinstance(omega, str | bytes) else np.asarray(None)
+    if isinstance(omega, bool) or arr.ndim != 0 or not np.issubdtype(arr.dtype, np.number):
+        raise TypeError(f"{name} must be one angular frequency (rad/s, a real or complex "
+                        f"number), got {omega!r}; loop over frequencies, or pass an array "
+                        "where the function takes one")
+    om = complex(arr)
+    if not (np.isfinite(om.real) and np.isfinite(om.imag)) or om == 0:
+        raise ValueError(f"{name} must be finite and nonzero (rad/s), got {omega!r}")
+    if om.imag == 0 and om.real < 0:
+        raise ValueError(f"{name} must be > 0 rad/s when real (complex values are accepted "
+                         f"for eigenvalue searches), got {omega!r}")
+    return om
+
+
+def derivative(f: Callable[[complex], complex], om: complex) -> complex:
+    """``f'(omega)`` of an analytic scalar function by the five-point central difference,
+    step ``1e-3 |omega|`` (truncation error about ``1e-12 |f^(5)| |omega|^4 / 30``)."""
+    h = 1e-3 * abs(om)
+    return (f(om - 2 * h) - 8 * f(om - h) + 8 * f(om + h) - f(om + 2 * h)) / (12 * h)
