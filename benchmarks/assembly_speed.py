@@ -69,7 +69,8 @@ def main(max_dofs: int = SIZES[-1]) -> list[tuple]:
         repeats = 3 if target < 1_000_000 else 1
         t_poisson, _ = best_time(lambda m=mesh: poisson(m), repeats)
         t_gap, gap = best_time(lambda m=mesh: gap_forms(m), repeats)
-        t_combine, _ = best_time(lambda g=gap: g._free_matrix(complex(OMEGA)), repeats)
+        op = gap.operator()
+        t_combine, _ = best_time(lambda o=op: o.matrix(complex(OMEGA)), repeats)
         rows.append((gap.basis.N, mesh.nelements, t_poisson, t_gap, t_gap / t_poisson,
                      t_combine))
         print(f"{gap.basis.N:>9d} {mesh.nelements:>9d} {t_poisson:>12.4f} {t_gap:>9.4f} "

@@ -250,7 +250,7 @@ def main(argv=None) -> None:
     # which one is off there: residual of the scaled system D T D y = D b (x = D y) for the
     # package's solution and for spsolve on the paper's form (the naive solve's matrix)
     om = 2 * np.pi * freqs[kmax]
-    b = system._load_rhs([PointForce(FORCE_XY)], om)
+    b = system.load_vector(PointForce(FORCE_XY), om)
     T = system.matrix(om)
     d = 1.0 / np.sqrt(np.abs(T.diagonal()))
     x_pkg = system.factorize(om).solve(b)

@@ -47,7 +47,6 @@ from __future__ import annotations
 import copy
 import numbers
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
 
 import numpy as np
 import scipy.sparse as sp
@@ -62,45 +61,15 @@ from ..solvers.linalg import ScaledLU, check_omega
 from ..solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
 from . import forms
 from .edges import VEIJOLA, classify_edges, edge_elongation
-from .mesh import mesh_area
-from .probes import probes, quadrature_coupling, same_mesh
+from .gap_pressure import GapPressure
+from .gap_width import gap_width_at, half_width, parse_gap_width
+from .probes import quadrature_coupling, same_mesh
 
 __all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
 
 
 def _omega_squared(omega: complex) -> complex:
     return omega * omega
-
-@dataclass(frozen=True, eq=False)
-class GapPressure:
-    """The gap pressure at one frequency: DOFs (Pa) on ``gap.basis``, and its loads."""
-
-    gap: GapFE
-    omega: complex
-    dofs: np.ndarray
-
-    @property
-    def basis(self) -> skfem.CellBasis:
-        """The pressure basis."""
-        return self.gap.basis
-
-    @property
-    def force(self) -> complex:
-        """Air force on the wall in the +W direction, ``F = int P dA``, N."""
-        return complex(self.gap.rigid_load_vectors[:, 0] @ self.dofs)
-
-    @property
-    def loads(self) -> tuple[complex, complex, complex]:
-        """``(F, M_alpha, M_beta) = (int P, int x P, int y P) dA``: N, N m, N m."""
-        f, ma, mb = self.gap.rigid_load_vectors.T @ self.dofs
-        return complex(f), complex(ma), complex(mb)
-
-    def __call__(self, x, y) -> np.ndarray:
-        """Pressure (Pa, complex) at the points ``(x, y)`` (m, arrays of one shape)."""
-        x, y = np.broadcast_arrays(np.asarray(x, dtype=float), np.asarray(y, dtype=float))
-        pts = np.vstack([x.ravel(), y.ravel()])
-        return (probes(self.basis, pts) @ self.dofs).reshape(x.shape)
-
 
 class GapFE:
     """Finite element model of a thin air layer between a wall and a panel (section 4.2).
@@ -203,7 +172,7 @@ class GapFE:
                              "pressure needs a scalar H1 element")
         self._set_h0(h0)
         self._geometry: dict = {}  # h0-independent lengths, shared with with_parameters()
-        self._check_narrowness()
+        self.check_narrowness()
         self._open_names = open
         self._end_correction_spec = dict(end_correction or {})
         self._intorder = intorder
@@ -241,8 +210,8 @@ class GapFE:
             raise TypeError(f"gas must be a Gas, got {type(new_gas).__name__}")
         other = copy.copy(self)
         other.h0, other.gas, other.model = float(new_h0), new_gas, new_model
-        other._lu_cache = None
-        other._check_narrowness()
+        other.clear_cache()
+        other.check_narrowness()
         return other
 
     @property
@@ -251,12 +220,7 @@ class GapFE:
         half-width of the bounding box and 2 A / P (area over perimeter; the half-side of a
         square, the radius of a circle)."""
         if "half_width" not in self._geometry:
-            m = self.mesh
-            ext = 0.5 * float(np.min(m.p.max(axis=1) - m.p.min(axis=1)))
-            facets = m.boundary_facets()
-            edges = m.p[:, m.facets[1, facets]] - m.p[:, m.facets[0, facets]]
-            perimeter = float(np.sum(np.linalg.norm(edges, axis=0)))
-            self._geometry["half_width"] = min(ext, 2 * mesh_area(m) / perimeter)
+            self._geometry["half_width"] = half_width(self.mesh)
         return self._geometry["half_width"]
 
     @property
@@ -266,7 +230,13 @@ class GapFE:
         h = self.h0 if self.uniform else float(np.max(self._h0_cells))
         return h / self.half_width
 
-    def _check_narrowness(self) -> None:
+    def clear_cache(self) -> None:
+        """Drop the kept factorization (it is rebuilt at the next solve)."""
+        self._lu_cache = None
+
+    def check_narrowness(self) -> None:
+        """Warn (:class:`~skfem_narrowgap.ModelValidityWarning`) when the narrowness
+        g = h0 / l exceeds the model's limit (paper eq. 4)."""
         g = self.narrowness
         if g > NARROWNESS_LIMIT:
             warn_validity(
@@ -279,40 +249,12 @@ class GapFE:
 
     # ---------------------------------------------------------------- set-up
     def _set_h0(self, h0) -> None:
-        if isinstance(h0, numbers.Number) and not isinstance(h0, bool):
-            check_positive("h0", h0, "m")
-            self.h0 = float(h0)
-            self.uniform = True
-            return
-        if isinstance(h0, np.ndarray) and h0.ndim == 1:
-            if h0.shape[0] != self.basis.N:
-                raise ValueError(f"h0 as a DOF vector must have N = {self.basis.N} entries "
-                                 f"(the pressure basis), got {h0.shape[0]}")
-        elif not callable(h0):
-            raise TypeError(f"h0 must be a number (m), a function h0(x, y) or a DOF vector, "
-                            f"got {type(h0).__name__}")
-        self.h0 = h0
-        self.uniform = False
-        self._h0_cells = self._h0_at(self.basis)  # validates; kept for per-frequency forms
+        self.h0, self.uniform = parse_gap_width(h0, self.basis.N)
+        if not self.uniform:  # validated; kept for the per-frequency forms
+            self._h0_cells = gap_width_at(self.h0, self.basis)
 
     def _h0_at(self, basis) -> np.ndarray:
-        """The gap width (m) at the quadrature points of ``basis``; raise unless > 0."""
-        if callable(self.h0):
-            x = np.asarray(basis.global_coordinates())
-            h = np.asarray(self.h0(x[0], x[1]))
-        else:
-            h = np.asarray(basis.interpolate(self.h0))
-        if np.iscomplexobj(h):
-            raise ValueError("h0 must be real (m), got complex values")
-        h = np.broadcast_to(np.asarray(h, dtype=float), basis.dx.shape)
-        bad = ~(np.isfinite(h) & (h > 0))
-        if np.any(bad):
-            i = np.unravel_index(np.argmax(bad), h.shape)
-            x = np.asarray(basis.global_coordinates())[(slice(None), *i)]
-            raise ValueError(f"h0 must be finite and > 0 m everywhere in the gap (valid range: "
-                             f"(0, inf)), got h0 = {h[i]!r} m at (x, y) = ({x[0]:.6g}, "
-                             f"{x[1]:.6g}) m")
-        return np.array(h)
+        return gap_width_at(self.h0, basis)
 
     def _set_edges(self) -> None:
         """FacetBasis of each lengthened edge, with h0 and dl at its quadrature points."""
