@@ -41,7 +41,7 @@ the air thins the damping ratio climbs to 89 % at 4.7 kPa and reaches 1 near 3.3
 this branch of the mode becomes *overdamped*: its roots reach the imaginary axis and the
 panel creeps back without vibrating (at 3.2 kPa no oscillatory root has the fundamental's
 shape: :func:`~skfem_narrowgap.paper.flexible_panel.first_mode` raises
-:class:`~skfem_narrowgap.coupled.modes.OverdampedModeError`, which the script catches). Below, the
+:class:`~skfem_narrowgap.coupled.results.OverdampedModeError`, which the script catches). Below, the
 gas spring takes over: the air can no longer leave the gap within a period, and the
 fundamental shape vibrates on its stiffness, at 153 Hz at 2.2 kPa (22 % damping; a negative
 added mass, i.e. a stiffening), far above the vacuum frequency, falling back towards it,

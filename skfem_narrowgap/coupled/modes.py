@@ -64,9 +64,9 @@ from ..solvers.nep import THETA_MAX, contour_roots, mac, merge_roots, refine_eig
 from ..solvers.progress import Progress, ProgressLike
 from .panel import CoupledPanel
 from .reduction import VacuumReduction
-from .results import CoupledModes, OverdampedModeError
+from .results import CoupledModes, OverdampedModeError  # noqa: F401 (the 0.1 import path)
 
-__all__ = ["CoupledModes", "coupled_modes", "OverdampedModeError", "LOWERING_BOUND"]
+__all__ = ["coupled_modes", "LOWERING_BOUND"]
 
 #: The largest factor by which the air is assumed to lower a vacuum mode that lies above the
 #: reduction: the search stays below 1 / LOWERING_BOUND of the highest vacuum frequency in it.
@@ -281,9 +281,10 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
         with the cubic convergence of the iteration the returned omega is far more accurate.
     maxiter : int
         Full-problem iterations per mode (each one sparse LU).
-    progress : None, True or callable(i, n, f_hz)
-        Report the search stages and each converged mode
-        (:mod:`skfem_narrowgap.solvers.progress`).
+    progress : None, True or callable
+        Report the search stages and each converged mode: True prints them on stderr
+        (:mod:`skfem_narrowgap.solvers.progress`), a callable ``progress(i, n, f_hz)`` is
+        called after each mode.
 
     Returns
     -------

@@ -142,8 +142,6 @@ class CoupledPanel:
         Results that depend only on the plates and the coupling (the vacuum-mode reduction of
         :func:`~skfem_narrowgap.coupled.modes.coupled_modes`), shared with the copies of
         :meth:`with_gap_parameters`.
-    n : int
-        Number of unknowns of T(omega) (free plate DOFs, then free pressure DOFs).
 
     Notes
     -----
@@ -152,6 +150,12 @@ class CoupledPanel:
     combined per frequency with the complex scalars of
     :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`; a gap ``h0(x, y)`` that
     varies is re-assembled per frequency by :meth:`GapFE.system_matrix`.
+
+    A system pickles (for a spawned process pool or a distributed worker) when its plates and
+    gap do (a gap ``h0(x, y)`` must be a module-level function); the :attr:`reduction_cache`
+    is dropped and rebuilt when needed. Objects pickled together keep sharing what they
+    shared (e.g. the matrices of a :meth:`with_gap_parameters` copy); pickled one by one, each
+    unpickles with its own copies.
     """
 
     def __init__(self, plate: Plate, plate_bcs, gap: GapFE, *, lower: Plate | None = None,
@@ -194,6 +198,19 @@ class CoupledPanel:
         self.dofs = DofMap([*fields, Field("pressure", gap.basis.N, gf)])
         self.operator = self._build_operator()
         self.reduction_cache: dict = {}
+
+    def __getstate__(self) -> dict:
+        """The state to pickle, without the :attr:`reduction_cache` (vacuum modes and the
+        fast air load: rebuilt by the next :func:`~skfem_narrowgap.coupled.modes.coupled_modes`
+        call)."""
+        state = self.__dict__.copy()
+        state.pop("reduction_cache", None)
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        """Restore a pickled system with an empty :attr:`reduction_cache`."""
+        self.__dict__.update(state)
+        self.reduction_cache = {}
 
     # ---------------------------------------------------------------- the operator
     def _build_operator(self) -> SplitOperator:
@@ -405,9 +422,9 @@ class CoupledPanel:
             Points (2, k) in the gap (m) where the pressure (Pa) is returned.
         fields : bool
             Keep the full displacement and pressure fields (memory: n_f x DOFs complex).
-        progress : None, True or callable(i, n, f_hz)
+        progress : None, True or callable
             True prints progress on stderr (:mod:`skfem_narrowgap.solvers.progress`); a
-            callable is called after every frequency.
+            callable ``progress(i, n, f_hz)`` is called after every frequency.
 
         Returns
         -------

@@ -104,7 +104,7 @@ class RigidGapFE:
 
         Returns
         -------
-        ndarray of complex, shape (3, 3) or (len(omega), 3, 3)
+        ndarray of complex, shape (3, 3) or (n_omega, 3, 3)
             Rows (F, M_alpha, M_beta), columns (w, alpha, beta); units N/m, N/rad,
             N m/m and N m/rad.
         """

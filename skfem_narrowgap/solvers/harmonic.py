@@ -67,7 +67,8 @@ def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
         Keep every solution (memory n_f x n complex).
     check_residual : bool
         Compute the relative residual at every frequency (one extra matrix-vector product).
-    progress : None, bool or callable(i, n, f_hz)
+    progress : None, bool or callable
+        ``progress(i, n, f_hz)`` after each frequency, or True:
         :class:`~skfem_narrowgap.solvers.progress.Progress`; the value shown is the
         frequency in Hz.
     label : str

@@ -101,8 +101,8 @@ def check_omega(omega, name: str = "omega") -> complex:
     arr = np.asarray(omega) if not isinstance(omega, str | bytes) else np.asarray(None)
     if isinstance(omega, bool) or arr.ndim != 0 or not np.issubdtype(arr.dtype, np.number):
         raise TypeError(f"{name} must be one angular frequency (rad/s, a real or complex "
-                        f"number), got {omega!r}; loop over frequencies, or pass an array "
-                        "where the function takes one")
+                        f"scalar), got {omega!r}; loop over frequencies: the matrices are "
+                        "assembled once")
     om = complex(arr)
     if not (np.isfinite(om.real) and np.isfinite(om.imag)) or om == 0:
         raise ValueError(f"{name} must be finite and nonzero (rad/s), got {omega!r}")

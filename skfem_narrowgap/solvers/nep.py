@@ -30,24 +30,24 @@ __all__ = ["contour_roots", "merge_roots", "rayleigh_root", "rounding_bound",
 
 
 def mac(a: np.ndarray, b: np.ndarray) -> float:
-    """Modal assurance criterion |a^H b|^2 / (|a|^2 |b|^2) of two complex vectors."""
+    """Modal assurance criterion ``|a^H b|^2 / (|a|^2 |b|^2)`` of two complex vectors."""
     return float(abs(np.vdot(a, b)) ** 2 / (np.vdot(a, a).real * np.vdot(b, b).real))
 
 
 #: The searched sector of the complex omega plane: arg(omega) in [THETA_MIN, THETA_MAX],
-#: i.e. damping ratios Im omega / |omega| from 0 (real roots lie strictly inside) to
+#: i.e. damping ratios ``Im omega / |omega|`` from 0 (real roots lie strictly inside) to
 #: sin(THETA_MAX) = 0.9988; overdamped roots (on the imaginary axis) lie outside.
 THETA_MIN, THETA_MAX = -0.05, 0.5 * np.pi - 0.05
 #: Gauss-Legendre points on each side of a contour.
 CONTOUR_POINTS = 64
-#: Singular values of the zeroth moment above this fraction of max |omega T_r^-1| on the
+#: Singular values of the zeroth moment above this fraction of ``max |omega T_r^-1|`` on the
 #: contour count as eigenvalues (quadrature noise lies 5 or more decades lower).
 RANK_TOL = 1e-4
 
 
 def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi: float,
                   depth: int = 0) -> list[tuple[complex, np.ndarray]]:
-    """All roots of det T(omega) = 0 with r_lo <= |omega| < r_hi in the sector of
+    """All roots of det T(omega) = 0 with ``r_lo <= |omega| < r_hi`` in the sector of
     :data:`THETA_MIN`, :data:`THETA_MAX`, by Beyn's contour integral method (2012).
 
     With ``A_k = (1 / 2 pi i) oint omega^k T(omega)^-1 d omega`` over the boundary (a

@@ -29,8 +29,9 @@ class Progress:
 
     Parameters
     ----------
-    progress : None, bool or callable(i, n, value)
-        See the module docstring.
+    progress : None, bool or callable
+        Silent, a bar or lines, or ``progress(i, n, value)`` after each step (module
+        docstring).
     label : str
         What is running, e.g. ``"harmonic response"``.
     total : int, optional
