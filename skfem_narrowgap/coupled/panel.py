@@ -199,6 +199,13 @@ class CoupledPanel:
         self.operator = self._build_operator()
         self.reduction_cache: dict = {}
 
+    def __copy__(self):
+        """A shallow copy sharing everything, caches included (``copy.copy`` would
+        otherwise go through :meth:`__getstate__`, which drops them)."""
+        other = type(self).__new__(type(self))
+        other.__dict__.update(self.__dict__)
+        return other
+
     def __getstate__(self) -> dict:
         """The state to pickle, without the :attr:`reduction_cache` (vacuum modes and the
         fast air load: rebuilt by the next :func:`~skfem_narrowgap.coupled.modes.coupled_modes`

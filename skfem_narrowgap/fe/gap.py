@@ -46,6 +46,7 @@ from __future__ import annotations
 
 import copy
 import numbers
+import pickle
 from collections.abc import Iterable, Mapping
 
 import numpy as np
@@ -85,7 +86,9 @@ class GapFE:
         the mesh's own (P1 / Q1 on linear meshes).
     h0 : float or callable or ndarray
         Mean gap width, m, > 0: a number (uniform gap), a function ``h0(x, y)`` of the
-        coordinates (m; arrays in, arrays out), or a DOF vector on the pressure basis.
+        coordinates (m; arrays in, arrays out), or a DOF vector on the pressure basis. For
+        the gap to pickle, a function must be picklable: defined at module level (or an
+        instance of a module-level class), not a lambda or a local function.
     gas : Gas
         Gas in the gap; default the paper's air (eq. 21).
     model : Model or str
@@ -127,6 +130,14 @@ class GapFE:
     ValueError
         Not a 2-D mesh, element for another cell type, h0 not > 0 everywhere, a boundary
         named twice or facets that are not on the boundary.
+
+    Notes
+    -----
+    A gap pickles (for a spawned process pool or a distributed worker) with its matrices; the
+    kept factorization, the acoustic modes and the coupling matrices of other bases are
+    dropped (rebuilt when needed), and the bases are rebuilt on the same quadrature. A copy
+    made by :meth:`with_parameters` shares its matrices with its parent; pickled on its own it
+    unpickles with copies of them.
 
     Examples
     --------
@@ -213,6 +224,52 @@ class GapFE:
         other.clear_cache()
         other.check_narrowness()
         return other
+
+    def __copy__(self):
+        """A shallow copy sharing everything, caches included (``copy.copy`` would
+        otherwise go through :meth:`__getstate__`, which drops them)."""
+        other = type(self).__new__(type(self))
+        other.__dict__.update(self.__dict__)
+        return other
+
+    def __getstate__(self) -> dict:
+        """The state to pickle: the matrices and settings; the bases travel as their
+        quadrature (a global element, which holds lambdas, as its class) and the caches (LU
+        factorization, acoustic modes, coupling matrices by basis) are dropped.
+
+        Raises
+        ------
+        pickle.PicklingError
+            ``h0`` is a function that does not pickle (a lambda or a local function).
+        """
+        if not self.uniform and callable(self.h0):
+            try:
+                pickle.dumps(self.h0)
+            except (pickle.PicklingError, AttributeError, TypeError) as err:
+                raise pickle.PicklingError(
+                    f"cannot pickle this GapFE: its gap width h0 = {self.h0!r} does not pickle "
+                    f"({err}); define h0(x, y) at module level (not a lambda or a local "
+                    "function) or give it as a DOF vector") from err
+        state = self.__dict__.copy()
+        for key in ("basis", "_edges", "_lu_cache", "_shared", "_coupling_cache"):
+            state.pop(key, None)
+        state["element"] = (type(self.element) if isinstance(self.element, skfem.ElementGlobal)
+                            else self.element)
+        state["quadrature"] = self.basis.quadrature
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        """Restore a pickled gap: the bases on the same quadrature, empty caches."""
+        state = dict(state)
+        element = state.pop("element")
+        quadrature = state.pop("quadrature")
+        self.__dict__.update(state)
+        self.element = element() if isinstance(element, type) else element
+        self.basis = Basis(self.mesh, self.element, quadrature=quadrature)
+        self._set_edges()
+        self._lu_cache = None
+        self._shared = {}
+        self._coupling_cache = {}
 
     @property
     def half_width(self) -> float:

@@ -209,6 +209,11 @@ class Plate:
     ``w`` at arbitrary points (m): ``plate.probes(points) @ U``. For fields on the plate's
     quadrature points use ``plate.basis.interpolate(U)``; a second basis with the same
     quadrature, e.g. for a pressure on the same mesh, is ``plate.basis.with_element(...)``.
+
+    A plate pickles (for a spawned process pool or a distributed worker): its mesh, material,
+    assembled matrices, point masses and springs travel; the element (scikit-fem's global
+    elements hold lambdas) travels as its class and the basis as its quadrature, both rebuilt
+    on unpickling, so the copy assembles and evaluates exactly as the original.
     """
 
     def __init__(self, mesh, material: PlateMaterial, element=None, intorder: int | None = None):
@@ -236,6 +241,32 @@ class Plate:
         self._M = plate_mass(material.mass_per_area).assemble(self.basis).tocsr()
         self.point_masses: list[tuple[int, float]] = []
         self.springs: list[tuple[int, float]] = []
+
+    def __copy__(self):
+        """A shallow copy sharing everything, caches included (``copy.copy`` would
+        otherwise go through :meth:`__getstate__`, which drops them)."""
+        other = type(self).__new__(type(self))
+        other.__dict__.update(self.__dict__)
+        return other
+
+    def __getstate__(self) -> dict:
+        """The state to pickle: the element as its class and the basis as its quadrature
+        (``(X, W)``; scikit-fem's global elements hold lambdas, which do not pickle); the
+        cached :attr:`w_dofs` is dropped."""
+        state = self.__dict__.copy()
+        state.pop("w_dofs", None)
+        state["element"] = type(self.element)
+        state["basis"] = self.basis.quadrature
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        """Restore a pickled plate: a fresh element and the basis on the same quadrature."""
+        state = dict(state)
+        element = state.pop("element")()
+        quadrature = state.pop("basis")
+        self.__dict__.update(state)
+        self.element = element
+        self.basis = Basis(self.mesh, element, quadrature=quadrature)
 
     @staticmethod
     def _directions(mesh) -> np.ndarray:
