@@ -16,7 +16,7 @@ import numpy as np
 
 from .. import __version__
 from .._checks import ModelValidityWarning
-from ..fe.plate import table3
+from .table3 import table3
 from ..physics.gas import PAPER_AIR
 from ..physics.parameters import check_validity
 from ..physics.profiles import velocity_profile
