@@ -1,4 +1,10 @@
-"""Input validation shared by the public API: clear errors naming the parameter."""
+"""Input validation shared by the public API: clear errors naming the parameter.
+
+Every check raises ``TypeError`` naming the parameter for a value that is not a number or an
+array of numbers -- a string such as ``"5"``, ``None``, a bool (``True``, ``np.True_``, a
+boolean array or a list holding a bool) -- and ``ValueError`` naming the parameter, its value
+and the valid range for a number out of range.
+"""
 
 from __future__ import annotations
 
@@ -12,6 +18,7 @@ __all__ = [
     "check_nonnegative",
     "check_finite",
     "check_in_range",
+    "as_number_array",
     "ModelValidityWarning",
 ]
 
@@ -20,18 +27,45 @@ class ModelValidityWarning(UserWarning):
     """A parameter lies outside the range where the narrow gap model is accurate."""
 
 
+def _contains_bool(value, depth: int = 0) -> bool:
+    """True if a (nested) list or tuple holds a bool: NumPy would silently make it 0 or 1."""
+    if isinstance(value, (bool, np.bool_)):
+        return True
+    if isinstance(value, (list, tuple)) and depth < 32:
+        return any(_contains_bool(v, depth + 1) for v in value)
+    return False
+
+
 def _as_array(name: str, value) -> np.ndarray:
-    if isinstance(value, bool) or value is None:
-        raise TypeError(f"{name} must be a number, got {value!r}")
+    """``np.asarray(value)``; ``TypeError`` naming ``name`` unless it holds only numbers.
+
+    Strings (``"5"``), bytes, ``None``, bools (``True``, ``np.True_``, boolean arrays, lists
+    holding a bool) and objects are rejected: NumPy would turn ``True`` into 1 and a string
+    would fail later with a message that does not name the parameter.
+    """
+    if value is None:
+        raise TypeError(f"{name} must be a number, got None")
+    if isinstance(value, (str, bytes)):
+        raise TypeError(f"{name} must be a number, not a string: got {value!r} "
+                        "(convert it, e.g. float(value))")
+    if _contains_bool(value):
+        raise TypeError(f"{name} must be a number, not a bool: got {value!r}")
     try:
         arr = np.asarray(value)
     except Exception as exc:  # pragma: no cover - exotic input
         raise TypeError(f"{name} must be a number or array of numbers, got {value!r}") from exc
-    if arr.dtype == object or not (
-        np.issubdtype(arr.dtype, np.number) or np.issubdtype(arr.dtype, np.bool_)
-    ):
-        raise TypeError(f"{name} must be a number or array of numbers, got {value!r}")
+    if np.issubdtype(arr.dtype, np.bool_):
+        raise TypeError(f"{name} must be a number, not a bool: got {value!r}")
+    if arr.dtype == object or not np.issubdtype(arr.dtype, np.number):
+        what = "a string" if arr.dtype.kind in "US" else f"dtype {arr.dtype}"
+        raise TypeError(f"{name} must be a number or array of numbers, got {value!r} ({what})")
     return arr
+
+
+def as_number_array(name: str, value) -> np.ndarray:
+    """Return ``np.asarray(value)`` (real or complex); ``TypeError`` naming ``name`` for strings,
+    bools, ``None`` and other non-numbers."""
+    return _as_array(name, value)
 
 
 def check_finite(name: str, value):

@@ -117,3 +117,67 @@ def test_bad_shear_wave_number(bad):
 def test_bad_gap_coefficients_input(omega, h0, name):
     with pytest.raises(ValueError, match=name):
         gap_coefficients(omega, h0, PAPER_AIR)
+
+
+@pytest.mark.parametrize("s", [1e3, 1e100, 1e154, 1e155, 1e200, 1e300, np.finfo(float).max])
+def test_B_at_huge_shear_wave_numbers_is_eq12(s):
+    # B = 1 - sqrt(2)(1 - i)/s + O(exp(-s/sqrt 2)): the exponential is below 1e-300 here, so
+    # eq. (12) with its first correction is B to the last digit (no NaN from s^2 = inf)
+    b = B(s)
+    assert np.isfinite(b)
+    assert abs(b - (1 - np.sqrt(2) * (1 - 1j) / s)) <= 4e-16  # Re B to rounding of 1
+    assert b.imag == pytest.approx(np.sqrt(2) / s, rel=1e-15)  # Im B to the last digits
+    g, sig, c0 = PAPER_AIR.gamma, PAPER_AIR.sigma, PAPER_AIR.speed_of_sound
+    b_sig = 1 - np.sqrt(2) * (1 - 1j) / (s * sig)  # eq. (12) at s sigma
+    n = 1 / (1 - (g - 1) / g * b_sig)  # eq. (9)
+    assert polytropic_constant(s, sig, g) == pytest.approx(n, rel=1e-15)
+    assert effective_speed_of_sound(s, sig, g, c0) == pytest.approx(
+        c0 * np.sqrt(n * (1 - np.sqrt(2) * (1 - 1j) / s) / g), rel=1e-15)
+
+
+def test_B_vectorised_from_zero_to_the_largest_float():
+    s = np.array([0.0, 1e-3, 1.0, 1e8, 1e155, 1e308])
+    b = B(s)
+    assert np.all(np.isfinite(b)) and b[0] == 0
+    assert abs(b[-1] - 1) == pytest.approx(2e-308, rel=1e-12)
+
+
+def _B_eq8_omega(omega, h0, gas=PAPER_AIR):
+    """Eq. (8) at a complex omega in 80 digits: beta^2 = i omega rho0 h0^2 / mu, either root."""
+    beta = mp.sqrt(1j * mp.mpc(omega) * gas.density * h0**2 / gas.viscosity)
+    return complex(1 + 2 * (1 - mp.cosh(beta)) / (beta * mp.sinh(beta)))
+
+
+@pytest.mark.parametrize("re", [-1.0, -50.0, -2 * np.pi * 300])
+def test_negative_real_axis_is_no_branch_cut(re):
+    """Im B < 0 just above and just below the negative real omega axis is the analytic
+    continuation of eq. (8): B(-conj w) = conj B(w), no branch involved."""
+    gas, h0 = PAPER_AIR, 3e-3
+    above, below = (gap_coefficients(re + 1j * d, h0, gas) for d in (1e-30, -1e-30))
+    for b in (above[0], below[0]):
+        assert b.imag < 0
+        ref = _B_eq8_omega(re, h0)
+        assert abs(b - ref) <= 1e-14 * abs(ref)
+    assert abs(above[0] - below[0]) <= 1e-14 * abs(above[0])  # continuous across the axis
+    # the mirror image of the physical value at omega = |re| (Im B > 0 there, eq. 8)
+    s = float(shear_wave_number(-re, h0, gas))
+    assert above[0] == pytest.approx(np.conj(B(s)), rel=1e-14)
+    assert above[1] == pytest.approx(np.conj(polytropic_constant(s, gas.sigma, gas.gamma)),
+                                     rel=1e-14)
+
+
+def test_reflection_symmetry_and_continuity_in_the_complex_omega_plane():
+    gas, h0 = PAPER_AIR, 4e-3
+    w = np.array([3 + 0.5j, 30 - 2j, 0.2 + 5j, 400 + 40j, 1e-3 + 1e-2j])
+    b, n = gap_coefficients(w, h0, gas)
+    bm, nm = gap_coefficients(-np.conj(w), h0, gas)
+    np.testing.assert_allclose(bm, np.conj(b), rtol=1e-14)
+    np.testing.assert_allclose(nm, np.conj(n), rtol=1e-14)
+    for wk, bk in zip(w, b, strict=True):
+        ref = _B_eq8_omega(wk, h0)
+        assert abs(bk - ref) <= 1e-13 * abs(ref)
+    # across the positive imaginary axis, where sqrt(beta^2) changes sign (B is even in beta)
+    left, right = (gap_coefficients(d + 5j, h0, gas)[0] for d in (-1e-9, 1e-9))
+    assert abs(left - right) < 1e-8 * abs(left)
+    ref = _B_eq8_omega(5j, h0)
+    assert abs(left - ref) < 1e-8 * abs(ref) and abs(ref.imag) < 1e-12 * abs(ref)

@@ -22,7 +22,7 @@ from math import comb, factorial
 
 import numpy as np
 
-from .._checks import check_nonnegative, check_positive
+from .._checks import as_number_array, check_nonnegative, check_positive
 
 __all__ = [
     "B",
@@ -56,16 +56,24 @@ _TANH_OVER_X = np.array(
     ]
 )
 _SERIES_RADIUS = 0.5
+_EXP_I_PI_4 = complex(np.sqrt(0.5), np.sqrt(0.5))  # sqrt(i)
 
 
-def _one_minus_tanhc(x2: np.ndarray) -> np.ndarray:
-    """``1 - tanh(x)/x`` as a function of ``x2 = x^2`` (complex array), without overflow or
-    cancellation: a power series for ``|x| < 1/2``, ``tanh`` from ``exp(-2x)`` above."""
-    x2 = np.asarray(x2, dtype=complex)
-    out = np.empty_like(x2)
-    small = np.abs(x2) < _SERIES_RADIUS**2
+def _one_minus_tanhc(x) -> np.ndarray:
+    """``1 - tanh(x)/x`` of a complex array ``x``, without overflow or cancellation.
+
+    The function is even in ``x``: ``x`` is replaced by ``-x`` where ``Re x < 0``. A power
+    series in ``x^2`` for ``|x| < 1/2``; above, ``tanh x = (1 - t)/(1 + t)`` with
+    ``t = exp(-2x)``, ``|t| <= 1`` (it underflows harmlessly to 0 for ``Re x > 373``, where
+    ``B = 1 - 1/x`` exactly in floating point). ``x`` itself is never squared there, so every
+    finite ``x`` gives a finite result (away from the poles ``x = i pi (k + 1/2)``).
+    """
+    x = np.asarray(x, dtype=complex)
+    x = np.where(x.real < 0, -x, x)
+    out = np.empty_like(x)
+    small = np.abs(x) < _SERIES_RADIUS
     if np.any(small):
-        z = x2[small]
+        z = x[small] ** 2
         # -(c_2 x^2 + c_3 x^4 + ...) by Horner in x^2
         acc = np.zeros_like(z)
         for c in _TANH_OVER_X[:0:-1]:
@@ -73,16 +81,36 @@ def _one_minus_tanhc(x2: np.ndarray) -> np.ndarray:
         out[small] = -acc * z
     big = ~small
     if np.any(big):
-        x = np.sqrt(x2[big])  # principal root: Re x >= 0
-        t = np.exp(-2.0 * x)  # |t| <= 1, underflows harmlessly to 0
-        tanh = (1.0 - t) / (1.0 + t)
-        out[big] = 1.0 - tanh / x
+        xb = x[big]
+        t = np.exp(-2.0 * xb)  # |t| <= 1
+        out[big] = 1.0 - (1.0 - t) / ((1.0 + t) * xb)
     return out
 
 
 def _B_complex(beta2) -> np.ndarray:
-    """B as a function of ``beta^2 = i s^2`` (any complex value): analytic continuation."""
-    return _one_minus_tanhc(np.asarray(beta2, dtype=complex) / 4.0)
+    """B as a function of ``beta^2 = i s^2`` (any complex value): analytic continuation.
+
+    B depends on ``beta^2`` only (it is even in ``beta``): it is a meromorphic function of
+    ``beta^2`` -- of omega -- with no branch cut, so the choice of the root
+    ``x = sqrt(beta^2) / 2`` (the principal one, ``Re x >= 0``) does not matter.
+    """
+    return _one_minus_tanhc(np.sqrt(np.asarray(beta2, dtype=complex)) / 2.0)
+
+
+def _shear_argument(name: str, s) -> np.ndarray:
+    """Validate a shear wave number: real and >= 0, or complex and finite."""
+    arr = as_number_array(name, s)
+    if np.iscomplexobj(arr):
+        if not np.all(np.isfinite(arr)):
+            raise ValueError(f"{name} must be finite, got {s!r}")
+        return arr.astype(complex)
+    check_nonnegative(name, s)
+    return arr.astype(float)
+
+
+def _B_of_s(s: np.ndarray) -> np.ndarray:
+    """B from ``x = s sqrt(i) / 2`` directly (no ``s^2``: no overflow for huge s)."""
+    return _one_minus_tanhc(np.asarray(s) * (_EXP_I_PI_4 / 2.0))
 
 
 def B(s):
@@ -93,23 +121,33 @@ def B(s):
 
     Parameters
     ----------
-    s : float or array_like
-        Shear wave number ``s = h_0 sqrt(rho_0 omega / mu)``, dimensionless, >= 0.
+    s : float, complex or array_like
+        Shear wave number ``s = h_0 sqrt(rho_0 omega / mu)``, dimensionless: real and >= 0,
+        or complex (finite) for a complex frequency. B depends on ``s^2`` only, so any root
+        ``s`` of ``h_0^2 rho_0 omega / mu`` gives the same, analytically continued, value.
 
     Returns
     -------
     complex or ndarray of complex
         B(s). Limits: ``B -> i s^2 / 12`` for ``s -> 0`` (eq. 11, Reynolds),
         ``B -> 1 - sqrt(2) (1 - i) / s`` for ``s -> oo`` (eq. 12). Accurate to about 1e-15
-        relative for every finite s (series below s = sqrt(2), overflow-free above).
+        relative for every finite s up to the largest float (a series below s = 1,
+        ``tanh`` from ``exp(-s sqrt(2 i))`` above; ``s^2`` is never formed there, so
+        s >= 1e155 gives ``1 - sqrt(2) (1 - i) / s``, not NaN).
+
+    Raises
+    ------
+    TypeError
+        ``s`` is not a number (a string, a bool, None).
+    ValueError
+        A real ``s`` is negative, NaN or infinite, or a complex ``s`` is not finite.
 
     Notes
     -----
-    Time convention ``exp(i omega t)``: Im B > 0, the viscous loss.
+    Time convention ``exp(i omega t)``: Im B > 0 for real s > 0, the viscous loss.
     """
-    check_nonnegative("s (shear wave number)", s)
-    s = np.asarray(s, dtype=float)
-    out = _B_complex(1j * s**2)
+    s = _shear_argument("s (shear wave number)", s)
+    out = _B_of_s(s)
     return out[()] if out.ndim == 0 else out
 
 
@@ -117,13 +155,21 @@ def _n_from_B(B_s_sigma, gamma):
     return 1.0 / (1.0 - (gamma - 1.0) / gamma * B_s_sigma)
 
 
+def _check_gamma(gamma) -> None:
+    arr = as_number_array("gamma", gamma)
+    if np.iscomplexobj(arr) or not np.all(np.isfinite(arr)) or not np.all(arr > 1.0):
+        raise ValueError(f"gamma must be > 1 (valid range: (1, inf)), got {gamma!r}")
+
+
 def polytropic_constant(s, sigma: float, gamma: float):
     """Complex polytropic constant n (eq. 9): ``n = [1 - (gamma - 1)/gamma B(s sigma)]^-1``.
 
     Parameters
     ----------
-    s : float or array_like
-        Shear wave number, dimensionless, >= 0.
+    s : float, complex or array_like
+        Shear wave number, dimensionless: real and >= 0, or complex for a complex frequency
+        (continued analytically as in :func:`B`; ``n`` depends on ``s^2`` only, and
+        :func:`gap_coefficients` gives the same n for complex omega).
     sigma : float
         Square root of the Prandtl number, > 0.
     gamma : float
@@ -135,11 +181,19 @@ def polytropic_constant(s, sigma: float, gamma: float):
         n; ``n -> 1`` (isothermal) for ``s -> 0`` and ``n -> gamma`` (adiabatic) for
         ``s -> oo``. From the energy equation (5f) with isothermal walls (6): the mean density
         perturbation is ``p / n``.
+
+    Raises
+    ------
+    TypeError
+        ``s``, ``sigma`` or ``gamma`` is not a number.
+    ValueError
+        ``s`` out of range (see :func:`B`), ``sigma <= 0`` or ``gamma <= 1``.
     """
+    s = _shear_argument("s (shear wave number)", s)
     check_positive("sigma", sigma)
-    if not gamma > 1.0:
-        raise ValueError(f"gamma must be > 1 (valid range: (1, inf)), got {gamma!r}")
-    return _n_from_B(B(np.asarray(s, dtype=float) * sigma), gamma)
+    _check_gamma(gamma)
+    out = _n_from_B(_B_of_s(s * sigma), gamma)
+    return out[()] if np.ndim(out) == 0 else out
 
 
 def effective_speed_of_sound(s, sigma: float, gamma: float, c0: float):
@@ -147,8 +201,8 @@ def effective_speed_of_sound(s, sigma: float, gamma: float, c0: float):
 
     Parameters
     ----------
-    s : float or array_like
-        Shear wave number, dimensionless, >= 0.
+    s : float, complex or array_like
+        Shear wave number, dimensionless, >= 0 (or complex, see :func:`B`).
     sigma : float
         Square root of the Prandtl number, > 0.
     gamma : float
@@ -235,8 +289,29 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL):
     -------
     B, n : complex or ndarray
         Viscous function and polytropic constant, broadcast over omega and h0.
+
+    Raises
+    ------
+    TypeError
+        ``omega`` or ``h0`` is not a number (a string such as ``"5"``, a bool, None).
+    ValueError
+        ``omega`` is zero, not finite, or real and negative; ``h0`` is not > 0; ``model`` is
+        unknown.
+
+    Notes
+    -----
+    B and n are functions of ``beta^2`` (linear in omega) and meromorphic: B has its poles on
+    the positive imaginary omega axis (those of ``tanh(beta / 2)``), n where
+    ``B(s sigma) = gamma / (gamma - 1)``; there is no branch cut anywhere, in particular not
+    along the negative real omega axis. They obey the reflection symmetry of a real-valued
+    time response, ``B(-conj(omega)) = conj(B(omega))`` (and the same for n): for
+    Re omega < 0 -- the mirror image of the physical, Re omega > 0, half-plane -- Im B < 0 on
+    both sides of the negative real axis (``omega = -1 +/- 1e-30j`` rad/s give the same B, the
+    conjugate of B at omega = 1 rad/s). That is the analytic continuation, not a wrong branch;
+    eigenvalue searches need only Re omega >= 0.
     """
     model = Model.parse(model)
+    as_number_array("omega", omega)  # TypeError for "5", True, None
     check_positive("h0", h0, "m")
     om = np.asarray(omega, dtype=complex)
     if not np.all(np.isfinite(om)) or np.any(om == 0):

@@ -12,7 +12,12 @@ import numpy as np
 from .._checks import check_positive, warn_validity
 from .gas import PAPER_AIR, Gas
 
-__all__ = ["DimensionlessParameters", "dimensionless_parameters", "check_validity"]
+__all__ = [
+    "DimensionlessParameters",
+    "dimensionless_parameters",
+    "check_validity",
+    "gap_validity_warnings",
+]
 
 #: Default upper limits used by :func:`check_validity`.
 REDUCED_FREQUENCY_LIMIT = 0.1
@@ -89,6 +94,44 @@ def dimensionless_parameters(
     )
 
 
+def _validity_messages(omega, h0, lx, gas, k_max, g_max, knudsen_max,
+                       frequency_text: str) -> list[str]:
+    """Messages for the violated limits; ``omega`` (rad/s) and ``h0`` (m) may be arrays:
+    the largest omega and h0 enter k and g, the smallest h0 the Knudsen number."""
+    h_max, h_min = float(np.max(h0)), float(np.min(h0))
+    messages = []
+    if omega is not None:
+        om = float(np.max(omega))
+        k = om * h_max / gas.speed_of_sound
+        if k > k_max:
+            messages.append(
+                f"reduced frequency k = omega h0 / c0 = {k:.3g} exceeds {k_max:g} "
+                f"({frequency_text}, h0 = {h_max:.4g} m, c0 = {gas.speed_of_sound:.4g} m/s): "
+                "the gap is not narrow compared with the acoustic wavelength"
+                + ("; the pressure is not uniform across the gap, the model does not apply"
+                   if k > 1 else "")
+            )
+    g = h_max / lx
+    if g > g_max:  # the wording of GapFE's own narrowness warning
+        h_text = f"{h_max}" if np.ndim(h0) == 0 else f"max {h_max:.4g}"
+        messages.append(
+            f"narrowness g = h0 / l = {g:.3g} exceeds {g_max:g} (h0 = {h_text} m, panel "
+            f"half-width l = {lx:.4g} m): the gap is not narrow and the model's edge effects "
+            "are not small" + (". Is h0 in metres?" if g > 1 else "")
+        )
+    kn = gas.mean_free_path() / h_min
+    if kn > knudsen_max:
+        messages.append(
+            f"Knudsen number = mean free path / h0 = {kn:.3g} exceeds "
+            f"{knudsen_max:g} (h0 = {h_min:.4g} m, mean free path = "
+            f"{gas.mean_free_path():.3g} m at p0 = {gas.mean_pressure:.4g} Pa): "
+            "rarefaction (wall slip) is not modelled"
+            + ("; Kn > 1 is free-molecular flow, where the continuum model does not apply"
+               if kn > 1 else "")
+        )
+    return messages
+
+
 def check_validity(
     omega: float,
     h0: float,
@@ -126,6 +169,11 @@ def check_validity(
     -------
     list of str
         One message per violated limit (empty when the model applies).
+
+    See Also
+    --------
+    gap_validity_warnings : the same checks for a frequency in Hz (or none), for arrays of gap
+        widths and frequencies, with a ``stacklevel`` for callers inside the package.
     """
     par = dimensionless_parameters(omega, h0, lx, lx, gas)
     messages = []
@@ -149,4 +197,84 @@ def check_validity(
     if warn:
         for m in messages:
             warn_validity(m)
+    return messages
+
+
+def gap_validity_warnings(
+    h0,
+    half_width: float,
+    gas: Gas = PAPER_AIR,
+    frequency_hz=None,
+    *,
+    stacklevel: int = 1,
+    k_max: float = REDUCED_FREQUENCY_LIMIT,
+    g_max: float = NARROWNESS_LIMIT,
+    knudsen_max: float = KNUDSEN_LIMIT,
+) -> list[str]:
+    """Warn (:class:`~skfem_narrowgap._checks.ModelValidityWarning`) for each dimensionless
+    number of a gap outside the range of the narrow gap model, naming the number.
+
+    Checks the narrowness ``g = h0 / l``, ``l = half_width`` (<= ``g_max``) and the Knudsen number
+    ``mean free path / h0`` (<= ``knudsen_max``), and, when a frequency is given, the reduced
+    frequency ``k = 2 pi f h0 / c0`` (<= ``k_max``). For the finite element gap and the
+    harmonic response: call it once per gap (frequency ``None``) and once per sweep (the
+    frequencies).
+
+    Parameters
+    ----------
+    h0 : float or array_like
+        Gap width(s), m, > 0. For a variable gap give its values (e.g. at the nodes): the
+        largest enters g and k, the smallest the Knudsen number.
+    half_width : float
+        In-plane half-width of the panel, m, > 0: the smallest distance from the centre to an
+        open edge (for a rectangle, the smaller half-length).
+    gas : Gas
+        Gas in the gap (mean free path, speed of sound); default the paper's air.
+    frequency_hz : float or array_like, optional
+        Frequency or frequencies, Hz, real and > 0; the largest is checked. ``None``: the
+        reduced frequency is not checked.
+    stacklevel : int
+        Where the warning points, counted from the caller of this function: 1 (default) is
+        the line calling it, 2 that line's caller (use 2 from inside a constructor or a
+        solver method so that the warning names the user's line), ...
+    k_max, g_max, knudsen_max : float
+        Limits (defaults 0.1, 0.1, 0.01, as :func:`check_validity`).
+
+    Returns
+    -------
+    list of str
+        The messages warned, one per violated limit (empty when the model applies).
+
+    Raises
+    ------
+    TypeError
+        A number is given as a string or bool, or ``gas`` is not a :class:`Gas`.
+    ValueError
+        ``h0``, ``half_width`` or a frequency is not finite and > 0.
+
+    Examples
+    --------
+    >>> import warnings
+    >>> from skfem_narrowgap.physics.parameters import gap_validity_warnings
+    >>> with warnings.catch_warnings(record=True) as w:
+    ...     warnings.simplefilter("always")
+    ...     msgs = gap_validity_warnings(1e-9, 0.49)
+    >>> msgs[0].split(" = ")[0]
+    'Knudsen number'
+    """
+    if not isinstance(gas, Gas):
+        raise TypeError(f"gas must be a Gas, got {type(gas).__name__}")
+    check_positive("h0", h0, "m")
+    check_positive("half_width", half_width, "m")
+    if isinstance(stacklevel, bool) or not isinstance(stacklevel, int) or stacklevel < 1:
+        raise ValueError(f"stacklevel must be an integer >= 1, got {stacklevel!r}")
+    omega, text = None, ""
+    if frequency_hz is not None:
+        check_positive("frequency_hz", frequency_hz, "Hz")
+        omega = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
+        text = f"f = {float(np.max(frequency_hz)):.4g} Hz"
+    messages = _validity_messages(omega, np.asarray(h0, dtype=float), float(half_width), gas,
+                                  k_max, g_max, knudsen_max, text)
+    for m in messages:
+        warn_validity(m, stacklevel=stacklevel + 2)
     return messages
