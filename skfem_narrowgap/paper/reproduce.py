@@ -16,13 +16,13 @@ import numpy as np
 
 from .. import __version__
 from .._checks import ModelValidityWarning
-from .table3 import table3
 from ..physics.gas import PAPER_AIR
 from ..physics.parameters import check_validity
 from ..physics.profiles import velocity_profile
 from .data import FLEXIBLE_PANEL, QUOTED, TABLE_I, TABLE_II
 from .experiments import fe_gap_load_factory, gap_sweep, table1, table2
 from .flexible_panel import QUOTED_ADDED_MASS_KG, flexible_panel_sweep, mesh_refinement
+from .table3 import table3
 
 __all__ = ["run"]
 
