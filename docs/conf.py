@@ -29,6 +29,10 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
+    # MathJax served with the pages instead of from a CDN, so that the formulas render
+    # offline: the package (in the ``docs`` extra) ships MathJax 3, sets ``mathjax_path`` to
+    # its copy and puts it in _static/mathjax of the build.
+    "sphinx-mathjax-offline",
     "sphinx.ext.doctest",
     "sphinx.ext.viewcode",
 ]

@@ -1,4 +1,9 @@
-"""The ``narrowgap`` command line: reproduce the paper, or evaluate the gap parameters."""
+"""The ``narrowgap`` command line: reproduce the paper, or evaluate the gap parameters.
+
+Exit codes: 0 success; 1 the results could not be written (an operating system error); 2 bad
+input (one line ``narrowgap COMMAND: error: ...`` on stderr naming the option, its unit and
+its valid range); 130 interrupted (Ctrl-C: one line on stderr, no traceback).
+"""
 
 from __future__ import annotations
 
@@ -8,18 +13,77 @@ import sys
 
 from . import __version__
 
+#: Exit code of an interrupted command (128 + SIGINT), as shells report it.
+EXIT_INTERRUPTED = 130
+
+#: The ambient state of ``narrowgap parameters`` when only one of --pressure and
+#: --temperature is given: the defaults of :func:`skfem_narrowgap.physics.gas.air`.
+DEFAULT_PRESSURE_PA = 101325.0
+DEFAULT_TEMPERATURE_K = 288.15
+
+#: The positive numbers of ``narrowgap parameters``: option, attribute, unit, meaning.
+_POSITIVE_OPTIONS = (
+    ("--frequency", "frequency", "Hz", "the frequency f"),
+    ("--gap-mm", "gap_mm", "mm", "the mean gap width h0"),
+    ("--half-length", "half_length", "m", "the smallest panel half-length l_x"),
+    ("--pressure", "pressure", "Pa", "the ambient pressure p0"),
+    ("--temperature", "temperature", "K", "the absolute temperature T0"),
+)
+
+
+class UsageError(ValueError):
+    """Bad command-line input; the message names the option (exit code 2)."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An argument parser whose errors are one line: ``PROG: error: MESSAGE (see --help)``."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
+def _check_positive_options(args: argparse.Namespace) -> None:
+    for option, attr, unit, meaning in _POSITIVE_OPTIONS:
+        value = getattr(args, attr)
+        if value is None:
+            continue
+        if not math.isfinite(value) or value <= 0:
+            raise UsageError(f"{option} must be a finite number > 0 {unit} ({meaning}; "
+                             f"valid range (0, inf) {unit}), got {value:g}")
+
+
+def _gas(args: argparse.Namespace):
+    """The gas of ``narrowgap parameters`` and a line describing it.
+
+    Neither --pressure nor --temperature: the paper's air (eq. 21, p0 = 98 928 Pa,
+    T0 = 290 K). Either or both: dry air from physical laws
+    (:func:`~skfem_narrowgap.physics.gas.air`), the missing one at its default
+    (101 325 Pa, 288.15 K).
+    """
+    from .physics.gas import PAPER_AIR, air
+
+    if args.pressure is None and args.temperature is None:
+        gas = PAPER_AIR
+        return gas, (f"gas: the paper's air (eq. 21), p0 = {gas.mean_pressure:.6g} Pa, "
+                     f"T0 = {gas.temperature:g} K")
+    p = DEFAULT_PRESSURE_PA if args.pressure is None else args.pressure
+    t = DEFAULT_TEMPERATURE_K if args.temperature is None else args.temperature
+    gas = air(p, t)
+    return gas, (f"gas: dry air (ideal gas, Sutherland's law), p0 = {gas.mean_pressure:.6g} "
+                 f"Pa, T0 = {gas.temperature:g} K")
+
 
 def _parameters(args: argparse.Namespace) -> int:
-    from .physics.gas import PAPER_AIR, air
     from .physics.narrow_gap import gap_coefficients
     from .physics.parameters import check_validity, dimensionless_parameters
 
-    gas = PAPER_AIR if args.pressure is None else air(args.pressure, args.temperature)
+    _check_positive_options(args)
+    gas, gas_line = _gas(args)
     omega = 2 * math.pi * args.frequency
     h0 = args.gap_mm * 1e-3
     p = dimensionless_parameters(omega, h0, args.half_length, None, gas)
-    print(f"f = {args.frequency:g} Hz, h0 = {args.gap_mm:g} mm, l_x = {args.half_length:g} m, "
-          f"p0 = {gas.mean_pressure:.6g} Pa")
+    print(f"f = {args.frequency:g} Hz, h0 = {args.gap_mm:g} mm, l_x = {args.half_length:g} m")
+    print(gas_line)
     print(f"shear wave number s = {p.s:.6g}")
     print(f"reduced frequency k = {p.k:.6g}")
     print(f"narrowness        g = {p.g:.6g}")
@@ -33,18 +97,31 @@ def _parameters(args: argparse.Namespace) -> int:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .paper.reproduce import run
+    from .paper.reproduce import OutputDirectoryError, run
 
     if args.n_sweep < 2:
-        raise ValueError(f"--n-sweep must be >= 2 (gap widths in the model curves), got "
-                         f"{args.n_sweep}")
-    run(args.out, progress=not args.quiet, n_sweep=args.n_sweep)
+        raise UsageError(f"--n-sweep must be an integer >= 2 (gap widths in the model curves "
+                         f"of figures 5, 6, 8, 9), got {args.n_sweep}")
+    if not args.out.strip():
+        raise UsageError(f"--out must name a directory (for the current one: --out .), got "
+                         f"{args.out!r}")
+    try:
+        run(args.out, progress=not args.quiet, n_sweep=args.n_sweep, overwrite=args.overwrite)
+    except OutputDirectoryError as exc:
+        raise UsageError(exc.describe("--out", "--overwrite")) from None
     return 0
 
 
+def _interrupted(args: argparse.Namespace) -> str:
+    if args.command == "reproduce":
+        return (f"narrowgap reproduce: interrupted; nothing written to {args.out} (what it "
+                f"held before is unchanged)")
+    return f"narrowgap {args.command}: interrupted"
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``narrowgap`` console script."""
-    parser = argparse.ArgumentParser(
+    """Entry point of the ``narrowgap`` console script; returns the exit code."""
+    parser = _Parser(
         prog="narrowgap",
         description="Viscothermal narrow-gap air layers (Beltman et al., 'Air loads on solar "
                     "panels during launch') for scikit-fem. SI units, exp(i omega t).",
@@ -63,10 +140,18 @@ def main(argv: list[str] | None = None) -> int:
                     "(Tables I-III, figures 3, 5, 6, 8, 9, 11, 12, 13 and the added masses "
                     "quoted in the text) and write DIR/report.md (summary table first: the "
                     "paper's value, ours, the difference), DIR/results.json, CSV files and PNG "
-                    "figures (PNGs need matplotlib: pip install 'skfem-narrowgap[figures]'). "
-                    "Takes about half a minute on two cores.")
+                    "figures (PNGs need matplotlib: pip install 'skfem-narrowgap[figures]'), "
+                    "with DIR/narrowgap-manifest.json listing them. Takes about half a minute "
+                    "on two cores. Everything is written to a temporary directory beside DIR "
+                    "and moved into place only when the run has succeeded: a failure or Ctrl-C "
+                    "leaves DIR as it was. A previous reproduction in DIR is replaced as a "
+                    "whole; a directory holding other files is refused unless --overwrite.")
     rep.add_argument("--out", default="reproduction", metavar="DIR",
-                     help="output directory (default: ./reproduction)")
+                     help="output directory, new, empty or holding a previous reproduction "
+                          "(default: ./reproduction)")
+    rep.add_argument("--overwrite", action="store_true",
+                     help="write into DIR although it holds files that no reproduction wrote "
+                          "(those are kept; files of the same names are replaced)")
     rep.add_argument("--quiet", action="store_true", help="no progress lines")
     rep.add_argument("--n-sweep", type=int, default=30, metavar="N",
                      help="gap widths in the model curves of figures 5, 6, 8, 9 (default 30)")
@@ -74,15 +159,20 @@ def main(argv: list[str] | None = None) -> int:
     par = sub.add_parser(
         "parameters", help="dimensionless parameters and B, n for one gap",
         description="Print the shear wave number, reduced frequency, narrowness, B(s) and n for "
-                    "a gap, with validity warnings.")
+                    "a gap, with validity warnings. The gas: without --pressure and "
+                    "--temperature the paper's air (eq. 21: p0 = 98 928 Pa, T0 = 290 K); with "
+                    "either or both, dry air from the ideal-gas and Sutherland laws, the "
+                    f"missing one at {DEFAULT_PRESSURE_PA:g} Pa or {DEFAULT_TEMPERATURE_K:g} K.")
     par.add_argument("--frequency", type=float, required=True, help="frequency f > 0, Hz")
     par.add_argument("--gap-mm", type=float, required=True, help="mean gap width h0 > 0, mm")
     par.add_argument("--half-length", type=float, default=0.5,
-                     help="smallest panel half-length l_x, m (default 0.5)")
+                     help="smallest panel half-length l_x > 0, m (default 0.5)")
     par.add_argument("--pressure", type=float, default=None,
-                     help="ambient pressure, Pa (default: the paper's air, eq. 21)")
-    par.add_argument("--temperature", type=float, default=288.15,
-                     help="temperature with --pressure, K (default 288.15)")
+                     help=f"ambient pressure p0 > 0, Pa (dry air; default: the paper's air, "
+                          f"or {DEFAULT_PRESSURE_PA:g} Pa with --temperature)")
+    par.add_argument("--temperature", type=float, default=None,
+                     help=f"absolute temperature T0 > 0, K (dry air; default: the paper's air, "
+                          f"or {DEFAULT_TEMPERATURE_K:g} K with --pressure)")
     par.set_defaults(func=_parameters)
     args = parser.parse_args(argv)
     if args.command is None:
@@ -90,6 +180,9 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     try:
         return args.func(args)
+    except KeyboardInterrupt:
+        print(_interrupted(args), file=sys.stderr)
+        return EXIT_INTERRUPTED
     except (ValueError, TypeError) as exc:
         print(f"narrowgap {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -1,20 +1,97 @@
-"""`narrowgap reproduce` end to end (small sweeps), and the command line."""
+"""`narrowgap reproduce` end to end (small sweeps): the outputs, the report, and that no result
+is ever lost or mixed (issue 10).
 
+One real reproduction runs per module (fixture ``computed``); the tests of the output
+directory replay its results through :func:`run` with :func:`compute` replaced
+(``replay``), so that each costs the writing only.
+"""
+
+import copy
 import json
+import math
+import os
+import re
+import shutil
 
+import numpy as np
 import pytest
 
 from skfem_narrowgap.cli import main
-from skfem_narrowgap.paper.reproduce import run
+from skfem_narrowgap.paper import reproduce
+from skfem_narrowgap.paper.data import ROTATING_PANEL, TRANSLATING_PANEL
+from skfem_narrowgap.paper.reproduce import MANIFEST, OutputDirectoryError, run
+
+DATA_FILES = {"results.json", "report.md", "table1.csv", "table2.csv", "table3.csv",
+              "flexible_panel.csv"}
 
 
 @pytest.fixture(scope="module")
-def reproduction(tmp_path_factory):
-    out = tmp_path_factory.mktemp("reproduction")
-    run(out, progress=False, n_sweep=4)
+def computed(tmp_path_factory):
+    """One real reproduction: (its directory, the results of the computation, the progress
+    messages)."""
+    out = tmp_path_factory.mktemp("parent") / "reproduction"
+    captured, messages = [], []
+    real = reproduce.compute
+
+    def spy(*args, **kwargs):
+        results = real(*args, **kwargs)
+        captured.append(copy.deepcopy(results))
+        return results
+
+    with pytest.MonkeyPatch.context() as mp:
+        mp.setattr(reproduce, "compute", spy)
+        run(out, progress=messages.append, n_sweep=4)
+    return out, captured[0], messages
+
+
+@pytest.fixture(scope="module")
+def reproduction(computed):
+    return computed[0]
+
+
+@pytest.fixture
+def replay(computed, monkeypatch):
+    """Make :func:`run` replay the module's results instead of computing them; returns a
+    function to change them first."""
+    results = {"value": computed[1]}
+
+    def fake_compute(n_sweep, progress):
+        return copy.deepcopy(results["value"])
+
+    monkeypatch.setattr(reproduce, "compute", fake_compute)
+
+    def change(fn):
+        r = copy.deepcopy(computed[1])
+        fn(r)
+        results["value"] = r
+
+    return change
+
+
+@pytest.fixture
+def no_figures(monkeypatch):
+    """As without matplotlib: no figures (fast)."""
+    monkeypatch.setattr(reproduce, "_plt", lambda: None)
+
+
+def snapshot(d):
+    """{name: bytes} of every file in ``d``."""
+    return {p.name: p.read_bytes() for p in sorted(d.iterdir())}
+
+
+def leftovers(parent):
+    """Temporary directories of a reproduction left in ``parent``."""
+    return [p.name for p in parent.iterdir() if ".tmp-" in p.name]
+
+
+def previous_run(reproduction, tmp_path):
+    """A copy of the module's reproduction as the previous outputs in tmp_path/out."""
+    out = tmp_path / "out"
+    shutil.copytree(reproduction, out)
     return out
 
 
+# -- the outputs -----------------------------------------------------------------------------
 def test_outputs_written(reproduction):
     data = json.loads((reproduction / "results.json").read_text())
     for key in ("table1", "table2", "table3", "figure3", "summary", "figures_5_6",
@@ -33,19 +110,14 @@ def test_outputs_written(reproduction):
     assert report.index("## Summary") < report.index("## Table I")
 
 
-def test_cli_help_and_errors(capsys):
-    with pytest.raises(SystemExit) as e:
-        main(["--help"])
-    assert e.value.code == 0
-    assert "reproduce" in capsys.readouterr().out
-    assert main(["parameters", "--frequency", "5", "--gap-mm", "-3"]) == 2
-    assert "h0" in capsys.readouterr().err
-    assert main(["parameters", "--frequency", "5", "--gap-mm", "3"]) == 0
-    assert "shear wave number" in capsys.readouterr().out
-    assert main(["reproduce", "--out", "/proc/no-such-dir", "--quiet"]) == 1
-    assert "--out" in capsys.readouterr().err
-    assert main(["reproduce", "--n-sweep", "1", "--quiet"]) == 2
-    assert "--n-sweep" in capsys.readouterr().err
+def test_manifest_lists_exactly_the_files_written(reproduction):
+    manifest = json.loads((reproduction / MANIFEST).read_text())
+    assert manifest["written_by"].startswith("skfem-narrowgap reproduce")
+    names = {p.name for p in reproduction.iterdir()}
+    assert set(manifest["files"]) == names
+    assert DATA_FILES | {MANIFEST} <= names
+    assert len([n for n in names if n.endswith(".png")]) == 8
+    assert leftovers(reproduction.parent) == []
 
 
 def test_table3_in_results(reproduction):
@@ -80,3 +152,315 @@ def test_flexible_panel_in_results(reproduction):
                  "fig13_flexible_shear_wave_number.png", "flexible_panel.csv"):
         assert (reproduction / name).stat().st_size > 0
     assert "## Flexible solar panel" in (reproduction / "report.md").read_text()
+
+
+def test_progress_one_report_per_stage_and_per_mesh(computed):
+    messages = computed[2]
+    stages = [m for m in messages if m.startswith("stage ")]
+    assert [m.split(":")[0] for m in stages] == [f"stage {i}/7" for i in range(1, 8)]
+    assert "mesh convergence" in stages[4]
+    i5, i6 = messages.index(stages[4]), messages.index(stages[5])
+    steps = [m for m in messages[i5:i6] if m.startswith("mesh convergence: n = ")]
+    assert [m.split(" done")[0] for m in steps] == ["mesh convergence: n = 16",
+                                                   "mesh convergence: n = 32"]
+    assert "(2/2)" in steps[1]
+
+
+def test_progress_lines_in_a_log(reproduction, tmp_path, replay, no_figures, capsys):
+    run(tmp_path / "out", progress=True, n_sweep=4)
+    err = capsys.readouterr().err.splitlines()
+    assert err[0].startswith("narrowgap reproduce: stage 7/7: figures, CSV, JSON and "
+                             "report.md (")
+    assert "matplotlib is not installed: figures skipped" in err[1]
+    assert re.fullmatch(r"narrowgap reproduce: 7/7, \d+\.\d s", err[2])
+    assert err[3].startswith(f"narrowgap reproduce: wrote {tmp_path / 'out' / 'report.md'}")
+    assert len(err) == 4
+    run(tmp_path / "quiet", progress=False, n_sweep=4)
+    assert capsys.readouterr().err == ""
+
+
+# -- the report ------------------------------------------------------------------------------
+def table_cells(report):
+    """Every cell of the Markdown tables of ``report`` that is a number."""
+    cells = []
+    for line in report.splitlines():
+        if line.startswith("| ") and not line.startswith("|---"):
+            for c in line.strip("| ").split(" | "):
+                if re.fullmatch(r"-?\d+(\.\d+)?(e[-+]\d+)?", c):
+                    cells.append(c)
+    return cells
+
+
+def significant_digits(cell):
+    mantissa = cell.lstrip("-").split("e")[0].replace(".", "").lstrip("0")
+    return len(mantissa.rstrip("0")) if "." not in cell else len(mantissa)
+
+
+def test_report_tables_have_at_most_four_significant_digits(reproduction):
+    report = (reproduction / "report.md").read_text()
+    cells = table_cells(report)
+    assert len(cells) > 300
+    too_long = [c for c in cells if significant_digits(c) > 4 and not c.isdigit()]
+    assert too_long == []
+    # the numbers themselves (model: 15.524 kg, 3.6376 Hz; the paper: 20 kg, 3.223 Hz)
+    assert "| Table I added mass at 3 mm (kg) | 20 | 15.52 | -22.4 |" in report
+    assert re.search(r"\| 3 \| 3\.223 \| 3\.638 \| 12\.9 \|", report)
+
+
+def test_report_says_which_differences_are_expected(reproduction):
+    report = (reproduction / "report.md").read_text()
+    note = report[report.index("## Summary"):report.index("## Definitions")]
+    assert "Which differences are expected" in note
+    assert "fair" in note
+    # Table I: the model's phase resonance 8.1-12.9 % above the measured, damping 0.63-0.93
+    assert "8.1 to 12.9 % above the measured" in note
+    assert "0.63 to 0.93 times the measured" in note
+    # the paper's 20 kg is what the measured 3.223 Hz gives: K / omega^2 - m, from the data
+    e = TRANSLATING_PANEL
+    m_meas = e.n_springs * e.spring_stiffness / (2 * math.pi * 3.223) ** 2 - e.mass
+    assert m_meas == pytest.approx(20.46, abs=0.01)
+    assert f"{m_meas:.1f} kg" in note and "15.5 kg" in note
+    # rotating panel: the stated springs give 10.4 Hz, not the stated 2.96 Hz
+    r = ROTATING_PANEL
+    f_springs = math.sqrt(r.n_springs * r.spring_stiffness * r.spring_arm**2
+                          / r.inertia) / (2 * math.pi)
+    assert f_springs == pytest.approx(10.37, abs=0.01)
+    assert "10.4 Hz, not the stated 2.96 Hz" in note
+    assert "README, note 4" in note
+
+
+def test_report_has_a_caption_under_every_figure(reproduction):
+    report = (reproduction / "report.md").read_text()
+    figures = re.findall(r"!\[(.+?)\]\((.+?)\)\n\n\*(.+?)\*\n", report)
+    assert [f[0] for f in figures] == list(reproduce.FIGURE_FILES)
+    captions = {name: caption for name, _, caption in figures}
+    assert "overdamped" in captions["fig9_rotating_damping.png"]
+    assert "100 %" in captions["fig9_rotating_damping.png"]
+    assert "not drawn separately" in captions["fig5_translating_frequency.png"]
+
+
+@pytest.fixture
+def drawn(monkeypatch):
+    """The curves of each figure saved: {file name: [(label, x, y), ...]}."""
+    import matplotlib.figure
+
+    curves = {}
+    save = matplotlib.figure.Figure.savefig
+
+    def recording(fig, fname, *args, **kwargs):
+        curves[os.path.basename(fname)] = [
+            (ln.get_label(), np.asarray(ln.get_xdata(), float),
+             np.asarray(ln.get_ydata(), float)) for ax in fig.axes for ln in ax.get_lines()]
+        return save(fig, fname, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.figure.Figure, "savefig", recording)
+    return curves
+
+
+def test_no_two_model_curves_coincide(tmp_path, replay, drawn):
+    """Figures 5, 6, 8, 9 drew two model curves within 0.5-2 % of each other (phase resonance
+    and |complex eigenfrequency|; the two damping definitions) under two legend entries."""
+    run(tmp_path / "out", progress=False, n_sweep=4)
+    for name in ("fig5_translating_frequency.png", "fig6_translating_damping.png",
+                 "fig8_rotating_frequency.png", "fig9_rotating_damping.png"):
+        lines = [c for c in drawn[name] if len(c[1]) > 2 and not np.all(c[2] == c[2][0])]
+        for i, (la, xa, ya) in enumerate(lines):
+            for lb, xb, yb in lines[i + 1:]:
+                if xa.shape == xb.shape and np.array_equal(xa, xb):
+                    ok = np.isfinite(ya) & np.isfinite(yb)
+                    assert np.max(np.abs(ya[ok] / yb[ok] - 1)) > 0.02, (name, la, lb)
+
+
+def test_damping_above_100_percent_is_labelled_overdamped(tmp_path, replay, drawn):
+    run(tmp_path / "out", progress=False, n_sweep=4)
+    for label, _, y in drawn["fig9_rotating_damping.png"]:
+        if np.nanmax(y) > 100:
+            assert "overdamped" in label and "100 %" in label
+
+
+# -- the output directory: nothing lost, nothing mixed -----------------------------------------
+def test_a_directory_with_other_files_is_refused_before_computing(tmp_path, monkeypatch):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("my notes")
+    (out / "results.json").write_text("{}")
+
+    def must_not_run(*args, **kwargs):
+        raise AssertionError("computed although the directory is refused")
+
+    monkeypatch.setattr(reproduce, "compute", must_not_run)
+    with pytest.raises(OutputDirectoryError, match=r"holds files that no reproduction wrote "
+                                                   r"\(notes\.txt, results\.json\).*"
+                                                   r"overwrite=True") as e:
+        run(out, progress=False)
+    assert e.value.foreign == ["notes.txt", "results.json"]
+    assert snapshot(out) == {"notes.txt": b"my notes", "results.json": b"{}"}
+    assert leftovers(tmp_path) == []
+
+
+def test_overwrite_writes_beside_other_files_and_keeps_them(tmp_path, replay, no_figures):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "notes.txt").write_text("my notes")
+    run(out, progress=False, overwrite=True)
+    assert (out / "notes.txt").read_text() == "my notes"
+    assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST, "notes.txt"}
+    manifest = json.loads((out / MANIFEST).read_text())
+    assert "notes.txt" not in manifest["files"]
+    with pytest.raises(OutputDirectoryError, match="notes.txt"):  # still not ours
+        run(out, progress=False)
+
+
+@pytest.mark.parametrize("out", ["", "   "])
+def test_the_empty_string_is_not_the_current_directory(tmp_path, monkeypatch, replay, out):
+    monkeypatch.chdir(tmp_path)
+    with pytest.raises(ValueError, match=r"out must name a directory \(for the current one: "
+                                         r"'\.'\)"):
+        run(out, progress=False)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_file_is_not_a_directory(tmp_path, replay):
+    (tmp_path / "f").write_text("x")
+    with pytest.raises(ValueError, match=r"out '.*f' is a file, not a directory"):
+        run(tmp_path / "f", progress=False)
+
+
+def test_a_new_directory_and_its_parents_are_made(tmp_path, replay, no_figures):
+    out = tmp_path / "a" / "b"
+    run(out, progress=False)
+    assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST}
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o777 & ~umask  # not the private temporary mode
+    assert leftovers(out.parent) == []
+
+
+def test_a_symbolic_link_writes_into_its_directory(tmp_path, replay, no_figures):
+    real = tmp_path / "real"
+    real.mkdir()
+    (tmp_path / "link").symlink_to(real)
+    run(tmp_path / "link", progress=False)
+    assert (tmp_path / "link").is_symlink()
+    assert {p.name for p in real.iterdir()} == DATA_FILES | {MANIFEST}
+
+
+def test_beside_not_writable_the_temporary_directory_is_inside(reproduction, tmp_path,
+                                                                replay, no_figures,
+                                                                monkeypatch):
+    """An output directory whose parent cannot be written (or is another filesystem, as a
+    mount point): the temporary directory goes inside it, and is removed."""
+    out = previous_run(reproduction, tmp_path)
+    real_mkdtemp, made = reproduce.tempfile.mkdtemp, []
+
+    def mkdtemp(prefix, dir):
+        if os.path.samefile(dir, tmp_path):
+            raise PermissionError(13, "Permission denied", str(dir))
+        made.append(real_mkdtemp(prefix=prefix, dir=dir))
+        return made[-1]
+
+    monkeypatch.setattr(reproduce.tempfile, "mkdtemp", mkdtemp)
+    run(out, progress=False)
+    assert [os.path.dirname(m) for m in made] == [str(out)]
+    assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST}
+
+
+def test_a_previous_reproduction_is_replaced_as_a_whole(reproduction, tmp_path, replay,
+                                                        no_figures):
+    """The previous run wrote 8 figures; this one none (no matplotlib): they go too."""
+    out = previous_run(reproduction, tmp_path)
+    old = json.loads((out / "results.json").read_text())
+    replay(lambda r: r["table1"][0].update(f_phase_hz=1.25))
+    run(out, progress=False)
+    assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST}
+    new = json.loads((out / "results.json").read_text())
+    assert new["table1"][0]["f_phase_hz"] == 1.25 != old["table1"][0]["f_phase_hz"]
+    assert new["meta"]["figures"] == []
+    assert "| 50 | 7.574 | 1.25 |" in (out / "report.md").read_text()
+    assert leftovers(tmp_path) == []
+
+
+def test_a_reproduction_without_manifest_is_recognised(reproduction, tmp_path, replay,
+                                                       no_figures):
+    """Outputs of a version before the manifest: only our file names and our results.json."""
+    out = previous_run(reproduction, tmp_path)
+    (out / MANIFEST).unlink()
+    run(out, progress=False)
+    assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST}
+    (out / MANIFEST).unlink()
+    (out / "results.json").write_text('{"not": "ours"}')
+    with pytest.raises(OutputDirectoryError):
+        run(out, progress=False)
+
+
+def nan_in_results(r):
+    r["flexible_panel"][3]["xi_pct"] = float("nan")
+
+
+FAILURES = {
+    # a NaN reaching json.dump(..., allow_nan=False), after the CSV files are written
+    "nan": ("results", nan_in_results, ValueError, "Out of range float values"),
+    # a full disk at the third CSV file
+    "disk-full": ("_write_csv", 3, OSError, "No space left on device"),
+    # Ctrl-C while the report is written
+    "ctrl-c": ("_report", 1, KeyboardInterrupt, None),
+}
+
+
+@pytest.mark.parametrize("failure", list(FAILURES))
+def test_a_failure_leaves_the_previous_outputs_untouched(reproduction, tmp_path, replay,
+                                                         no_figures, monkeypatch, failure):
+    out = previous_run(reproduction, tmp_path)
+    before = snapshot(out)
+    target, arg, error, match = FAILURES[failure]
+    if target == "results":
+        replay(arg)
+    else:
+        real, calls = getattr(reproduce, target), []
+
+        def failing(*args, **kwargs):
+            calls.append(1)
+            if len(calls) == arg:
+                raise (error() if error is KeyboardInterrupt
+                       else error(28, "No space left on device"))
+            return real(*args, **kwargs)
+
+        monkeypatch.setattr(reproduce, target, failing)
+    with pytest.raises(error, match=match):
+        run(out, progress=False, n_sweep=4)
+    assert snapshot(out) == before  # byte for byte, no file added or removed
+    assert leftovers(tmp_path) == []
+
+
+def test_ctrl_c_ends_the_command_with_one_line_and_130(reproduction, tmp_path, replay,
+                                                       no_figures, monkeypatch, capsys):
+    out = previous_run(reproduction, tmp_path)
+    before = snapshot(out)
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(reproduce, "_write_json", interrupted)
+    try:
+        code = main(["reproduce", "--out", str(out), "--quiet"])
+    except KeyboardInterrupt:
+        pytest.fail("KeyboardInterrupt escaped main(): a traceback, not one line")
+    assert code == 130
+    err = capsys.readouterr().err
+    assert err == (f"narrowgap reproduce: interrupted; nothing written to {out} (what it held "
+                   "before is unchanged)\n")
+    assert snapshot(out) == before
+    assert leftovers(tmp_path) == []
+
+
+def test_the_command_refuses_other_files_naming_its_options(tmp_path, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "data.csv").write_text("1,2\n")
+    assert main(["reproduce", "--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1
+    assert err.startswith(f"narrowgap reproduce: error: --out '{out}' holds files that no "
+                          "reproduction wrote (data.csv)")
+    assert "pass --overwrite" in err and "overwrite=True" not in err
+    assert (out / "data.csv").read_text() == "1,2\n"

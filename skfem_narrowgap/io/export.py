@@ -13,10 +13,20 @@ or the mode number). The XDMF files carry their data inline as XML (meshio's
 ``data_format="XML"``), so neither h5py nor HDF5 is needed; meshio's plain (non-series) XDMF
 writer always imports h5py, so a single field set in ``.xdmf`` is written as a series of one
 step. Plate and gap meshes may differ, so each goes to its own file.
+
+Paths: a file path must end in the format's suffix (``.vtu``, ``.xdmf``); an existing
+directory (or a path ending in ``/``) instead writes a file of a fixed name inside it
+(:func:`write_fields` ``fields.vtu``, :func:`write_plate` ``plate.vtu``, :func:`write_pressure`
+``pressure.vtu``, :func:`write_series` ``series.xdmf``). The *prefix* of :func:`write_modes`
+and :func:`write_response` names files ``<prefix>_plate.<fmt>`` (``_upper``/``_lower`` for a
+stack) and ``<prefix>_gap.<fmt>``, or, for an existing directory, ``<prefix>/plate.<fmt>`` and
+``<prefix>/gap.<fmt>``; a prefix ending in the format's suffix loses it (``"b.vtu"`` ->
+``b_plate.vtu``, not ``b.vtu_plate.vtu``).
 """
 
 from __future__ import annotations
 
+import os
 from collections.abc import Mapping, Sequence
 from os import PathLike
 from pathlib import Path
@@ -91,10 +101,29 @@ def _point_data(mesh: skfem.Mesh, fields: Mapping[str, np.ndarray], vector: bool
     return out
 
 
-def _path(path, suffixes: Sequence[str]) -> Path:
+#: Suffixes of the formats written, stripped from a file-name prefix (``"b.vtu"`` -> ``"b"``).
+_FORMAT_SUFFIXES = (".vtu", ".xdmf")
+
+
+def _is_directory(path) -> bool:
+    """An existing directory, or a path written with a trailing separator (``"out/"``); the
+    empty string is neither (not the current directory)."""
+    text = os.fspath(path)
+    if not text:
+        return False
+    return Path(path).is_dir() or text.endswith(("/", os.sep))
+
+
+def _path(path, suffixes: Sequence[str], default_name: str) -> Path:
+    """The file to write: ``path`` itself if it ends in one of ``suffixes`` (any case), or
+    ``path / (default_name + suffixes[0])`` if ``path`` is a directory (module docstring)."""
+    if _is_directory(path):
+        return Path(path) / f"{default_name}{suffixes[0]}"
     p = Path(path)
     if p.suffix.lower() not in suffixes:
-        raise ValueError(f"path must end in one of {list(suffixes)}, got {str(path)!r}")
+        raise ValueError(f"path must end in one of {list(suffixes)}, got {str(path)!r} "
+                         f"(or name an existing directory, to write "
+                         f"{default_name}{suffixes[0]} inside it)")
     return p
 
 
@@ -105,7 +134,8 @@ def write_fields(path: str | PathLike, mesh: skfem.Mesh, fields: Mapping[str, np
     Parameters
     ----------
     path : str or path-like
-        ``.vtu`` or ``.xdmf`` (XML inline data, a series of one step).
+        A file ending in ``.vtu`` or ``.xdmf`` (XML inline data, a series of one step), or an
+        existing directory: then ``<path>/fields.vtu`` (the module docstring's path rule).
     mesh : skfem.MeshTri1 or skfem.MeshQuad1
         Coordinates in m.
     fields : mapping of str to ndarray
@@ -113,8 +143,13 @@ def write_fields(path: str | PathLike, mesh: skfem.Mesh, fields: Mapping[str, np
         module docstring.
     vector : bool
         Also write ``<name>_re_vector`` for complex fields (for plate displacements).
+
+    Returns
+    -------
+    Path
+        The file written.
     """
-    p = _path(path, (".vtu", ".xdmf"))
+    p = _path(path, (".vtu", ".xdmf"), "fields")
     points, cells = _cells(mesh)
     data = _point_data(mesh, fields, vector)
     if p.suffix.lower() == ".vtu":
@@ -129,10 +164,12 @@ def write_series(path: str | PathLike, mesh: skfem.Mesh,
                  vector: bool = False) -> Path:
     """Write a series of vertex field sets to an ``.xdmf`` file (XML data, no HDF5).
 
-    ``steps``: pairs ``(time, fields)``, the "time" being e.g. the frequency in Hz or the mode
-    number; ParaView shows them as time steps.
+    ``path``: a file ending in ``.xdmf``, or an existing directory (then
+    ``<path>/series.xdmf``). ``steps``: pairs ``(time, fields)``, the "time" being e.g. the
+    frequency in Hz or the mode number; ParaView shows them as time steps. Returns the file
+    written.
     """
-    p = _path(path, (".xdmf",))
+    p = _path(path, (".xdmf",), "series")
     if not steps:
         raise ValueError("steps must hold at least one (time, fields) pair")
     points, cells = _cells(mesh)
@@ -146,39 +183,64 @@ def write_series(path: str | PathLike, mesh: skfem.Mesh,
 def write_plate(path: str | PathLike, plate: Plate, fields: Mapping[str, np.ndarray] |
                 np.ndarray, name: str = "w") -> Path:
     """Plate displacement DOF vector(s) (m) as vertex fields: a mapping name -> DOF vector,
-    or one DOF vector written as ``name``."""
+    or one DOF vector written as ``name``.
+
+    ``path``: a ``.vtu`` or ``.xdmf`` file, or an existing directory (then
+    ``<path>/plate.vtu``). Returns the file written.
+    """
     if not isinstance(plate, Plate):
         raise TypeError(f"plate must be a Plate, got {type(plate).__name__}")
+    p = _path(path, (".vtu", ".xdmf"), "plate")
     if not isinstance(fields, Mapping):
         fields = {name: fields}
     data = {k: vertex_values(plate.basis, np.asarray(v)) for k, v in fields.items()}
-    return write_fields(path, plate.mesh, data, vector=True)
+    return write_fields(p, plate.mesh, data, vector=True)
 
 
 def write_pressure(path: str | PathLike, gap: GapFE, fields: Mapping[str, np.ndarray] |
                    np.ndarray, name: str = "p") -> Path:
-    """Gap pressure DOF vector(s) (Pa) as vertex fields (mapping or one vector ``name``)."""
+    """Gap pressure DOF vector(s) (Pa) as vertex fields (mapping or one vector ``name``).
+
+    ``path``: a ``.vtu`` or ``.xdmf`` file, or an existing directory (then
+    ``<path>/pressure.vtu``). Returns the file written.
+    """
     if not isinstance(gap, GapFE):
         raise TypeError(f"gap must be a GapFE, got {type(gap).__name__}")
+    p = _path(path, (".vtu", ".xdmf"), "pressure")
     if not isinstance(fields, Mapping):
         fields = {name: fields}
     data = {k: vertex_values(gap.basis, np.asarray(v)) for k, v in fields.items()}
-    return write_fields(path, gap.mesh, data)
+    return write_fields(p, gap.mesh, data)
 
 
-def _outputs(prefix, system: CoupledPanel, fmt: str) -> tuple[list[Path], Path]:
+def _outputs(prefix, system: CoupledPanel, fmt: str,
+             what: str = "fmt") -> tuple[list[Path], Path]:
+    """The plate files and the gap file of ``prefix`` (the rule of the module docstring)."""
     if fmt not in ("vtu", "xdmf"):
         raise ValueError(f"fmt must be 'vtu' or 'xdmf', got {fmt!r}")
-    prefix = Path(prefix)
     names = ["plate"] if len(system.plates) == 1 else ["upper", "lower"]
-    return ([prefix.with_name(f"{prefix.name}_{n}.{fmt}") for n in names],
-            prefix.with_name(f"{prefix.name}_gap.{fmt}"))
+    if _is_directory(prefix):
+        d = Path(prefix)
+        return [d / f"{n}.{fmt}" for n in names], d / f"gap.{fmt}"
+    p = Path(prefix)
+    suffix = p.suffix.lower()
+    if suffix in _FORMAT_SUFFIXES:
+        if suffix != f".{fmt}":
+            raise ValueError(f"prefix {str(prefix)!r} ends in {p.suffix} but {what} is "
+                             f"{fmt!r}: give the prefix without a suffix, or with .{fmt}")
+        p = p.with_suffix("")
+    if not p.name:
+        raise ValueError(f"prefix must name a file prefix or a directory, got {str(prefix)!r}")
+    return ([p.with_name(f"{p.name}_{n}.{fmt}") for n in names],
+            p.with_name(f"{p.name}_gap.{fmt}"))
 
 
 def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledModes,
                 fmt: str = "vtu") -> list[Path]:
     """Complex mode shapes: ``<prefix>_plate.<fmt>`` (or ``_upper``/``_lower`` for a stack)
-    and ``<prefix>_gap.<fmt>``.
+    and ``<prefix>_gap.<fmt>``; a prefix that is an existing directory gives
+    ``<prefix>/plate.<fmt>`` and ``<prefix>/gap.<fmt>``, and a prefix ending in ``.<fmt>``
+    loses it (``"m.vtu"`` -> ``m_plate.vtu``; the other format's suffix is an error).
 
     ``vtu``: one file per mesh with the fields ``mode_1``, ``mode_2``, ... in the order of
     ``modes`` (w in m at unit mean-square displacement; pressure in Pa per unit RMS
@@ -210,7 +272,10 @@ def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledMode
 def write_response(prefix: str | PathLike, system: CoupledPanel, response: HarmonicResponse,
                    indices: Sequence[int] | None = None) -> list[Path]:
     """A harmonic response as XDMF series over frequency ("time" = f in Hz):
-    ``<prefix>_plate.xdmf`` (``w``, m) and ``<prefix>_gap.xdmf`` (``p``, Pa).
+    ``<prefix>_plate.xdmf`` (``w``, m; ``_upper``/``_lower`` for a stack) and
+    ``<prefix>_gap.xdmf`` (``p``, Pa); a prefix that is an existing directory gives
+    ``<prefix>/plate.xdmf`` and ``<prefix>/gap.xdmf``, and a trailing ``.xdmf`` is dropped from
+    a prefix (``.vtu`` is an error: the response is always written as XDMF).
 
     ``indices`` selects frequencies of the sweep (default all); the sweep must have been run
     with ``fields=True``.
@@ -223,7 +288,7 @@ def write_response(prefix: str | PathLike, system: CoupledPanel, response: Harmo
     idx = list(range(nf)) if indices is None else [int(i) for i in indices]
     if any(not 0 <= i < nf for i in idx):
         raise ValueError(f"indices must lie in [0, {nf - 1}], got {indices!r}")
-    plate_paths, gap_path = _outputs(prefix, system, "xdmf")
+    plate_paths, gap_path = _outputs(prefix, system, "xdmf", "the format of write_response")
     written = []
     for pth, pl, U in zip(plate_paths, system.plates, response.displacement, strict=True):
         vals = vertex_values(pl.basis, U.T)
