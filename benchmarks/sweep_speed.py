@@ -46,7 +46,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.sparse.linalg import splu, spsolve
 
-from skfem_narrowgap.coupled.panel import PointForce
+from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import rectangle_mesh
 from skfem_narrowgap.fe.plate import Plate

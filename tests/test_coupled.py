@@ -20,7 +20,8 @@ import pytest
 import scipy.sparse as sp
 from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, asm
 
-from skfem_narrowgap.coupled.panel import BaseMotion, CoupledPanel, OuterPressure, PointForce
+from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
+from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import rectangle_mesh
 from skfem_narrowgap.fe.plate import Plate, PlateMaterial

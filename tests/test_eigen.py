@@ -24,8 +24,9 @@ import numpy as np
 import pytest
 from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, Functional, asm
 
+from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import CoupledModes, coupled_modes
-from skfem_narrowgap.coupled.panel import CoupledPanel, PointForce
+from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import rectangle_mesh
 from skfem_narrowgap.fe.plate import Plate, PlateMaterial, vacuum_modes

@@ -6,8 +6,8 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.coupled.panel import PointForce
 from skfem_narrowgap.fe.plate import vacuum_modes
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
 from skfem_narrowgap.paper.flexible_panel import (

@@ -13,8 +13,9 @@ import pytest
 from meshio.xdmf import TimeSeriesReader
 from skfem import ElementTriP2, MeshTri2
 
+from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.coupled.panel import CoupledPanel, PointForce
+from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import rectangle_mesh
 from skfem_narrowgap.fe.plate import Plate

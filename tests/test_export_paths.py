@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 from meshio.xdmf import TimeSeriesReader
 
+from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.coupled.panel import PointForce
 from skfem_narrowgap.fe.mesh import rectangle_mesh
 from skfem_narrowgap.io.export import (
     write_fields,

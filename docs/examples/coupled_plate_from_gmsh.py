@@ -57,8 +57,9 @@ from pathlib import Path
 
 import numpy as np
 
+from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.coupled.panel import CoupledPanel, PointForce
+from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import load_mesh
 from skfem_narrowgap.fe.plate import Plate, vacuum_modes

@@ -42,40 +42,32 @@ enters as its remainder :math:`G(\omega)`.
 from __future__ import annotations
 
 import copy
-import numbers
 from collections.abc import Sequence
 
 import numpy as np
 import scipy.sparse as sp
 
-from .._checks import check_finite, check_positive
 from ..fe.gap import GapFE
 from ..fe.plate import Plate
-from ..solvers.harmonic import sweep
 from ..solvers.linalg import PERMC_SPEC, ScaledLU, check_omega  # noqa: F401 (PERMC_SPEC: 0.1 path)
 from ..solvers.operator import (
     DofMap,
     Field,
     Remainder,
     SplitOperator,
-    SplitVector,
     Term,
     constant,
     minus_omega_squared,
 )
 from ..solvers.progress import ProgressLike
+from . import response
 from .gap_block import EmbeddedBlock, GapBlock
-from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
 from .results import HarmonicResponse
 
 __all__ = ["CoupledPanel", "GapBlock"]
 
 # PERMC_SPEC and ScaledLU, imported above, were defined here in version 0.1; they live in
 # skfem_narrowgap.solvers.linalg (kept importable from here)
-
-#: The loads a harmonic response takes.
-LOADS = (PointForce, OuterPressure, BaseMotion)
-
 
 def _fixed_dofs(plate: Plate, bcs, name: str) -> np.ndarray:
     """The plate DOFs that ``bcs`` (edge conditions, DOF indices or None) eliminates."""
@@ -375,40 +367,7 @@ class CoupledPanel:
     def load_vector(self, load, omega: complex = 1.0) -> np.ndarray:
         """The right-hand side of T(omega) x = b for one load or a sequence of loads (the
         free-DOF vector, N per unit w-DOF); ``omega`` (rad/s) matters for a base motion."""
-        loads = self._loads(load)
-        plates = [np.zeros(pl.ndofs, dtype=complex) for pl in self.plates]
-        for ld in loads:
-            for i in self._load_plates(ld):
-                plates[i] += ld.vector(self, i, omega)
-        return self.join(plates)
-
-    def _load_plates(self, ld) -> range:
-        if isinstance(ld, BaseMotion):
-            return range(len(self.plates))
-        i = ld.plate
-        if isinstance(i, bool) or not isinstance(i, numbers.Integral) \
-                or not 0 <= i < len(self.plates):
-            raise ValueError(f"{type(ld).__name__}.plate must be an index in "
-                             f"[0, {len(self.plates) - 1}], got {i!r}")
-        return range(int(i), int(i) + 1)
-
-    @staticmethod
-    def _loads(load) -> list:
-        loads = [load] if isinstance(load, LOADS) else list(load) \
-            if isinstance(load, Sequence) else []
-        if not loads or not all(isinstance(ld, LOADS) for ld in loads):
-            raise TypeError("load must be a PointForce, OuterPressure, BaseMotion or a "
-                            f"non-empty sequence of them, got {load!r}")
-        if any(isinstance(ld, BaseMotion) for ld in loads) and len(loads) > 1:
-            raise ValueError("a BaseMotion cannot be combined with other loads (its "
-                             "displacements are absolute); run two sweeps and add them")
-        return loads
-
-    def _rhs(self, loads: list) -> SplitVector:
-        """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion)."""
-        if isinstance(loads[0], BaseMotion):
-            return SplitVector((self.load_vector(loads, 1.0),), (omega_squared,))
-        return SplitVector.fixed(self.load_vector(loads))
+        return response.load_vector(self, response.load_list(load, len(self.plates)), omega)
 
     def harmonic_response(self, frequency_hz, load, *, plate_points=None,
                           pressure_points=None, fields: bool = True,
@@ -437,63 +396,10 @@ class CoupledPanel:
         -------
         HarmonicResponse
         """
-        f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
-        if f.ndim != 1 or f.size == 0:
-            raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
-                             f"{f.shape}")
-        check_positive("frequency_hz", f, "Hz")
-        self.check_plates_unchanged()
-        loads = self._loads(load)
-        outputs, rigid_w = self._outputs(plate_points, pressure_points)
-        result = sweep(self.operator, 2 * np.pi * f, self._rhs(loads), outputs=outputs,
-                       keep_states=fields, progress=progress, label="harmonic response")
-        base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
-        U = P = None
-        if fields:
-            plates, P = self.split(result.states.T)
-            U = [(u + base * r[:, None]).T for u, r in zip(plates, self.rigid_modes,
-                                                            strict=True)]
-            P = P.T
-        w = []
-        for i in range(len(self.plates)):
-            key = f"w {i}"
-            wi = result.outputs.get(key, np.zeros((f.size, 0), dtype=complex))
-            if key in rigid_w:  # absolute displacement: relative plus base
-                wi = wi + base * rigid_w[key]
-            w.append(wi)
-        p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
-        amp = loads[0].amplitude if len(loads) == 1 else 1.0
-        return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp))
-
-    def _outputs(self, plate_points, pressure_points) -> tuple[dict, dict]:
-        """Probe matrices on the unknowns, ``"w i"`` (plate i) and ``"p"`` (pressure), and the
-        probes' values of each plate's rigid translation (for absolute displacements)."""
-        out, rigid = {}, {}
-        for i, pr in enumerate(self._plate_probes(plate_points)):
-            if pr is not None:
-                out[f"w {i}"] = (pr @ self.dofs.restriction(f"plate {i}")).tocsr()
-                rigid[f"w {i}"] = pr @ self.rigid_modes[i]
-        if pressure_points is not None:
-            pts = np.asarray(check_finite("pressure_points", pressure_points), dtype=float)
-            if pts.ndim != 2 or pts.shape[0] != 2:
-                raise ValueError(f"pressure_points must have shape (2, k) (m), got "
-                                 f"{pts.shape}")
-            out["p"] = (self.gap.basis.probes(pts).tocsr()
-                        @ self.dofs.restriction("pressure")).tocsr()
-        return out, rigid
-
-    def _plate_probes(self, plate_points) -> list:
-        npl = len(self.plates)
-        if plate_points is None:
-            return [None] * npl
-        if npl == 1 and not (isinstance(plate_points, list | tuple)
-                             and len(plate_points) == 1 and np.ndim(plate_points[0]) == 2):
-            plate_points = [plate_points]
-        if len(plate_points) != npl:
-            raise ValueError(f"plate_points must give one array (2, k) or None per plate "
-                             f"({npl}), got {len(plate_points)}")
-        return [None if pts is None else self.plates[i].probes(pts)
-                for i, pts in enumerate(plate_points)]
+        return response.harmonic_response(self, frequency_hz, load,
+                                          plate_points=plate_points,
+                                          pressure_points=pressure_points, fields=fields,
+                                          progress=progress)
 
     def __repr__(self) -> str:
         kind = "plate over a wall" if len(self.plates) == 1 else "two plates"

@@ -1,0 +1,141 @@
+"""Harmonic response of a coupled panel: its loads and probes as the right-hand side and the
+outputs of a frequency sweep on the panel's split operator.
+
+SI units, time dependence ``exp(i omega t)``; w positive in +z. The sweep itself is
+:func:`skfem_narrowgap.solvers.harmonic.sweep` (matrices only); this module turns the panel's
+loads (:mod:`~skfem_narrowgap.coupled.loads`) and points into vectors and probe matrices, and
+the sweep's solutions into a :class:`~skfem_narrowgap.coupled.results.HarmonicResponse`.
+"""
+
+from __future__ import annotations
+
+import numbers
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+import scipy.sparse as sp
+
+from .._checks import check_finite, check_positive
+from ..solvers.harmonic import sweep
+from ..solvers.operator import SplitVector
+from ..solvers.progress import ProgressLike
+from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
+from .results import HarmonicResponse
+
+if TYPE_CHECKING:
+    from .panel import CoupledPanel
+
+__all__ = ["LOADS", "load_list", "load_vector", "split_rhs", "probe_outputs",
+           "harmonic_response"]
+
+#: The loads a harmonic response takes.
+LOADS = (PointForce, OuterPressure, BaseMotion)
+
+
+def load_list(load, n_plates: int) -> list:
+    """``load`` (one load or a sequence) as a checked list: loads of the kinds in
+    :data:`LOADS`, each on an existing plate, a base motion alone."""
+    loads = [load] if isinstance(load, LOADS) else list(load) \
+        if isinstance(load, Sequence) else []
+    if not loads or not all(isinstance(ld, LOADS) for ld in loads):
+        raise TypeError("load must be a PointForce, OuterPressure, BaseMotion or a "
+                        f"non-empty sequence of them, got {load!r}")
+    if any(isinstance(ld, BaseMotion) for ld in loads) and len(loads) > 1:
+        raise ValueError("a BaseMotion cannot be combined with other loads (its "
+                         "displacements are absolute); run two sweeps and add them")
+    for ld in loads:
+        _plates_of(ld, n_plates)
+    return loads
+
+
+def _plates_of(ld, n_plates: int) -> range:
+    """The plates a load acts on."""
+    if isinstance(ld, BaseMotion):
+        return range(n_plates)
+    i = ld.plate
+    if isinstance(i, bool) or not isinstance(i, numbers.Integral) or not 0 <= i < n_plates:
+        raise ValueError(f"{type(ld).__name__}.plate must be an index in "
+                         f"[0, {n_plates - 1}], got {i!r}")
+    return range(int(i), int(i) + 1)
+
+
+def load_vector(panel: CoupledPanel, loads: list, omega: complex) -> np.ndarray:
+    """The free-DOF right-hand side of ``loads`` (checked by :func:`load_list`) at omega."""
+    plates = [np.zeros(pl.ndofs, dtype=complex) for pl in panel.plates]
+    for ld in loads:
+        for i in _plates_of(ld, len(panel.plates)):
+            plates[i] += ld.vector(panel, i, omega)
+    return panel.join(plates)
+
+
+def split_rhs(panel: CoupledPanel, loads: list) -> SplitVector:
+    """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion)."""
+    if isinstance(loads[0], BaseMotion):
+        return SplitVector((load_vector(panel, loads, 1.0),), (omega_squared,))
+    return SplitVector.fixed(load_vector(panel, loads, 1.0))
+
+
+def _plate_probes(panel: CoupledPanel, plate_points) -> list:
+    npl = len(panel.plates)
+    if plate_points is None:
+        return [None] * npl
+    if npl == 1 and not (isinstance(plate_points, list | tuple)
+                         and len(plate_points) == 1 and np.ndim(plate_points[0]) == 2):
+        plate_points = [plate_points]
+    if len(plate_points) != npl:
+        raise ValueError(f"plate_points must give one array (2, k) or None per plate "
+                         f"({npl}), got {len(plate_points)}")
+    return [None if pts is None else panel.plates[i].probes(pts)
+            for i, pts in enumerate(plate_points)]
+
+
+def probe_outputs(panel: CoupledPanel, plate_points, pressure_points
+                  ) -> tuple[dict[str, sp.csr_matrix], dict[str, np.ndarray]]:
+    """Probe matrices on the unknowns, ``"w i"`` (plate i) and ``"p"`` (pressure), and the
+    probes' values of each plate's rigid translation (for absolute displacements)."""
+    out, rigid = {}, {}
+    for i, pr in enumerate(_plate_probes(panel, plate_points)):
+        if pr is not None:
+            out[f"w {i}"] = (pr @ panel.dofs.restriction(f"plate {i}")).tocsr()
+            rigid[f"w {i}"] = pr @ panel.rigid_modes[i]
+    if pressure_points is not None:
+        pts = np.asarray(check_finite("pressure_points", pressure_points), dtype=float)
+        if pts.ndim != 2 or pts.shape[0] != 2:
+            raise ValueError(f"pressure_points must have shape (2, k) (m), got {pts.shape}")
+        out["p"] = (panel.gap.basis.probes(pts).tocsr()
+                    @ panel.dofs.restriction("pressure")).tocsr()
+    return out, rigid
+
+
+def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=None,
+                      pressure_points=None, fields: bool = True,
+                      progress: ProgressLike = None) -> HarmonicResponse:
+    """:meth:`CoupledPanel.harmonic_response <skfem_narrowgap.coupled.panel.CoupledPanel.
+    harmonic_response>` (its docstring has the parameters)."""
+    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    if f.ndim != 1 or f.size == 0:
+        raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
+                         f"{f.shape}")
+    check_positive("frequency_hz", f, "Hz")
+    panel.check_plates_unchanged()
+    loads = load_list(load, len(panel.plates))
+    outputs, rigid_w = probe_outputs(panel, plate_points, pressure_points)
+    result = sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads), outputs=outputs,
+                   keep_states=fields, progress=progress, label="harmonic response")
+    base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
+    U = P = None
+    if fields:
+        plates, P = panel.split(result.states.T)
+        U = [(u + base * r[:, None]).T for u, r in zip(plates, panel.rigid_modes, strict=True)]
+        P = P.T
+    w = []
+    for i in range(len(panel.plates)):
+        key = f"w {i}"
+        wi = result.outputs.get(key, np.zeros((f.size, 0), dtype=complex))
+        if key in rigid_w:  # absolute displacement: relative plus base
+            wi = wi + base * rigid_w[key]
+        w.append(wi)
+    p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
+    amp = loads[0].amplitude if len(loads) == 1 else 1.0
+    return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp))
