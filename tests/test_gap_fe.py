@@ -32,7 +32,9 @@ from skfem import (
 )
 
 import skfem_narrowgap.fe.gap as gap_module
+import skfem_narrowgap.fe.gap_matrices as gap_matrices_module
 import skfem_narrowgap.fe.probes as probes_module
+import skfem_narrowgap.fe.wall as wall_module
 from skfem_narrowgap.fe.gap import VEIJOLA, GapFE, edge_elongation
 from skfem_narrowgap.fe.mesh import BoundaryNotFoundError, load_mesh, rectangle_mesh
 from skfem_narrowgap.fe.rigid_fe import RigidGapFE
@@ -127,8 +129,11 @@ def test_assembled_once_for_a_frequency_sweep(monkeypatch):
     variable = GapFE(mesh, h0=lambda x, y: 2e-3 + 1e-3 * x)
     separable = GapFE(mesh, h0=lambda x, y: 2e-3 + 1e-3 * x, model="inviscid")
     calls = []
-    real_asm = gap_module.asm
-    monkeypatch.setattr(gap_module, "asm", lambda *a, **k: calls.append(1) or real_asm(*a, **k))
+    real_asm = gap_matrices_module.asm
+    for module in (gap_module, gap_matrices_module, wall_module):  # every assembly of a gap
+        if hasattr(module, "asm"):
+            monkeypatch.setattr(module, "asm",
+                                lambda *a, **k: calls.append(1) or real_asm(*a, **k))
     for f in (10.0, 20.0, 30.0):
         uniform.force(2 * np.pi * f, 1e-3)
         separable.force(2 * np.pi * f, 1e-3)

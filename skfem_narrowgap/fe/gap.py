@@ -25,34 +25,31 @@ Edges, by boundary name (``mesh.boundaries``):
   beyond the edge with a linear pressure drop to zero): the Robin term R. ``dl`` is given
   (m) or ``"veijola"``: :func:`edge_elongation`.
 
-For the coupled plate--gap model (paper eq. 35) with plate matrices K_s, M_s acting on the
-plate displacement U (basis ``plate_basis``) and ``C = gap.coupling_matrix(plate_basis)``:
+The coupled plate--gap model (paper eq. 35) is :mod:`skfem_narrowgap.coupled.panel`.
 
-    [K_s - omega^2 M_s,   -C^T   ] [U]   [F_ext]
-    [-omega^2 rho0 C,   A(omega) ] [P] = [  0  ],
+A gap ``h0(x, y)`` that varies (a tilted or curved panel) makes B and n vary pointwise
+(:mod:`skfem_narrowgap.fe.gap_matrices`: assembled once where h0 factors out, per frequency
+otherwise); the pointwise B and n assume a slowly varying gap, ``|grad h0| << 1``.
 
-the open pressure DOFs (``gap.open_dofs``) removed; the first row holds the air load C^T P
-on the plate.
-
-A gap ``h0(x, y)`` that varies (a tilted or curved panel) makes B and n vary pointwise; the
-models where the h0 dependence factors out stay assemble-once (inviscid: ``h0 B = h0``;
-Reynolds: ``h0 B = i omega rho0 h0^3 / (12 mu)``; n constant in all but the viscothermal
-model); otherwise the stiffness (and for the viscothermal model also the mass) matrix is
-re-assembled at every frequency. The pointwise B and n assume a slowly varying gap,
-``|grad h0| << 1``.
+The class is the gap's public face; its parts live beside it: edges
+(:mod:`~skfem_narrowgap.fe.edges`), the gap width (:mod:`~skfem_narrowgap.fe.gap_width`),
+the matrices (:mod:`~skfem_narrowgap.fe.gap_matrices`), the wall motion
+(:mod:`~skfem_narrowgap.fe.wall`) and the pressure result
+(:mod:`~skfem_narrowgap.fe.gap_pressure`). What stays here (about 580 lines, over half of
+them numpydoc) is one class whose short methods all work on the same assembled matrices:
+splitting it further would scatter one object's state over several files.
 """
 
 from __future__ import annotations
 
 import copy
-import numbers
 import pickle
 from collections.abc import Iterable, Mapping
 
 import numpy as np
 import scipy.sparse as sp
 import skfem
-from skfem import Basis, asm
+from skfem import Basis
 
 from .._checks import check_positive, warn_validity
 from ..physics.gas import PAPER_AIR, Gas
@@ -60,11 +57,11 @@ from ..physics.narrow_gap import Model, gap_coefficients
 from ..physics.parameters import NARROWNESS_LIMIT
 from ..solvers.linalg import ScaledLU, check_omega
 from ..solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
-from . import forms
 from .edges import VEIJOLA, classify_edges, edge_elongation
+from .gap_matrices import acoustic_modes, assemble_fixed, assemble_varying, edge_bases
 from .gap_pressure import GapPressure
 from .gap_width import gap_width_at, half_width, parse_gap_width
-from .probes import quadrature_coupling, same_mesh
+from .wall import check_dofs, wall_coupling_matrix, wall_load
 
 __all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
 
@@ -266,7 +263,8 @@ class GapFE:
         self.__dict__.update(state)
         self.element = element() if isinstance(element, type) else element
         self.basis = Basis(self.mesh, self.element, quadrature=quadrature)
-        self._set_edges()
+        self._edges = edge_bases(self.basis, self.mesh, self.end_correction,
+                                 None if self.uniform else self.h0, self.gas)
         self._lu_cache = None
         self._shared = {}
         self._coupling_cache = {}
@@ -310,61 +308,18 @@ class GapFE:
         if not self.uniform:  # validated; kept for the per-frequency forms
             self._h0_cells = gap_width_at(self.h0, self.basis)
 
-    def _h0_at(self, basis) -> np.ndarray:
-        return gap_width_at(self.h0, basis)
-
-    def _set_edges(self) -> None:
-        """FacetBasis of each lengthened edge, with h0 and dl at its quadrature points."""
-        self._edges = []
-        for n, dl in self.end_correction.items():
-            fb = self.basis.boundary(np.asarray(self.mesh.boundaries[n]))
-            if self.uniform:
-                self._edges.append((fb, None, dl))
-                continue
-            h = self._h0_at(fb)
-            self._edges.append((fb, h, edge_elongation(h, self.gas) if dl == VEIJOLA
-                                else np.full_like(h, dl)))
-
     def _assemble(self) -> None:
         """K, M, R (or their h0-weighted versions), the rigid-body load vectors: once."""
-        b = self.basis
-        self.K = asm(forms.gap_stiffness, b)
-        self.M = asm(forms.gap_mass, b)
-        x = np.asarray(b.global_coordinates())
-        self.rigid_load_vectors = np.column_stack(
-            [asm(forms.wall_load, b, W=w) for w in (np.ones_like(x[0]), x[0], x[1])])
-        n = b.N
-        self._set_edges()
-        if self.uniform:
-            R = sp.csr_matrix((n, n))
-            for fb, _, dl in self._edges:
-                R = R + asm(forms.edge_mass, fb) / dl
-            self.R = R.tocsr()
-            self._fixed_stiffness, self._fixed_mass = (self.K + self.R).tocsr(), self.M
-        else:
-            self._assemble_variable()
+        self._edges = edge_bases(self.basis, self.mesh, self.end_correction,
+                                 None if self.uniform else self.h0, self.gas)
+        m = assemble_fixed(self.basis, self._edges, self.model,
+                           None if self.uniform else self._h0_cells)
+        self.K, self.M, self.R, self.rigid_load_vectors = m.K, m.M, m.R, m.rigid_load_vectors
+        self._fixed_stiffness, self._fixed_mass = m.stiffness, m.mass
         free = self.free_dofs
         self._fixed_ff = {k: (m[free][:, free] if m is not None else None)
                           for k, m in (("stiffness", self._fixed_stiffness),
                                        ("mass", self._fixed_mass))}
-
-    def _assemble_variable(self) -> None:
-        """The h0-weighted matrices of the models where h0 factors out of B or n."""
-        b = self.basis
-        self.R = None
-        h = self._h0_cells
-        power = {Model.INVISCID: 1, Model.REYNOLDS: 3}.get(self.model)
-        if power is not None:  # h0 B = (scalar of omega) * h0^power
-            S = asm(forms.weighted_stiffness, b, c=h**power)
-            for fb, hf, dl in self._edges:
-                S = S + asm(forms.weighted_mass, fb, c=hf**power / dl)
-            self._fixed_stiffness = S.tocsr()
-        else:
-            self._fixed_stiffness = None
-        if self.model is not Model.VISCOTHERMAL:  # n independent of h0
-            self._fixed_mass = asm(forms.weighted_mass, b, c=h)
-        else:
-            self._fixed_mass = None
 
     # ---------------------------------------------------------------- frequency dependence
     def coefficients(self, omega: complex) -> tuple[complex, complex]:
@@ -398,16 +353,11 @@ class GapFE:
 
     def _varying(self, om: complex) -> tuple[sp.spmatrix | None, sp.spmatrix | None]:
         """Per-frequency assembly of the non-factorable parts (variable gap only)."""
-        b, stiff, mass = self.basis, None, None
-        if not self.uniform and self._fixed_stiffness is None:
-            stiff = asm(forms.variable_gap_stiffness(om, self.gas, self.model), b,
-                        h0=self._h0_cells)
-            for fb, hf, dl in self._edges:
-                stiff = stiff + asm(forms.variable_gap_edge(om, self.gas, self.model), fb,
-                                    h0=hf, dl=dl)
-        if not self.uniform and self._fixed_mass is None:
-            mass = asm(forms.variable_gap_mass(om, self.gas, self.model), b, h0=self._h0_cells)
-        return stiff, mass
+        if self.uniform:
+            return None, None
+        return assemble_varying(om, self.basis, self._edges, self._h0_cells, self.gas,
+                                self.model, stiffness=self._fixed_stiffness is None,
+                                mass=self._fixed_mass is None)
 
     def system_matrix(self, omega: complex) -> sp.csr_matrix:
         """The complex gap matrix ``A(omega)`` (N x N, m) before the open DOFs are removed.
@@ -498,11 +448,8 @@ class GapFE:
             raise ValueError("modes() needs frequency-independent matrices: a uniform gap, "
                              "or a varying gap with the inviscid or Reynolds model")
         if "modes" not in self._shared:
-            from scipy.linalg import eigh
-
-            S = self._fixed_ff["stiffness"].toarray()
-            T = self._fixed_ff["mass"].toarray()
-            self._shared["modes"] = eigh(S, T)
+            self._shared["modes"] = acoustic_modes(self._fixed_ff["stiffness"],
+                                                   self._fixed_ff["mass"])
         return self._shared["modes"]
 
     def modal_scalars(self, omega: complex) -> tuple[complex, complex]:
@@ -560,15 +507,7 @@ class GapFE:
         key = id(basis)
         if key in self._coupling_cache:
             return self._coupling_cache[key][1]
-        if same_mesh(basis.mesh, self.mesh):
-            # share the richer of the two quadratures; DOF numbering follows mesh + element
-            if self.basis.X.shape[-1] >= basis.X.shape[-1]:
-                C = asm(forms.wall_coupling, self.basis.with_element(basis.elem), self.basis)
-            else:
-                C = asm(forms.wall_coupling, basis, basis.with_element(self.element))
-        else:
-            C = quadrature_coupling(self.basis, basis)
-        C = sp.csr_matrix(C)
+        C = wall_coupling_matrix(self.basis, basis)
         self._coupling_cache[key] = (basis, C)
         return C
 
@@ -588,33 +527,8 @@ class GapFE:
             if not isinstance(W, np.ndarray):
                 raise TypeError("basis= applies to a DOF vector W (ndarray) only")
             C = self.coupling_matrix(basis)
-            return C @ self._check_dofs("W", W, C.shape[1], "the given displacement basis")
-        if isinstance(W, numbers.Number) and not isinstance(W, bool):
-            if not np.isfinite(complex(W)):
-                raise ValueError(f"W must be finite (m), got {W!r}")
-            return W * self.rigid_load_vectors[:, 0]
-        if isinstance(W, np.ndarray):
-            return self.M @ self._check_dofs("W", W, self.basis.N, "the pressure basis")
-        if callable(W):
-            x = np.asarray(self.basis.global_coordinates())
-            w = np.broadcast_to(np.asarray(W(x[0], x[1])), self.basis.dx.shape)
-            if not np.all(np.isfinite(w)):
-                raise ValueError("W(x, y) must be finite (m) at every quadrature point")
-            f = asm(forms.wall_load, self.basis, W=np.array(w.real, dtype=float))
-            if np.iscomplexobj(w):
-                f = f + 1j * asm(forms.wall_load, self.basis, W=np.array(w.imag, dtype=float))
-            return f
-        raise TypeError(f"W must be a number, a function W(x, y) or a DOF vector (m), got "
-                        f"{type(W).__name__}")
-
-    @staticmethod
-    def _check_dofs(name: str, v: np.ndarray, n: int, what: str) -> np.ndarray:
-        if v.ndim != 1 or v.shape[0] != n:
-            raise ValueError(f"{name} as a DOF vector on {what} must have shape ({n},), got "
-                             f"{v.shape}")
-        if not np.all(np.isfinite(v)):
-            raise ValueError(f"{name} must be finite, got NaN or inf entries")
-        return v
+            return C @ check_dofs("W", W, C.shape[1], "the given displacement basis")
+        return wall_load(self.basis, self.M, self.rigid_load_vectors[:, 0], W)
 
     def load_vector(self, omega: complex, W, basis: skfem.CellBasis | None = None) -> np.ndarray:
         """Right-hand side ``omega^2 rho0 int W v dA`` (N/m) for the wall motion W, see
