@@ -12,12 +12,13 @@ import math
 import os
 import re
 import shutil
+import tempfile
 
 import numpy as np
 import pytest
 
 from skfem_narrowgap.cli import main
-from skfem_narrowgap.paper import reproduce
+from skfem_narrowgap.paper import figures, reproduce
 from skfem_narrowgap.paper.data import ROTATING_PANEL, TRANSLATING_PANEL
 from skfem_narrowgap.paper.reproduce import MANIFEST, OutputDirectoryError, run
 
@@ -71,7 +72,7 @@ def replay(computed, monkeypatch):
 @pytest.fixture
 def no_figures(monkeypatch):
     """As without matplotlib: no figures (fast)."""
-    monkeypatch.setattr(reproduce, "_plt", lambda: None)
+    monkeypatch.setattr(figures, "pyplot", lambda: None)
 
 
 def snapshot(d):
@@ -351,7 +352,7 @@ def test_beside_not_writable_the_temporary_directory_is_inside(reproduction, tmp
     """An output directory whose parent cannot be written (or is another filesystem, as a
     mount point): the temporary directory goes inside it, and is removed."""
     out = previous_run(reproduction, tmp_path)
-    real_mkdtemp, made = reproduce.tempfile.mkdtemp, []
+    real_mkdtemp, made = tempfile.mkdtemp, []
 
     def mkdtemp(prefix, dir):
         if os.path.samefile(dir, tmp_path):
@@ -359,7 +360,7 @@ def test_beside_not_writable_the_temporary_directory_is_inside(reproduction, tmp
         made.append(real_mkdtemp(prefix=prefix, dir=dir))
         return made[-1]
 
-    monkeypatch.setattr(reproduce.tempfile, "mkdtemp", mkdtemp)
+    monkeypatch.setattr(tempfile, "mkdtemp", mkdtemp)
     run(out, progress=False)
     assert [os.path.dirname(m) for m in made] == [str(out)]
     assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST}
@@ -403,7 +404,7 @@ FAILURES = {
     # a full disk at the third CSV file
     "disk-full": ("_write_csv", 3, OSError, "No space left on device"),
     # Ctrl-C while the report is written
-    "ctrl-c": ("_report", 1, KeyboardInterrupt, None),
+    "ctrl-c": ("report_markdown", 1, KeyboardInterrupt, None),
 }
 
 

@@ -37,6 +37,16 @@ class Sweep:
         (:meth:`SplitOperator.residual_norm`), or NaN when not checked.
     seconds : float
         Wall time, s.
+    error_estimate : ndarray or None
+        Estimated relative error of the outputs (of the state when there are none) at each
+        frequency: a reduced model's estimate (:mod:`skfem_narrowgap.solvers.rom`), or the
+        scaled residual of a direct solve; None when not computed.
+    factorizations : int
+        Sparse LU factorizations made.
+    direct : ndarray
+        Indices of the frequencies solved directly (all of them for :func:`sweep`).
+    basis_size : int
+        Size of the reduced basis (0 for a direct sweep).
     """
 
     omega: np.ndarray
@@ -44,6 +54,10 @@ class Sweep:
     outputs: dict[str, np.ndarray]
     residual: np.ndarray
     seconds: float
+    error_estimate: np.ndarray | None = None
+    factorizations: int = 0
+    direct: np.ndarray | None = None
+    basis_size: int = 0
 
 
 def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
@@ -104,4 +118,6 @@ def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
         report(i + 1, om.size, float(abs(w)) / (2 * np.pi))
     report.close()
     out = {k: np.array(v) for k, v in ys.items()}
-    return Sweep(om, states, out, res, time.perf_counter() - t0)
+    return Sweep(om, states, out, res, time.perf_counter() - t0,
+                 error_estimate=res if check_residual else None, factorizations=om.size,
+                 direct=np.arange(om.size))

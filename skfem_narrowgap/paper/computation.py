@@ -1,0 +1,218 @@
+"""The computation of ``narrowgap reproduce``: every benchmark of the paper, in stages
+(:data:`STAGES`), as one dictionary of plain rows (:func:`compute`); writing nothing.
+
+:func:`compute` and :data:`STAGES` are importable from :mod:`skfem_narrowgap.paper.reproduce`
+as well.
+"""
+
+from __future__ import annotations
+
+import warnings
+from collections.abc import Callable
+
+import numpy as np
+
+from .. import __version__
+from .._checks import ModelValidityWarning
+from ..physics.gas import PAPER_AIR
+from ..physics.parameters import check_validity
+from ..physics.profiles import velocity_profile
+from ..solvers.progress import Progress
+from .data import FLEXIBLE_PANEL, QUOTED, TABLE_I, TABLE_II
+from .experiments import fe_gap_load_factory, gap_sweep, table1, table2
+from .flexible_panel import QUOTED_ADDED_MASS_KG, flexible_panel_sweep, mesh_refinement
+from .table3 import table3
+
+__all__ = ["compute", "STAGES", "Stages", "FE_GAP", "FLEXIBLE_REFINEMENT", "FE_KEYS",
+           "figure3_data", "check_n_sweep"]
+
+#: The finite element gap of Tables I and II: 16 x 16 biquadratic elements, open edges.
+FE_GAP = {"n_elements": 16, "element": "Q2"}
+#: Meshes (elements per side, plate and gap) of the flexible-panel convergence check.
+FLEXIBLE_REFINEMENT = (16, 32)
+#: Results of the finite element gap added to each row with the suffix ``_fe``.
+FE_KEYS = ("f_phase_hz", "f_eig_hz", "xi_eig_pct")
+
+#: The stages of :func:`~skfem_narrowgap.paper.reproduce.run`, one progress report each.
+STAGES = (
+    "Tables I and II: rigid panels, series solution",
+    "Tables I and II: rigid panels, finite element gap "
+    f"({FE_GAP['n_elements']} x {FE_GAP['n_elements']} {FE_GAP['element']})",
+    "Table III: vacuum modes of the flexible panel (16, 32, 64 elements and Levy exact)",
+    "flexible panel (section 4.4): first coupled mode against gap width, 16 x 16",
+    f"flexible panel: mesh convergence at 3 and 10 mm, n = {FLEXIBLE_REFINEMENT}",
+    "figure 3 and the model curves of figures 5, 6, 8, 9",
+    "figures, CSV, JSON and report.md",
+)
+
+
+class Stages:
+    """Progress of :func:`~skfem_narrowgap.paper.reproduce.run`: one report per stage, messages
+    inside a stage.
+
+    ``progress`` True: :class:`~skfem_narrowgap.solvers.progress.Progress` (a tqdm bar on a
+    terminal, plain lines in a log); False or None: silent; a callable(str): called with
+    each message.
+    """
+
+    def __init__(self, progress, total: int):
+        self.total, self.done = total, 0
+        if progress is None or isinstance(progress, bool):
+            self._say = None
+            self._bar = Progress(bool(progress), "narrowgap reproduce", total=total)
+        elif callable(progress):
+            self._say, self._bar = progress, None
+        else:
+            raise TypeError(f"progress must be True, False, None or a callable(str), got "
+                            f"{progress!r}")
+
+    def say(self, message: str) -> None:
+        """A message inside the current stage."""
+        if self._bar is None:
+            self._say(message)
+        else:
+            self._bar.note(message)
+
+    def start(self, k: int) -> None:
+        """Stage ``k`` (0-based index into :data:`STAGES`) begins."""
+        self.say(f"stage {k + 1}/{len(STAGES)}: {STAGES[k]}")
+
+    def end(self, k: int) -> None:
+        """Stage ``k`` is done."""
+        self.done = k + 1
+        if self._bar is not None:
+            self._bar(self.done, self.total)
+
+    def close(self) -> None:
+        """The run is over (the bar, if any, is closed)."""
+        if self._bar is not None:
+            self._bar.close()
+
+
+def figure3_data(s_values=(0.5, 10.0, 100.0), n: int = 201) -> dict:
+    """``|u(z)| / max |u|`` across the gap for the shear wave numbers of figure 3."""
+    z = np.linspace(0.0, 1.0, n)
+    out = {"z": z, "profiles": {}}
+    for s in s_values:
+        u = np.abs(velocity_profile(z, s))
+        out["profiles"][f"{s:g}"] = u / u.max()
+    return out
+
+
+def _summary(results: dict) -> list[dict]:
+    t1 = {r["h0_mm"]: r for r in results["table1"]}
+    t2 = {r["h0_mm"]: r for r in results["table2"]}
+    items = []
+
+    def add(quantity, paper, ours, note=""):
+        diff = None if paper is None or ours is None else 100 * (ours - paper) / paper
+        items.append({"quantity": quantity, "paper": paper, "ours": ours,
+                      "difference_pct": diff, "note": note})
+
+    add("Table I added mass at 3 mm (kg)", QUOTED["translating_added_mass_3mm_kg"],
+        t1[3.0]["added_mass_kg"], "from the phase-resonance shift")
+    add("Table II added inertia at 3 mm (kg m^2)", QUOTED["rotating_added_inertia_3mm_kgm2"],
+        t2[3.0]["added_inertia_kgm2"], "from the phase-resonance shift")
+    for tname, t, meas in (("I", t1, TABLE_I), ("II", t2, TABLE_II)):
+        for h0_mm, f, xi in (meas[0], meas[-1]):
+            r = t[float(h0_mm)]
+            add(f"Table {tname} f_n at {h0_mm} mm (Hz), measured", f, r["f_phase_hz"],
+                "model: phase resonance")
+            add(f"Table {tname} ξ at {h0_mm} mm (%), measured", xi, r["xi_eig_pct"],
+                "model: complex eigenvalue")
+    fp = {r["h0_mm"]: r for r in results.get("flexible_panel", [])}
+    for h0_mm, quoted in sorted(QUOTED_ADDED_MASS_KG.items(), reverse=True):
+        if float(h0_mm) in fp:
+            add(f"Flexible panel generalized added mass at {h0_mm} mm (kg)", quoted,
+                fp[float(h0_mm)]["added_mass_kg"], "unit mean-square mode, 16 x 16")
+    for r in results.get("table3", []):
+        add(f"Table III mode {r['mode']} (Hz), Blevins", r["blevins_hz"], r["exact_hz"],
+            "ours: exact Levy solution")
+        add(f"Table III mode {r['mode']} (Hz), B2000 16x16", r["b2000_hz"], r["fe_hz"],
+            "ours: BFS 16 x 16")
+    return items
+
+
+def _flexible_rows(say: Callable[[str], None]) -> list[dict]:
+    """The flexible-panel sweep with the validity warnings of each gap (at f1)."""
+    rows = flexible_panel_sweep(progress=say)
+    for r in rows:
+        r["validity_warnings"] = check_validity(2 * np.pi * r["f1_hz"], r["h0_mm"] * 1e-3,
+                                                FLEXIBLE_PANEL["ly"], PAPER_AIR, warn=False)
+    return rows
+
+
+def compute(n_sweep: int = 30, progress: bool | Callable[[str], None] | None = False) -> dict:
+    """Every benchmark of :func:`~skfem_narrowgap.paper.reproduce.run`, writing nothing.
+
+    Parameters
+    ----------
+    n_sweep : int
+        Number of gap widths in the model curves of figures 5, 6, 8, 9 (>= 2).
+    progress : bool, None or callable(str)
+        As for :func:`~skfem_narrowgap.paper.reproduce.run`: one report per stage (all of
+        :data:`STAGES` but the last, the writing) and messages inside the stages.
+
+    Returns
+    -------
+    dict
+        The content of ``results.json`` without ``meta["run_time_s"]`` and
+        ``meta["figures"]``.
+    """
+    stages = progress if isinstance(progress, Stages) else Stages(progress, len(STAGES) - 1)
+    n_sweep = check_n_sweep(n_sweep)
+    say = stages.say
+    results: dict = {"meta": {"version": __version__, "units": "SI",
+                              "time_convention": "exp(i omega t)"}}
+    stages.start(0)
+    results["table1"] = table1(progress=say)
+    results["table2"] = table2(progress=say)
+    stages.end(0)
+    stages.start(1)
+    for key, fn, kind in (("table1", table1, "translating"), ("table2", table2, "rotating")):
+        with warnings.catch_warnings():  # the series rows list the same validity warnings
+            warnings.simplefilter("ignore", ModelValidityWarning)
+            fe_rows = fn(gap_load_factory=fe_gap_load_factory(kind, **FE_GAP),
+                         progress=lambda m: say(f"{m}, finite element gap"))
+        for row, fe in zip(results[key], fe_rows, strict=True):
+            for k in FE_KEYS:
+                row[f"{k.removesuffix('_hz').removesuffix('_pct')}_fe"
+                    + ("_hz" if k.endswith("_hz") else "_pct")] = fe[k]
+    stages.end(1)
+    stages.start(2)
+    results["table3"] = [{**r, "label": list(r["label"]),
+                          "fe_hz_by_mesh": {str(n): f for n, f in r["fe_hz_by_mesh"].items()}}
+                         for r in table3()]
+    stages.end(2)
+    stages.start(3)
+    results["flexible_panel"] = _flexible_rows(say)
+    stages.end(3)
+    stages.start(4)
+    # one mesh at a time (the same computation as all at once) to report each step
+    results["flexible_refinement"] = []
+    for i, n in enumerate(FLEXIBLE_REFINEMENT):
+        rows = mesh_refinement((3, 10), (n,))
+        results["flexible_refinement"] += rows
+        say(f"mesh convergence: n = {n} done ({i + 1}/{len(FLEXIBLE_REFINEMENT)}), f1 = "
+            + ", ".join(f"{r['f1_hz']:.5g} Hz at {r['h0_mm']:g} mm" for r in rows))
+    stages.end(4)
+    stages.start(5)
+    results["figure3"] = figure3_data()
+    sweeps = {}
+    h0 = np.geomspace(2.5e-3, 60e-3, n_sweep)
+    for kind in ("translating", "rotating"):
+        say(f"model curves over gap width: {kind} panel ({n_sweep} gaps)")
+        sweeps[kind] = gap_sweep(kind, h0)
+    results["figures_5_6"] = sweeps["translating"]
+    results["figures_8_9"] = sweeps["rotating"]
+    results["summary"] = _summary(results)
+    stages.end(5)
+    return results
+
+
+def check_n_sweep(n_sweep) -> int:
+    """``n_sweep`` as an int; ValueError unless it is an integer >= 2 (a bool is not)."""
+    if isinstance(n_sweep, bool) or not isinstance(n_sweep, int | np.integer) or n_sweep < 2:
+        raise ValueError(f"n_sweep must be an integer >= 2 (gap widths in the model curves), "
+                         f"got {n_sweep!r}")
+    return int(n_sweep)

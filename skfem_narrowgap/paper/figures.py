@@ -1,0 +1,200 @@
+"""The figures of ``narrowgap reproduce`` (PNG, with matplotlib, the ``figures`` extra): figure 3,
+the model curves with the measurements of figures 5, 6, 8, 9, and the flexible panel of
+figures 11-13, each with the caption the report prints under it.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from pathlib import Path
+
+import numpy as np
+
+from .data import TABLE_I, TABLE_II
+
+__all__ = ["FIGURE_FILES", "pyplot", "write_figures"]
+
+#: The figures, in the order of the report.
+FIGURE_FILES = ("fig3_velocity_profiles.png", "fig5_translating_frequency.png",
+                "fig6_translating_damping.png", "fig8_rotating_frequency.png",
+                "fig9_rotating_damping.png", "fig11_flexible_frequency.png",
+                "fig12_flexible_damping.png", "fig13_flexible_shear_wave_number.png")
+
+#: The rigid panels: (key, measured table, figure numbers, label, table name).
+_RIGID = (
+    ("translating", TABLE_I, (5, 6), "translating panel", "Table I"),
+    ("rotating", TABLE_II, (8, 9), "rotating panel", "Table II"),
+)
+
+#: Figures 12 and 13: (key, log scale, y label, title, file name, caption).
+_FLEXIBLE_CURVES = (
+    ("xi_pct", True, "ξ (%)", "Figure 12: damping of the first mode",
+     "fig12_flexible_damping.png",
+     "Figure 12: damping ratio ξ = Im ω1/|ω1| of the first coupled mode of the flexible "
+     "panel against the gap width (the inviscid model has none)."),
+    ("shear_wave_number", False, "s at the eigenfrequency",
+     "Figure 13: shear wave number", "fig13_flexible_shear_wave_number.png",
+     "Figure 13: shear wave number s = h0 √(ρ0 |ω1| / μ) at the first eigenfrequency of "
+     "the flexible panel against the gap width: the lower s, the more viscosity and heat "
+     "conduction matter."),
+)
+
+#: A drawn figure: (matplotlib figure, file name, caption).
+_Drawn = tuple[object, str, str]
+
+
+def pyplot():
+    """:mod:`matplotlib.pyplot` on the Agg backend, or None if matplotlib is not installed."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+    except ImportError:
+        return None
+    return plt
+
+
+def write_figures(out: Path, results: dict,
+                  say: Callable[[str], None]) -> list[tuple[str, str]]:
+    """Write the PNG figures into ``out``; return (file name, caption) pairs."""
+    plt = pyplot()
+    if plt is None:
+        say("matplotlib is not installed: figures skipped "
+            "(pip install 'skfem-narrowgap[figures]')")
+        return []
+    written = []
+    for fig, name, caption in _drawn(plt, results):
+        fig.tight_layout()
+        fig.savefig(out / name, dpi=120)
+        plt.close(fig)
+        written.append((name, caption))
+    return written
+
+
+def _drawn(plt, results: dict) -> Iterator[_Drawn]:
+    """The figures in the order of the report, each drawn after the previous one is saved."""
+    yield _figure3(plt, results["figure3"])
+    sweeps = {"translating": results["figures_5_6"], "rotating": results["figures_8_9"]}
+    for key, measured, fnum, label, table in _RIGID:
+        sw = {k: np.array(v, dtype=float) for k, v in sweeps[key].items()}  # None -> nan
+        meas = np.array(measured)
+        yield _rigid_frequency(plt, sw, meas, key, fnum[0], label, table)
+        yield _rigid_damping(plt, sw, meas, key, fnum[1], label, table)
+    fp = {k: np.array([r[k] for r in results["flexible_panel"]], dtype=float)
+          for k in ("h0_mm", "f1_hz", "f1_inviscid_hz", "xi_pct", "shear_wave_number",
+                    "f_vacuum_hz")}
+    yield _flexible_frequency(plt, fp)
+    for curve in _FLEXIBLE_CURVES:
+        yield _flexible_curve(plt, fp, *curve)
+
+
+def _max_rel_diff(a, b) -> float:
+    """Largest |a/b - 1| where both are defined (NaN entries skipped)."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    ok = np.isfinite(a) & np.isfinite(b)
+    return float(np.max(np.abs(a[ok] / b[ok] - 1))) if ok.any() else 0.0
+
+
+def _figure3(plt, f3: dict) -> _Drawn:
+    """Figure 3: the velocity profiles across the gap."""
+    fig, ax = plt.subplots(figsize=(5, 4))
+    for s, u in f3["profiles"].items():
+        ax.plot(u, f3["z"], label=f"s = {s}")
+    ax.set_xlabel("|u| / max |u|")
+    ax.set_ylabel("z = z̄ / h0")
+    ax.set_title("Figure 3: velocity profile in the gap")
+    ax.legend()
+    return (fig, FIGURE_FILES[0],
+            "Figure 3: amplitude of the velocity across the gap (z = 0 and 1 the walls), scaled "
+            "to its maximum, for the shear wave numbers s of the paper's figure: nearly "
+            "parabolic (viscous) at s = 0.5, a flat core between thin boundary layers "
+            "(inertial) at s = 100.")
+
+
+def _rigid_frequency(plt, sw: dict, meas: np.ndarray, key: str, fnum: int, label: str,
+                     table: str) -> _Drawn:
+    """Figure 5 or 8: the eigenfrequency of a rigid panel against the gap width."""
+    # |omega_e| / 2 pi and the phase resonance coincide to a fraction of a percent: one
+    # curve, the phase resonance (what the experiments measured), with the bound in the
+    # legend (two curves drawn on top of each other looked like one under two labels)
+    df = _max_rel_diff(sw["f_eig_hz"], sw["f_phase_hz"])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(sw["h0_mm"], sw["f_phase_hz"], "-",
+            label=f"model, phase resonance\n(|complex eigenfrequency| within "
+                  f"{100 * df:.2g} %)")
+    ax.plot(sw["h0_mm"], sw["f_inviscid_hz"], "--", label="inviscid (B = 1, n = γ)")
+    ax.plot(meas[:, 0], meas[:, 1], "s", color="C2", mfc="none",
+            label=f"measured ({table})")
+    ax.set_xlabel("h0 (mm)")
+    ax.set_ylabel("f_n (Hz)")
+    ax.set_title(f"Figure {fnum}: eigenfrequency, {label}")
+    ax.legend(fontsize="small")
+    return (fig, f"fig{fnum}_{key}_frequency.png",
+            f"Figure {fnum}: eigenfrequency of the {label} against the gap width. Solid: "
+            "the model's phase resonance, the frequency the experiments measured; the "
+            f"modulus of the complex eigenfrequency |ω_e|/2π lies within {100 * df:.2g} % "
+            "of it over the whole range, so it is not drawn separately. Dashed: the "
+            f"inviscid model (B = 1, n = γ). Squares: measured ({table}).")
+
+
+def _rigid_damping(plt, sw: dict, meas: np.ndarray, key: str, fnum: int, label: str,
+                   table: str) -> _Drawn:
+    """Figure 6 or 9: the damping ratio of a rigid panel against the gap width."""
+    # likewise xi_phase = Im D / 2K at the phase resonance and xi_eig: one curve, xi_eig;
+    # xi_phase only where the mode is overdamped (no complex root), where it passes 100 %
+    dx = _max_rel_diff(sw["xi_phase_pct"], sw["xi_eig_pct"])
+    over = ~np.isfinite(sw["xi_eig_pct"])
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.semilogy(sw["h0_mm"], sw["xi_eig_pct"], "-",
+                label=f"model, complex eigenvalue\n(Im D/2K at phase resonance within "
+                      f"{100 * dx:.2g} %)")
+    caption = (f"Figure {fnum}: damping ratio of the {label} against the gap width. "
+               "Solid: the model's ξ_eig = Im ω_e/|ω_e| from the complex eigenvalue; "
+               "ξ_phase = Im D/(2K) at the phase resonance lies within "
+               f"{100 * dx:.2g} % of it wherever both exist and is not drawn there. ")
+    if over.any():
+        h_over = float(sw["h0_mm"][over].max())
+        ax.semilogy(sw["h0_mm"][over], sw["xi_phase_pct"][over], "x:", color="C3",
+                    label="model overdamped, no complex root:\nIm D/2K at phase "
+                          "resonance (> 100 %)")
+        ax.axhline(100.0, color="0.5", lw=0.8, ls="-.", label="ξ = 100 % (critical)")
+        caption += (f"For h0 up to {h_over:.3g} mm the model's mode is overdamped: it has "
+                    "no complex eigenvalue and the solid curve ends. The crosses there are "
+                    "ξ_phase, a measure of the loss at the phase resonance rather than the "
+                    "damping ratio of a free vibration, which passes 100 % (up to "
+                    f"{np.nanmax(sw['xi_phase_pct'][over]):.0f} %). ")
+    ax.semilogy(meas[:, 0], meas[:, 2], "s", color="C2", mfc="none",
+                label=f"measured ({table})")
+    ax.set_xlabel("h0 (mm)")
+    ax.set_ylabel("ξ (%)")
+    ax.set_title(f"Figure {fnum}: damping, {label}")
+    ax.legend(fontsize="small")
+    return fig, f"fig{fnum}_{key}_damping.png", caption + f"Squares: measured ({table})."
+
+
+def _flexible_frequency(plt, fp: dict) -> _Drawn:
+    """Figure 11: the first eigenfrequency of the flexible panel against the gap width."""
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    ax.plot(fp["h0_mm"], fp["f1_hz"], "o-", label="viscothermal")
+    ax.plot(fp["h0_mm"], fp["f1_inviscid_hz"], "s--", mfc="none", label="inviscid (B = 1, n = γ)")
+    ax.axhline(fp["f_vacuum_hz"][0], color="0.5", lw=0.8, label="vacuum")
+    ax.set_xlabel("h0 (mm)")
+    ax.set_ylabel("f_1 (Hz)")
+    ax.set_title("Figure 11: first eigenfrequency, flexible panel")
+    ax.legend()
+    return (fig, "fig11_flexible_frequency.png",
+            "Figure 11: first eigenfrequency f1 = |ω1|/2π of the flexible panel (16 x 16 "
+            "elements) against the gap width: viscothermal model (circles) and inviscid model "
+            "(B = 1, n = γ; squares), with the vacuum frequency (line).")
+
+
+def _flexible_curve(plt, fp: dict, key: str, log: bool, ylabel: str, title: str, name: str,
+                    caption: str) -> _Drawn:
+    """Figure 12 or 13: one quantity of the flexible panel's first mode against the gap."""
+    fig, ax = plt.subplots(figsize=(5.5, 4))
+    (ax.semilogy if log else ax.plot)(fp["h0_mm"], fp[key], "o-")
+    ax.set_xlabel("h0 (mm)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(f"{title}, flexible panel")
+    return fig, name, caption

@@ -1,0 +1,228 @@
+"""The Markdown report of ``narrowgap reproduce`` (``report.md``): the paper's numbers beside
+ours, the notes on which differences are expected, and the figures with their captions.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import __version__
+from ..physics.gas import PAPER_AIR
+from .computation import FE_GAP
+from .data import ROTATING_PANEL, TRANSLATING_PANEL
+
+__all__ = ["report_markdown"]
+
+
+def _fmt(x, digits: int = 4) -> str:
+    if x is None:
+        return "—"
+    if isinstance(x, float):
+        return f"{x:.{digits}g}"
+    return str(x)
+
+
+def _table_md(rows: list[dict], cols: list[tuple]) -> str:
+    """A Markdown table; ``cols`` are (key, header) or (key, header, significant digits),
+    4 digits by default; columns holding text are left-aligned."""
+    head = "| " + " | ".join(c[1] for c in cols) + " |\n"
+    text = [any(isinstance(r.get(c[0]), str) for r in rows) for c in cols]
+    head += "|" + "|".join(":---" if t else "---:" for t in text) + "|\n"
+    body = "".join("| " + " | ".join(_fmt(r.get(c[0]), *c[2:]) for c in cols) + " |\n"
+                   for r in rows)
+    return head + body
+
+
+def _span(values) -> tuple[float, float]:
+    v = [x for x in values if x is not None]
+    return min(v), max(v)
+
+
+def _summary_note(results: dict) -> list[str]:
+    """Which differences of the summary table are expected, and why (numbers from the run)."""
+    t1, t2 = results["table1"], results["table2"]
+    by1 = {r["h0_mm"]: r for r in t1}
+    by2 = {r["h0_mm"]: r for r in t2}
+    f1 = _span(r["f_phase_diff_pct"] for r in t1)
+    x1 = _span(r["xi_eig_pct"] / r["xi_measured_pct"] for r in t1 if r["xi_eig_pct"])
+    f2 = _span(r["f_phase_diff_pct"] for r in t2)
+    x2 = _span(r["xi_eig_pct"] / r["xi_measured_pct"] for r in t2 if r["xi_eig_pct"])
+    worst2 = max((r for r in t2 if r["xi_eig_pct"]),
+                 key=lambda r: r["xi_eig_pct"] / r["xi_measured_pct"])
+    e1, e2 = TRANSLATING_PANEL, ROTATING_PANEL
+    w1 = 2 * np.pi * by1[3.0]["f_measured_hz"]
+    w2 = 2 * np.pi * by2[3.0]["f_measured_hz"]
+    ma_meas = e1.stiffness / w1**2 - e1.mass
+    ia_meas = e2.stiffness / w2**2 - e2.inertia
+    f_springs = np.sqrt(e2.stiffness_from_springs / e2.inertia) / (2 * np.pi)
+    above = "above" if f1[0] > 0 else "from"
+    t3 = results["table3"]
+    d3 = _span(100 * (r["exact_hz"] / r[k] - 1) for r in t3 for k in ("blevins_hz", "b2000_hz"))
+    fp = [r for r in results["flexible_panel"] if r.get("quoted_added_mass_kg")]
+    dfp = max((abs(r["added_mass_kg"] / r["quoted_added_mass_kg"] - 1) for r in fp), default=0)
+    lines = [
+        "**Which differences are expected.** Tables I and II compare the model with the "
+        "experiments (the paper's own model curves are lost with its figures), and the paper "
+        "itself calls that agreement \"fair\":",
+        "",
+        f"* Table I (translating panel): the model's phase resonance lies {f1[0]:.1f} to "
+        f"{f1[1]:.1f} % {above} the measured resonance and its damping is {x1[0]:.2f} to "
+        f"{x1[1]:.2f} times the measured one, a known difference between this "
+        "model and the experiment. The added mass follows the frequency: the paper's "
+        f"\"20 kg\" at 3 mm is what the measured {by1[3.0]['f_measured_hz']:g} Hz gives "
+        f"(K/ω² − m = {ma_meas:.1f} kg); the model's phase resonance, "
+        f"{by1[3.0]['f_phase_hz']:.4g} Hz, gives {by1[3.0]['added_mass_kg']:.1f} kg.",
+        f"* Table II (rotating panel): the stated springs (8 of 1959 N/m at 0.644 m, "
+        f"I = 1.53 kg m²) would give a vacuum frequency of {f_springs:.1f} Hz, not the stated "
+        f"{e2.f_vacuum_hz:g} Hz; the stated vacuum frequency is used (paper README, note 4). "
+        f"The model's phase resonance is {f2[0]:+.1f} to {f2[1]:+.1f} % from the measured "
+        f"one and its damping {x2[0]:.2f} to {x2[1]:.2f} times the measured, the largest "
+        f"ratio at {worst2['h0_mm']:g} mm, where the model's damping is "
+        f"{worst2['xi_eig_pct']:.0f} % (near critical). The quoted "
+        f"5.5 kg m² at 3 mm is close to what the measured frequency gives ({ia_meas:.2f} "
+        f"kg m²); the model gives {by2[3.0]['added_inertia_kgm2']:.2f} kg m².",
+        "* Table III: Blevins's modes 1 and 3 are plate-strip (beam) approximations and "
+        "B2000's four-noded shells are stiff; the exact (Levy) values differ from theirs by "
+        f"{d3[0]:+.1f} to {d3[1]:+.1f} %.",
+        "* The flexible panel's generalized added masses compare model with model (the "
+        f"paper's finite element calculation): they agree within {100 * dfp:.1f} %.",
+        "",
+    ]
+    return lines
+
+
+def _flexible_md(results: dict) -> list[str]:
+    rows = results["flexible_panel"]
+    lines = ["## Flexible solar panel over a wall (section 4.4, figures 11-13)", "",
+             "The panel of eq. (37) on the plate of Table III, open gap edges, 16 x 16 BFS plate "
+             "and Q1 gap elements as in the paper. First coupled mode: f1 = |ω1|/2π, "
+             "ξ = Im ω1/|ω1| (complex root of the coupled operator), s at 2π f1; generalized "
+             "added mass m_a = m_gen (ω_vac²/|ω1|² − 1) with the mode scaled to unit "
+             "mean-square displacement over the panel (m_gen = panel mass, 2.35 kg): this is "
+             "the normalization the paper's 22 kg and 82 kg imply (a unit-maximum mode would "
+             "give half). The paper's figures 11-13 survive only as captions, so only the "
+             "added masses can be compared in numbers.", ""]
+    lines.append(_table_md(rows, [
+        ("h0_mm", "h0 (mm)"), ("f1_hz", "f1 (Hz)"), ("f1_inviscid_hz", "f1 inviscid (Hz)"),
+        ("xi_pct", "ξ (%)"), ("shear_wave_number", "s"), ("added_mass_kg", "m_a (kg)"),
+        ("added_mass_inviscid_kg", "m_a inviscid (kg)"),
+        ("quoted_added_mass_kg", "paper m_a (kg)")]))
+    visc_more = all(r["f1_hz"] < r["f1_inviscid_hz"] for r in rows)
+    lines.append("As the paper observes, viscosity and heat conduction add a little mass: the "
+                 "viscothermal f1 lies below the inviscid one at "
+                 + ("every" if visc_more else "not every") + " gap width.")
+    ref = results.get("flexible_refinement", [])
+    if ref:
+        lines += ["", "Mesh convergence (plate and gap n x n):", "",
+                  _table_md(ref, [("h0_mm", "h0 (mm)"), ("n_elements", "n"),
+                                  ("n_dofs", "unknowns"), ("f1_hz", "f1 (Hz)"),
+                                  ("xi_pct", "ξ (%)"), ("added_mass_kg", "m_a (kg)")])]
+    warn = [f"{r['h0_mm']:g} mm: {w}" for r in rows for w in r.get("validity_warnings", [])]
+    if warn:
+        lines += ["", "Outside the model's validity limits:", ""] + [f"* {w}" for w in warn]
+    return lines + [""]
+
+
+#: The definitions of the reported quantities (a section of the report).
+_DEFINITIONS = [
+    "## Definitions", "",
+    "* **f_phase**: phase resonance (Re D(ω) = 0, response 90° behind the force), what "
+    "the experiments measured. **ξ_phase** = Im D / (2K) there.",
+    "* **f_eig** = |ω_e|/2π and **ξ_eig** = Im ω_e / |ω_e| from the complex root ω_e "
+    "of D(ω) = K − ω²m − Z(ω) = 0 (the decaying free vibration exp(iω_e t)); "
+    "**f_damped** = Re ω_e / 2π.",
+    "* **f_amp**: amplitude resonance (peak of |1/D|), lower than f_phase when damped.",
+    "* **added mass** = K/ω_p² − m = Re Z(ω_p)/ω_p², at the phase resonance.",
+    "* **f_inviscid**: phase resonance with B = 1, n = γ (section 2.4), no damping.",
+    "* **s**: shear wave number at the model's phase resonance.", ""]
+#: Tables I and II: (results key, title, key and header of the added mass or inertia).
+_RIGID_TABLES = (
+    ("table1", "Table I: translating panel (section 3.1)", "added_mass_kg", "m_a (kg)"),
+    ("table2", "Table II: rotating panel (section 3.2)", "added_inertia_kgm2",
+     "I_a (kg m²)"),
+)
+#: The columns of Tables I and II (the added mass or inertia comes last).
+_RIGID_COLS = [
+    ("h0_mm", "h0 (mm)"), ("f_measured_hz", "f meas (Hz)"), ("f_phase_hz", "f_phase"),
+    ("f_phase_diff_pct", "Δf (%)", 3), ("f_eig_hz", "f_eig"),
+    ("f_amplitude_hz", "f_amp"), ("f_inviscid_hz", "f_inviscid"),
+    ("xi_measured_pct", "ξ meas (%)"), ("xi_eig_pct", "ξ_eig (%)"),
+    ("xi_eig_diff_pct", "Δξ (%)", 3), ("xi_phase_pct", "ξ_phase (%)"),
+    ("shear_wave_number", "s")]
+#: The columns of Tables I and II with the finite element gap beside the series.
+_FE_COLS = [("h0_mm", "h0 (mm)"), ("f_phase_hz", "f_phase series"),
+            ("f_phase_fe_hz", "f_phase FE"), ("xi_eig_pct", "ξ_eig series (%)"),
+            ("xi_eig_fe_pct", "ξ_eig FE (%)")]
+
+
+def _rigid_md(rows: list[dict], key: str, title: str, mass_key: str,
+              mass_label: str) -> list[str]:
+    """The section of Table I or II: model against experiment, then FE gap against series."""
+    lines = [f"## {title}", ""]
+    if key == "table2":
+        lines += ["The vacuum frequency is the stated 2.96 Hz: the spring data of eq. (29) "
+                  "(8 springs of 1959 N/m at 0.644 m, I = 1.53 kg m²) would give 10.4 Hz "
+                  "(paper README point 4).", ""]
+    lines.append(_table_md(rows, _RIGID_COLS + [(mass_key, mass_label)]))
+    worst_f = max(rows, key=lambda r: abs(r["f_phase_diff_pct"]))
+    worst_x = max((r for r in rows if r["xi_eig_diff_pct"] is not None),
+                  key=lambda r: abs(r["xi_eig_diff_pct"]))
+    lines.append(
+        f"Model and experiment disagree most in frequency at h0 = {worst_f['h0_mm']:g} mm "
+        f"({worst_f['f_phase_diff_pct']:+.1f} %), in damping at h0 = "
+        f"{worst_x['h0_mm']:g} mm ({worst_x['xi_eig_diff_pct']:+.0f} %).")
+    over = [f"{r['h0_mm']:g} mm" for r in rows if r["xi_eig_pct"] is None]
+    if over:
+        lines.append(f"The model's mode is critically damped or overdamped at {', '.join(over)}"
+                     ": no complex eigenfrequency (—); phase resonance is still defined.")
+    lines += ["", f"The same with the finite element gap ({FE_GAP['n_elements']} x "
+              f"{FE_GAP['n_elements']} {FE_GAP['element']} elements, open edges) beside "
+              "the series:", "", _table_md(rows, _FE_COLS)]
+    fe_dev = max(abs(r["f_phase_fe_hz"] / r["f_phase_hz"] - 1) for r in rows)
+    lines.append(f"Largest relative difference FE vs series in f_phase: {fe_dev:.1e}.")
+    warn = [f"{r['h0_mm']:g} mm: {w}" for r in rows for w in r["validity_warnings"]]
+    if warn:
+        lines += ["", "Outside the model's validity limits:", ""]
+        lines += [f"* {w}" for w in warn]
+    return lines + [""]
+
+
+def _table3_md(rows: list[dict]) -> list[str]:
+    """The section of Table III: the vacuum modes of the flexible panel."""
+    lines = ["## Table III: flexible panel in vacuum (section 4.4)", "",
+             "Kirchhoff plate, simply supported short sides, free long sides; BFS elements. "
+             "'exact' is the Levy solution (derived, `skfem_narrowgap.reference.levy`).", ""]
+    lines.append(_table_md(rows, [
+        ("mode", "mode"), ("blevins_hz", "Blevins (Hz)"), ("b2000_hz", "B2000 (Hz)"),
+        ("fe_hz", "ours 16x16"), ("fe_fine_hz", "ours 64x64"), ("exact_hz", "exact (Levy)")]))
+    return lines + [
+        "Blevins's modes 1 and 3 are the plate-strip (beam) values (π/L)² √(D/ρt)/2π "
+        "and 4 times it; the free long sides lower the exact values by 3.0 % and 1.8 %. "
+        "B2000's four-noded shells are 0.3-2 % stiff; the 16 x 16 BFS mesh is within "
+        "2e-5 of the exact values.", ""]
+
+
+def report_markdown(results: dict, figures: list[tuple[str, str]]) -> str:
+    """The text of ``report.md`` for the ``results`` of a run and its ``figures``, (file name,
+    caption) pairs as :func:`~skfem_narrowgap.paper.figures.write_figures` returns them."""
+    lines = ["# skfem-narrowgap: reproduction of *Air loads on solar panels during launch*", ""]
+    lines.append(f"skfem-narrowgap {__version__}; run time {results['meta']['run_time_s']:.1f} s."
+                 " SI units, time convention exp(iωt). Air of eq. (21) (p0 = ρ0 c0²/γ = "
+                 f"{PAPER_AIR.mean_pressure:.0f} Pa). Tables show 4 significant digits "
+                 "(differences in % 3); results.json holds the full precision.")
+    lines += ["", "## Summary", ""]
+    lines.append(_table_md(results["summary"], [("quantity", "quantity"), ("paper", "paper"),
+                                                ("ours", "ours"),
+                                                ("difference_pct", "difference (%)", 3),
+                                                ("note", "note")]))
+    lines += _summary_note(results)
+    lines += _DEFINITIONS
+    for key, title, mass_key, mass_label in _RIGID_TABLES:
+        lines += _rigid_md(results[key], key, title, mass_key, mass_label)
+    lines += _table3_md(results["table3"])
+    lines += _flexible_md(results)
+    if figures:
+        lines += ["## Figures", ""]
+        for name, caption in figures:
+            lines += [f"![{name}]({name})", "", f"*{caption}*", ""]
+    return "\n".join(lines)

@@ -1,0 +1,117 @@
+"""The reduced-order frequency sweep (solvers/rom.py) against direct solves.
+
+References: direct sparse solves of the same operator (scipy's spsolve on the assembled
+matrix, independent of the package's LU), exact Taylor coefficients of known functions, and
+a deliberately coarse reduced model whose error must be overestimated, never hidden.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sp
+from scipy.sparse.linalg import spsolve
+
+from skfem_narrowgap.coupled import response
+from skfem_narrowgap.coupled.loads import BaseMotion, PointForce
+from skfem_narrowgap.paper.flexible_panel import panel_system
+from skfem_narrowgap.solvers.rom import ReducedBasis, reduced_sweep, taylor_coefficients
+
+OMEGA = 2 * np.pi * np.linspace(1.0, 40.0, 60)
+
+
+@pytest.fixture(scope="module")
+def panel():
+    return panel_system(10e-3, 8)
+
+
+def _problem(panel, load, xy=(0.31, 0.17)):
+    loads = response.load_list(load, 1)
+    outputs, _ = response.probe_outputs(panel, [[xy[0]], [xy[1]]], None)
+    return response.split_rhs(panel, loads), outputs
+
+
+def _refined(T, b):
+    """A direct solve with three steps of iterative refinement: scipy's spsolve of the
+    diagonally scaled matrix (unscaled, its residual is ~1e-6 relative here)."""
+    d = 1.0 / np.sqrt(np.abs(T.diagonal()))
+    Ts = (sp.diags(d) @ T @ sp.diags(d)).tocsc()
+    y = spsolve(Ts, d * b)
+    for _ in range(3):
+        y = y + spsolve(Ts, d * b - Ts @ y)
+    return d * y
+
+
+def _direct(panel, rhs, L):
+    return np.array([(L @ _refined(panel.operator.matrix(w), rhs(w)))[0] for w in OMEGA])
+
+
+def test_taylor_coefficients_are_exact():
+    # 1/(omega^2) about sigma = 2, radius 1: c_j = (j + 1) (-1)^j / 2^(j + 2)
+    c = taylor_coefficients(lambda w: 1.0 / w**2, 2.0, 1.0, 6)
+    j = np.arange(7)
+    assert np.allclose(c, (j + 1) * (-1.0) ** j / 2.0 ** (j + 2), rtol=1e-13, atol=1e-15)
+
+
+@pytest.mark.parametrize("load", [PointForce((0.31, 0.17)), BaseMotion()],
+                         ids=["point force", "base motion"])
+def test_reduced_sweep_equals_direct_solves(panel, load):
+    rhs, outputs = _problem(panel, load)
+    r = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8)
+    ref = _direct(panel, rhs, outputs["w 0"])
+    err = np.abs(r.outputs["w 0"][:, 0] - ref) / np.abs(ref)
+    assert err.max() < 1e-8
+    assert np.all(r.error_estimate <= 1e-8)
+    assert r.factorizations < 10 and r.direct.size == 0  # far fewer than 60 frequencies
+
+
+def test_states_are_the_solutions(panel):
+    rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
+    r = reduced_sweep(panel.operator, OMEGA[::10], rhs, outputs=outputs)
+    for x, w in zip(r.states, OMEGA[::10], strict=True):
+        ref = _refined(panel.operator.matrix(w), rhs(w))
+        assert np.linalg.norm(x - ref) <= 1e-7 * np.linalg.norm(ref)
+
+
+def test_a_coarse_model_overestimates_its_error(panel):
+    """One expansion point with two moments: the outputs are wrong by up to tens of percent,
+    and the estimate must say so at every frequency where the error is above round-off."""
+    rhs, outputs = _problem(panel, PointForce((0.31, 0.17)), xy=(0.0, 0.0))
+    L = outputs["w 0"]
+    d = 1.0 / np.sqrt(np.abs(panel.operator.matrix(OMEGA[20]).diagonal()))
+    basis = ReducedBasis(panel.operator, rhs, d, (L @ sp.diags(d)).toarray().T)
+    basis.add_point(OMEGA[20], 0.4 * OMEGA[20], moments=2)
+    from skfem_narrowgap.solvers.rom import estimate
+
+    Z, est = estimate(basis, OMEGA)
+    y = (L @ (d[:, None] * (basis.V @ Z)))[0]
+    ref = _direct(panel, rhs, L)
+    err = np.abs(y - ref) / np.abs(y)
+    big = err > 1e-9
+    assert big.sum() > 40
+    assert np.all(est[big] >= err[big])
+
+
+def test_tolerance_left_above_is_solved_directly(panel):
+    """With one expansion point allowed, the frequencies the model cannot certify are solved
+    directly and marked."""
+    rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
+    r = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, max_points=1, moments=2)
+    assert r.direct.size > 0 and r.factorizations == 1 + r.direct.size
+    ref = _direct(panel, rhs, outputs["w 0"])
+    err = np.abs(r.outputs["w 0"][:, 0] - ref) / np.abs(ref)
+    assert err.max() < 1e-8
+
+
+@pytest.mark.parametrize("kwargs, match", [
+    ({"tol": 0.0}, "tol must lie in"),
+    ({"tol": 0.5}, "tol must lie in"),
+    ({"omega": [-1.0, 2.0]}, "omega must be a non-empty 1-D array"),
+    ({"omega": []}, "omega must be a non-empty 1-D array"),
+], ids=["tol-zero", "tol-large", "omega-negative", "omega-empty"])
+def test_bad_arguments(panel, kwargs, match):
+    rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
+    args = {"omega": OMEGA, **kwargs}
+    omega = args.pop("omega")
+    with pytest.raises(ValueError, match=match):
+        reduced_sweep(panel.operator, omega, rhs, outputs=outputs, **args)
