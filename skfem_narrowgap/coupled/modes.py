@@ -60,7 +60,14 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..fe.forms import plate_mass
-from ..solvers.nep import THETA_MAX, contour_roots, mac, merge_roots, refine_eigenpair
+from ..solvers.nep import (
+    THETA_MAX,
+    contour_roots,
+    mac,
+    merge_roots,
+    refine_eigenpair,
+    subspace_eigenpairs,
+)
 from ..solvers.progress import Progress, ProgressLike
 from .panel import CoupledPanel
 from .reduction import VacuumReduction
@@ -171,9 +178,7 @@ def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.n
               tol: float, maxiter: int, done: list[_Root]):
     """The full-problem eigenpair from the reduced root ``(om_r, v)``; a further vector of
     the eigenspace when ``done`` holds this eigenvalue already (a multiple root)."""
-    Y = red.pressure_response(om_r)
-    x0 = np.concatenate([red.phi @ v, Y @ v])
-    x0 = x0 / np.linalg.norm(x0)
+    x0 = red.start_vector(om_r, v)
     om, x, its, change = refine_eigenpair(system.operator, om_r, x0, tol, maxiter)
     same = [r.x for r in done if abs(r.omega - om) <= 1e-7 * abs(om)]
     if same and max(mac(y, x) for y in same) > 0.99:
@@ -181,6 +186,27 @@ def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.n
         om, x, its, change = refine_eigenpair(system.operator, om_r, x0, tol, maxiter,
                                               lock=lock)
     return om, x, its, change
+
+
+def _converge_together(system: CoupledPanel, red: VacuumReduction, candidates: list,
+                       tol: float, report: Progress) -> list:
+    """All requested eigenpairs from one factorization (nonlinear Arnoldi,
+    :func:`~skfem_narrowgap.solvers.nep.subspace_eigenpairs`), for a uniform gap; for a
+    varying one (no split form) nothing: each mode is then iterated on its own."""
+    if not system.operator.is_split:
+        return [(om, None, 0, np.inf) for om, _ in candidates]
+    report.note(f"{len(candidates)} modes on one factorization")
+    starts = [(om_r, red.start_vector(om_r, v)) for om_r, v in candidates]
+    return subspace_eigenpairs(system.operator, starts, tol)
+
+
+def _accepted(om: complex, x, change: float, done: list[_Root]) -> bool:
+    """A pair from the shared factorization is kept if it converged (to ``tol``, or to the
+    rounding bound of a stiff plate) and is not an eigenvector found already (a multiple root is then iterated on its own, with locking)."""
+    if x is None or not np.isfinite(change):  # not converged on the shared factorization
+        return False
+    same = [r.x for r in done if abs(r.omega - om) <= 1e-7 * abs(om)]
+    return not (same and max(mac(y, x) for y in same) > 0.99)
 
 
 class _Normaliser:
@@ -302,9 +328,12 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
     red, candidates = _search(system, n_vacuum, n_modes, target_hz, report)
     norm = _Normaliser(system, red)
     roots: list[_Root] = []
+    shared = _converge_together(system, red, candidates, tol, report)
     for count, (om_r, v) in enumerate(candidates, start=1):
-        report.note(f"mode {count}: full problem from {abs(om_r) / (2 * np.pi):.4g} Hz")
-        om, x, its, change = _converge(system, red, om_r, v, tol, maxiter, roots)
+        om, x, its, change = shared[count - 1]
+        if not _accepted(om, x, change, roots):
+            report.note(f"mode {count}: full problem from {abs(om_r) / (2 * np.pi):.4g} Hz")
+            om, x, its, change = _converge(system, red, om_r, v, tol, maxiter, roots)
         plates, P = norm.shape(x)
         j, share, m_gen, f_vac = norm.vacuum_match(x)
         roots.append(_Root(om, x, plates, P, m_gen, f_vac, j, share,

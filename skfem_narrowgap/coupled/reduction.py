@@ -41,6 +41,8 @@ class FastAirLoad:
     def __init__(self, block: GapBlock, Q: np.ndarray) -> None:
         S, Ma = block.S, block.Ma
         n = S.shape[0]
+        self.c = 0.0
+        self.static = None  # (S + c M_a)^-1 Q - Psi diag(1 / (mu + c)) Qt: the other modes
         if n <= DENSE_GAP_LIMIT:
             self.mu, psi = block.gap.modes()  # GapFE's dense decomposition, shared by copies
             self.Qt, self.R0 = psi.T @ Q, None
@@ -49,8 +51,19 @@ class FastAirLoad:
             self.mu, psi = eigsh(S.tocsc(), min(n - 2, GAP_MODES), M=Ma.tocsc(), sigma=-c,
                                  which="LM")
             self.Qt = psi.T @ Q
-            static = Q.T @ ScaledLU(sp.csc_matrix(S + c * Ma)).solve(Q)
-            self.R0 = static - (self.Qt.T / (self.mu + c)) @ self.Qt
+            self.c = c
+            self.static = (ScaledLU(sp.csc_matrix(S + c * Ma)).solve(Q)
+                           - psi @ (self.Qt / (self.mu + c)[:, None]))
+            self.R0 = Q.T @ self.static
+        self.psi = psi
+
+    def pressure(self, gK: complex, gM: complex, v: np.ndarray) -> np.ndarray:
+        """``G^-1 Q v`` (free pressure DOFs) for the scalars (g_K, g_M): exact with all the
+        gap's modes, else the lowest modes plus the static correction of the others."""
+        P = self.psi @ ((self.Qt @ v) / (gK * self.mu + gM))
+        if self.static is not None:
+            P = P + (self.static @ v) / gK
+        return P
 
     def __call__(self, gK: complex, gM: complex) -> np.ndarray:
         """Z for the scalars (g_K, g_M) of G = g_K S + g_M M_a at one omega."""
@@ -113,6 +126,17 @@ class VacuumReduction:
         if self._last is None or self._last[0] != om:
             self._last = (om, ScaledLU(self.block.matrix(om)).solve(self.Q.astype(complex)))
         return self._last[1]
+
+    def start_vector(self, om: complex, v: np.ndarray) -> np.ndarray:
+        """The full-problem vector of the reduced eigenvector v at om: plate part ``Phi v``,
+        pressure ``G(om)^-1 Q v`` (from the gap's modes for a uniform gap, no LU)."""
+        if self.block.uniform:
+            self.air_load(om)  # makes the fast air load
+            P = self.shared["fast"].pressure(*self.block.scalars(om), v)
+        else:
+            P = self.pressure_response(om) @ v
+        x = np.concatenate([self.phi @ v, P])
+        return x / np.linalg.norm(x)
 
     def air_load(self, om: complex) -> np.ndarray:
         """``Z(omega) = Q^T G(omega)^-1 Q`` (m x m)."""

@@ -21,12 +21,14 @@ from collections.abc import Callable
 
 import numpy as np
 import scipy.linalg as sla
+import scipy.sparse as sp
 
-from .linalg import derivative
+from .linalg import ScaledLU, derivative
 from .operator import SplitOperator
 
 __all__ = ["contour_roots", "merge_roots", "rayleigh_root", "rounding_bound",
-           "refine_eigenpair", "mac", "THETA_MIN", "THETA_MAX", "CONTOUR_POINTS", "RANK_TOL"]
+           "refine_eigenpair", "subspace_eigenpairs", "mac", "THETA_MIN", "THETA_MAX",
+           "CONTOUR_POINTS", "RANK_TOL"]
 
 
 def mac(a: np.ndarray, b: np.ndarray) -> float:
@@ -177,4 +179,154 @@ def merge_roots(found: list[tuple[complex, np.ndarray]],
             if np.linalg.norm(v - basis @ (basis.conj().T @ v)) < 0.3:
                 continue
         out.append((om, v))
+    return out
+
+
+#: Relative residual (as :meth:`SplitOperator.residual_norm`) at which the vector of a pair
+#: from :func:`subspace_eigenpairs` has converged.
+RESIDUAL_TOL = 1e-15
+
+
+def _small_eigenpair(Ar: list[np.ndarray], terms, om: complex, z: np.ndarray,
+                     maxiter: int = 60) -> tuple[complex, np.ndarray]:
+    """One eigenpair of the small dense split problem ``M(omega) = sum_k f_k(omega) Ar_k``
+    near (om, z): the Rayleigh functional iteration (as :func:`refine_eigenpair`, dense)."""
+    z = z / np.linalg.norm(z)
+    for _ in range(maxiter):
+        forms = np.array([z @ (A @ z) for A in Ar])
+
+        def p(w: complex, forms=forms) -> complex:
+            return complex(np.dot([t.coefficient(w) for t in terms], forms))
+
+        for _ in range(50):  # scalar Newton on z^T M(omega) z = 0
+            step = p(om) / derivative(p, om)
+            om = om - step
+            if abs(step) <= 1e-15 * abs(om):
+                break
+        M_om = sum(complex(t.coefficient(om)) * A for t, A in zip(terms, Ar, strict=True))
+        Mp = sum(complex(t.slope(om)) * A for t, A in zip(terms, Ar, strict=True))
+        try:
+            z_new = np.linalg.solve(M_om, Mp @ z)
+        except np.linalg.LinAlgError:  # om is an eigenvalue to working precision
+            break
+        z_new /= np.linalg.norm(z_new)
+        if abs(abs(np.vdot(z_new, z)) - 1) <= 1e-15:
+            z = z_new
+            break
+        z = z_new
+    return om, z
+
+
+def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.ndarray]],
+                        tol: float, maxiter: int = 40, sigma: complex | None = None
+                        ) -> list[tuple[complex, np.ndarray, int, float]]:
+    """Eigenpairs of a complex-symmetric split operator near the starting pairs, all from
+    ONE factorization: nonlinear Arnoldi with residual inverse iteration (H. Voss, *An
+    Arnoldi method for nonlinear eigenvalue problems*, BIT 44, 2004).
+
+    The basis V (symmetrically scaled coordinates, orthonormal) starts from the starting
+    vectors; the problem projected onto it, ``V^T A~_k V`` (split: one small matrix per
+    term), gives each eigenpair by :func:`_small_eigenpair`; V grows by
+    ``T~(sigma)^-1 r~_j`` with the residuals ``r~_j`` of the lifted pairs, one LU of
+    ``T(sigma)`` serving every mode and iteration. A pair has converged when the relative
+    change of its omega is <= ``tol`` (or below the rounding bound of
+    :func:`rounding_bound`, for a stiff plate).
+
+    Parameters
+    ----------
+    operator : SplitOperator
+        Complex symmetric and split.
+    starts : list of (complex, ndarray)
+        Starting eigenvalues (rad/s) and vectors (length n).
+    tol : float
+        Relative change of omega at which a pair has converged.
+    maxiter : int
+        Expansions of V.
+    sigma : complex, optional
+        The shift; default the starting eigenvalue nearest the centre of the others.
+
+    Returns
+    -------
+    list of (omega, x, iterations, change)
+        In the order of ``starts``; ``x`` unscaled, unit norm. A pair that did not converge
+        has ``change > tol`` (the caller decides what to do with it).
+    """
+    if not operator.is_split or not operator.symmetric:
+        raise ValueError("subspace_eigenpairs needs a split, complex-symmetric operator")
+    oms = np.array([complex(s[0]) for s in starts])
+    if sigma is None:
+        centre = np.exp(np.mean(np.log(oms)))
+        sigma = complex(oms[np.argmin(np.abs(oms - centre))])
+    T = operator.matrix(sigma)
+    d = 1.0 / np.sqrt(np.maximum(np.abs(T.diagonal()), 1e-300))
+    D = sp.diags(d)
+    At = [(D @ t.matrix @ D).tocsr() for t in operator.terms]
+    lu = ScaledLU((D @ T @ D).tocsc())
+    del T
+    Y = np.zeros((operator.n, 0), dtype=complex)
+    AY = [np.zeros((operator.n, 0), dtype=complex) for _ in At]
+
+    def extend(vectors):
+        nonlocal Y, AY
+        new = []
+        for v in vectors:
+            v = v / np.linalg.norm(v)
+            for _ in range(2):
+                for W in (Y, *([np.column_stack(new)] if new else [])):
+                    v = v - W @ (W.conj().T @ v)
+            # keep every direction above round-off: with the shift next to an eigenvalue,
+            # T(sigma)^-1 r is nearly the eigenvector, the new part small but essential
+            if np.linalg.norm(v) > 1e-13:
+                new.append(v / np.linalg.norm(v))
+        if new:
+            N = np.column_stack(new)
+            Y = np.hstack([Y, N])
+            AY = [np.hstack([W, A @ N]) for W, A in zip(AY, At, strict=True)]
+
+    extend([np.asarray(s[1], dtype=complex) / d for s in starts])
+    zs = [Y.conj().T @ (np.asarray(s[1], dtype=complex) / d) for s in starts]
+    out: list = [None] * len(starts)
+    prev = oms.copy()
+    last_res = np.full(len(starts), np.inf)
+    cols = np.repeat(np.arange(operator.n), np.diff(operator.matrix(sigma).indptr))
+
+    def frob(om: complex) -> float:
+        """|D T(om) D|_F (for the relative residual of residual_norm)."""
+        Tm = operator.matrix(om)
+        return float(np.sqrt(np.sum(np.abs(Tm.data * d[Tm.indices] * d[cols]) ** 2)))
+
+    for it in range(1, maxiter + 1):
+        Ar = [Y.T @ W for W in AY]
+        residuals = []
+        for j in range(len(starts)):
+            if out[j] is not None:
+                continue
+            z0 = np.concatenate([zs[j], np.zeros(Y.shape[1] - zs[j].size)])
+            om, z = _small_eigenpair(Ar, operator.terms, prev[j], z0)
+            zs[j] = z
+            u = Y @ z
+            r = sum(complex(t.coefficient(om)) * (W @ z)
+                    for t, W in zip(operator.terms, AY, strict=True))
+            change = abs(om - prev[j]) / abs(om)
+            prev[j] = om
+            x = d * u
+            x /= np.linalg.norm(x)
+            res = float(np.linalg.norm(r) / (frob(om) * np.linalg.norm(u)))
+            # omega converges twice as fast as the vector (symmetric T): the vector must
+            # converge too, to RESIDUAL_TOL, or stagnate at round-off (a stiff plate)
+            vector_done = res <= RESIDUAL_TOL or (it >= 8 and res > 0.9 * last_res[j])
+            last_res[j] = res
+            if it > 1 and vector_done and (change <= tol
+                                           or change <= rounding_bound(operator, om, x)):
+                out[j] = (om, x, it, change)
+            else:
+                residuals.append(r)
+        if all(o is not None for o in out):
+            break
+        extend([lu.solve(r) for r in residuals])
+    del lu
+    for j, o in enumerate(out):
+        if o is None:
+            x = d * (Y @ zs[j])
+            out[j] = (prev[j], x / np.linalg.norm(x), maxiter, np.inf)
     return out
