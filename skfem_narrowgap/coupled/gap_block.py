@@ -52,11 +52,13 @@ class GapBlock:
         return other
 
     def g_K(self, omega: complex) -> complex:
-        """``h0 B / (omega^2 rho0)`` (m^4 s^2/kg), the coefficient of ``K_a + R``."""
+        """``h0 B / (omega^2 rho0)`` (m^4 s^2/kg), the coefficient of ``K_a + R``; omega
+        (rad/s) a number or a 1-D array."""
         return self.gap.coefficients(omega)[0] / (omega**2 * self.rho0)
 
     def g_M(self, omega: complex) -> complex:
-        """``-h0 / (n p0)`` (m/Pa), the coefficient of ``M_a``."""
+        """``-h0 / (n p0)`` (m/Pa), the coefficient of ``M_a``; omega a number or a 1-D
+        array."""
         return -self.gap.coefficients(omega)[1] / self.rho0
 
     def scalars(self, omega: complex) -> tuple[complex, complex]:

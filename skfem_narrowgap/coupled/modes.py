@@ -202,7 +202,8 @@ def _converge_together(system: CoupledPanel, red: VacuumReduction, candidates: l
 
 def _accepted(om: complex, x, change: float, done: list[_Root]) -> bool:
     """A pair from the shared factorization is kept if it converged (to ``tol``, or to the
-    rounding bound of a stiff plate) and is not an eigenvector found already (a multiple root is then iterated on its own, with locking)."""
+    rounding bound of a stiff plate) and is not an eigenvector found already (a multiple
+    root is then iterated on its own, with locking)."""
     if x is None or not np.isfinite(change):  # not converged on the shared factorization
         return False
     same = [r.x for r in done if abs(r.omega - om) <= 1e-7 * abs(om)]
@@ -279,6 +280,7 @@ def _collect(system: CoupledPanel, roots: list[_Root], tol: float) -> CoupledMod
         tol=float(tol),
         vacuum_mode=np.array([r.j for r in roots], dtype=int),
         vacuum_share=np.array([r.share for r in roots]),
+        panel_fingerprint=system.fingerprint,
     )
 
 

@@ -42,12 +42,16 @@ enters as its remainder :math:`G(\omega)`.
 from __future__ import annotations
 
 import copy
+import hashlib
+import warnings
 from collections.abc import Sequence
+from functools import cached_property
 
 import numpy as np
 import scipy.sparse as sp
 
 from ..fe.gap import GapFE
+from ..fe.mesh import MeshWarning, check_mesh_scales
 from ..fe.plate import Plate
 from ..solvers.linalg import PERMC_SPEC, ScaledLU, check_omega  # noqa: F401 (PERMC_SPEC: 0.1 path)
 from ..solvers.operator import (
@@ -86,6 +90,20 @@ def _fixed_dofs(plate: Plate, bcs, name: str) -> np.ndarray:
 
 def _lumped_state(plate: Plate) -> tuple:
     return (tuple(plate.point_masses), tuple(plate.springs))
+
+
+def _hash_layout(h, tag: str, mesh, element, basis) -> None:
+    """Feed a mesh (coordinates rounded to 1e-9 of its size, so that round-off in re-reading
+    a file does not matter), its connectivity, the element type and the DOF map to ``h``."""
+    p = np.asarray(mesh.p, dtype=float)
+    scale = float(np.hypot(*(p.max(axis=1) - p.min(axis=1)))) or 1.0
+    arrays = (np.round(p / scale, 9) + 0.0, np.asarray(mesh.t), np.asarray(basis.element_dofs))
+    h.update(f"{tag} {type(mesh).__name__} {type(element).__name__} N={basis.N} "
+             f"scale={scale:.9e};".encode())
+    for a in arrays:
+        a = np.ascontiguousarray(a, dtype="<f8" if a.dtype.kind == "f" else "<i8")
+        h.update(f"{a.shape};".encode())
+        h.update(a.tobytes())
 
 
 class CoupledPanel:
@@ -135,6 +153,12 @@ class CoupledPanel:
         :func:`~skfem_narrowgap.coupled.modes.coupled_modes`), shared with the copies of
         :meth:`with_gap_parameters`.
 
+    Warns
+    -----
+    MeshWarning
+        A plate mesh and the gap mesh differ in size by more than a factor 10
+        (:func:`~skfem_narrowgap.fe.mesh.check_mesh_scales`: one in mm, the other in m?).
+
     Notes
     -----
     Point masses and springs must be added to the plates before the system is built (their
@@ -160,6 +184,8 @@ class CoupledPanel:
                 raise TypeError(f"{name} must be a Plate, got {type(pl).__name__}")
         if lower is not None and lower is plate:
             raise ValueError("plate and lower must be two Plate objects (two panels)")
+        for pl in plates:  # a plate mesh in mm under a gap mesh in m: warn at the user's line
+            check_mesh_scales(pl.mesh, gap.mesh, stacklevel=2)
         self.plates = plates
         self.gap = gap
         self.sides = (1, -1)[: len(plates)]
@@ -258,15 +284,41 @@ class CoupledPanel:
         """Stored entries of the operator's common sparsity pattern."""
         return self.operator.nnz
 
+    @cached_property
+    def fingerprint(self) -> str:
+        """A short hash (16 hex digits, SHA-1) of what the DOF vectors of this panel's results
+        mean: each plate's and the gap's mesh (coordinates rounded to 1e-9 of the mesh size,
+        connectivity), element type and DOF map, and the order of the plates.
+
+        Computed once; results carry it (``HarmonicResponse.panel_fingerprint``,
+        ``CoupledModes.panel_fingerprint``) and the export functions
+        (:func:`~skfem_narrowgap.io.export.write_modes`,
+        :func:`~skfem_narrowgap.io.export.write_response`) refuse a panel with another one,
+        which would pair the DOFs with the wrong vertices whenever the DOF counts match.
+
+        The gap width, gas and model option, the supports, the materials and the point masses
+        do not enter: they change the values of a result, not what its DOFs mean, so a copy by
+        :meth:`with_gap_parameters` (another h0) has the same fingerprint, and exporting its
+        results with the original panel writes exactly the same files.
+        """
+        h = hashlib.sha1()
+        for i, (pl, side) in enumerate(zip(self.plates, self.sides, strict=True)):
+            _hash_layout(h, f"plate {i} side {side}", pl.mesh, pl.element, pl.basis)
+        _hash_layout(h, "gap", self.gap.mesh, self.gap.element, self.gap.basis)
+        return h.hexdigest()[:16]
+
     def with_gap_parameters(self, *, h0: float | None = None, gas=None, model=None
                             ) -> CoupledPanel:
         """The same plates and gap mesh with another uniform gap width ``h0`` (m), gas or model
         option (:meth:`GapFE.with_parameters`).
 
         When the gap matrices are shared (no Veijola end correction) so is everything else:
-        only the complex scalars change, the cheap way to sweep gap widths or models.
+        only the complex scalars change, the cheap way to sweep gap widths or models. The
+        copy keeps the :attr:`fingerprint` (the DOFs mean the same); validity warnings for
+        the new gap (:class:`~skfem_narrowgap.ModelValidityWarning`) point at the line
+        calling this method.
         """
-        gap = self.gap.with_parameters(h0=h0, gas=gas, model=model)
+        gap = self.gap.with_parameters(h0=h0, gas=gas, model=model, stacklevel=2)
         if gap.K is self.gap.K and gap.M is self.gap.M and gap.R is self.gap.R:
             other = copy.copy(self)
             other.gap = gap
@@ -275,8 +327,10 @@ class CoupledPanel:
                 {"S": other.gap_block.g_K, "Ma": other.gap_block.g_M})
             return other
         lower = self.plates[1] if len(self.plates) > 1 else None
-        return CoupledPanel(self.plates[0], self.fixed[0], gap, lower=lower,
-                            lower_bcs=self.fixed[1] if lower is not None else None)
+        with warnings.catch_warnings():  # the same meshes: warned when this panel was built
+            warnings.simplefilter("ignore", MeshWarning)
+            return CoupledPanel(self.plates[0], self.fixed[0], gap, lower=lower,
+                                lower_bcs=self.fixed[1] if lower is not None else None)
 
     def check_plates_unchanged(self) -> None:
         """Raise if a point mass or spring was added to a plate after this system was built
@@ -381,11 +435,14 @@ class CoupledPanel:
         load : PointForce, OuterPressure, BaseMotion or sequence of them
             The excitation (loads of one kind add; a base motion may not be combined with
             forces, since its displacements are absolute).
-        plate_points : array_like or sequence of array_like, optional
-            Points (shape (2, k), m) where w is returned: one array for a single plate,
-            a sequence (one array or None per plate) for a stack.
-        pressure_points : array_like, optional
-            Points (2, k) in the gap (m) where the pressure (Pa) is returned.
+        plate_points : array_like or sequence, optional
+            Points (m) where w is returned: an array of shape (2, k) (row 0 the x, row 1 the
+            y; nested lists too) or a list of tuples ``(x, y)``
+            (:func:`~skfem_narrowgap.fe.plate.as_points`: a (2, 2) array is two rows,
+            ``[(x0, y0), (x1, y1)]`` two points); for a stack a sequence with one such set
+            (or None) per plate. Each point must lie on its plate.
+        pressure_points : array_like or sequence of tuple, optional
+            Points in the gap (m) where the pressure (Pa) is returned, in either form.
         fields : bool
             Keep the full displacement and pressure fields (memory: n_f x DOFs complex).
         progress : None, True or callable
@@ -395,11 +452,18 @@ class CoupledPanel:
         Returns
         -------
         HarmonicResponse
+            With ``panel_fingerprint`` = :attr:`fingerprint`.
+
+        Warns
+        -----
+        ModelValidityWarning
+            Once per call, if the reduced frequency ``k = 2 pi f h0 / c0`` at the highest
+            frequency exceeds 0.1 (the gap is not narrow compared with the wavelength).
         """
         return response.harmonic_response(self, frequency_hz, load,
                                           plate_points=plate_points,
                                           pressure_points=pressure_points, fields=fields,
-                                          progress=progress)
+                                          progress=progress, stacklevel=2)
 
     def __repr__(self) -> str:
         kind = "plate over a wall" if len(self.plates) == 1 else "two plates"

@@ -26,6 +26,19 @@ DENSE_GAP_LIMIT = 1500
 GAP_MODES = 120
 
 
+def _gap_modes(block: GapBlock) -> tuple:
+    """``(mu, Psi, c, LU of S + c M_a or None)``: all modes of a small gap (exact), the
+    :data:`GAP_MODES` lowest of a large one (shift-invert Lanczos at ``-c``)."""
+    S, Ma = block.S, block.Ma
+    n = S.shape[0]
+    if n <= DENSE_GAP_LIMIT:
+        mu, psi = block.gap.modes()  # GapFE's dense decomposition, shared by its copies
+        return mu, psi, 0.0, None
+    c = 1e-8 * float(S.diagonal().max() / Ma.diagonal().max())
+    mu, psi = eigsh(S.tocsc(), min(n - 2, GAP_MODES), M=Ma.tocsc(), sigma=-c, which="LM")
+    return mu, psi, c, ScaledLU(sp.csc_matrix(S + c * Ma))
+
+
 class FastAirLoad:
     """Z(omega) of a uniform gap from its acoustic modes: with ``S psi = mu M_a psi``
     (``Psi^T M_a Psi = I``), ``G^-1 = Psi diag(1 / (g_K mu + g_M)) Psi^T`` exactly, so that
@@ -38,22 +51,16 @@ class FastAirLoad:
     error is of order ``|g_M / (g_K mu_(k+1))|``, small where the searched roots lie.
     """
 
-    def __init__(self, block: GapBlock, Q: np.ndarray) -> None:
-        S, Ma = block.S, block.Ma
-        n = S.shape[0]
-        self.c = 0.0
+    def __init__(self, block: GapBlock, Q: np.ndarray, cache: dict | None = None) -> None:
+        cache = {} if cache is None else cache
+        if "gap_modes" not in cache:  # the gap's own modes: once per gap mesh and edges
+            cache["gap_modes"] = _gap_modes(block)
+        self.mu, psi, self.c, static_lu = cache["gap_modes"]
+        self.Qt = psi.T @ Q
         self.static = None  # (S + c M_a)^-1 Q - Psi diag(1 / (mu + c)) Qt: the other modes
-        if n <= DENSE_GAP_LIMIT:
-            self.mu, psi = block.gap.modes()  # GapFE's dense decomposition, shared by copies
-            self.Qt, self.R0 = psi.T @ Q, None
-        else:
-            c = 1e-8 * float(S.diagonal().max() / Ma.diagonal().max())
-            self.mu, psi = eigsh(S.tocsc(), min(n - 2, GAP_MODES), M=Ma.tocsc(), sigma=-c,
-                                 which="LM")
-            self.Qt = psi.T @ Q
-            self.c = c
-            self.static = (ScaledLU(sp.csc_matrix(S + c * Ma)).solve(Q)
-                           - psi @ (self.Qt / (self.mu + c)[:, None]))
+        self.R0 = None
+        if static_lu is not None:
+            self.static = static_lu.solve(Q) - psi @ (self.Qt / (self.mu + self.c)[:, None])
             self.R0 = Q.T @ self.static
         self.psi = psi
 
@@ -64,6 +71,14 @@ class FastAirLoad:
         if self.static is not None:
             P = P + (self.static @ v) / gK
         return P
+
+    def batch(self, gK: np.ndarray, gM: np.ndarray) -> np.ndarray:
+        """Z at many omega at once: (n, m, m) for the arrays of scalars (g_K, g_M)."""
+        weights = 1.0 / (np.outer(gK, self.mu) + gM[:, None])  # (n, k)
+        Z = np.matmul(self.Qt.T[None], weights[:, :, None] * self.Qt[None])
+        if self.R0 is not None:
+            Z = Z + self.R0[None] / gK[:, None, None]
+        return Z
 
     def __call__(self, gK: complex, gM: complex) -> np.ndarray:
         """Z for the scalars (g_K, g_M) of G = g_K S + g_M M_a at one omega."""
@@ -96,6 +111,7 @@ class VacuumReduction:
         if n_vacuum not in cache:
             cache[n_vacuum] = self._vacuum(system, n_vacuum)
         self.shared = cache[n_vacuum]
+        self.cache = cache
         self.lam, self.phi, self.Q = (self.shared[k] for k in ("lam", "phi", "Q"))
         self.block = system.gap_block
         self._last: tuple[complex, np.ndarray] | None = None
@@ -131,8 +147,7 @@ class VacuumReduction:
         """The full-problem vector of the reduced eigenvector v at om: plate part ``Phi v``,
         pressure ``G(om)^-1 Q v`` (from the gap's modes for a uniform gap, no LU)."""
         if self.block.uniform:
-            self.air_load(om)  # makes the fast air load
-            P = self.shared["fast"].pressure(*self.block.scalars(om), v)
+            P = self._fast().pressure(*self.block.scalars(om), v)
         else:
             P = self.pressure_response(om) @ v
         x = np.concatenate([self.phi @ v, P])
@@ -141,10 +156,26 @@ class VacuumReduction:
     def air_load(self, om: complex) -> np.ndarray:
         """``Z(omega) = Q^T G(omega)^-1 Q`` (m x m)."""
         if self.block.uniform:
-            if "fast" not in self.shared:
-                self.shared["fast"] = FastAirLoad(self.block, self.Q)
-            return self.shared["fast"](*self.block.scalars(om))
+            return self._fast()(*self.block.scalars(om))
         return self.Q.T @ self.pressure_response(om)
+
+    def _fast(self) -> FastAirLoad:
+        if "fast" not in self.shared:
+            self.shared["fast"] = FastAirLoad(self.block, self.Q, self.cache)
+        return self.shared["fast"]
+
+    def batch(self, oms: np.ndarray) -> np.ndarray:
+        """``T_r`` at every omega of the 1-D array ``oms``: (n, m, m)."""
+        if not self.block.uniform:
+            return np.array([self(om) for om in oms])
+        gK, gM = self.block.g_K(oms), self.block.g_M(oms)
+        if np.ndim(gK) == 0:  # a gap whose coefficients take one omega at a time
+            gK = np.array([self.block.g_K(om) for om in oms])
+            gM = np.array([self.block.g_M(om) for om in oms])
+        lam = np.einsum("p,i->pi", -oms**2, np.ones(self.m)) + self.lam
+        T = -self._fast().batch(np.asarray(gK), np.asarray(gM))
+        T[:, np.arange(self.m), np.arange(self.m)] += lam
+        return T
 
     def __call__(self, om: complex) -> np.ndarray:
         """``T_r(omega) = Lambda - omega^2 I - Z(omega)``."""

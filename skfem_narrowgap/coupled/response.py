@@ -16,7 +16,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from .._checks import check_finite, check_positive
+from .._checks import as_number_array, check_positive
+from ..fe.plate import probe_matrix
+from ..physics.parameters import gap_validity_warnings
 from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
@@ -76,51 +78,78 @@ def split_rhs(panel: CoupledPanel, loads: list) -> SplitVector:
     return SplitVector.fixed(load_vector(panel, loads, 1.0))
 
 
+def _is_point_set(points) -> bool:
+    """True if ``points`` is one plate's points rather than a sequence of them, one per plate:
+    a list of tuples (x, y) or an array (nested list) of shape (2, k)."""
+    if isinstance(points, list | tuple) and points and all(isinstance(q, tuple)
+                                                           for q in points):
+        return True
+    try:
+        return np.ndim(points) == 2
+    except ValueError:  # ragged: one entry per plate
+        return False
+
+
 def _plate_probes(panel: CoupledPanel, plate_points) -> list:
     npl = len(panel.plates)
     if plate_points is None:
         return [None] * npl
-    if npl == 1 and not (isinstance(plate_points, list | tuple)
-                         and len(plate_points) == 1 and np.ndim(plate_points[0]) == 2):
+    if npl == 1 and not (isinstance(plate_points, list | tuple) and len(plate_points) == 1
+                         and (plate_points[0] is None
+                              or (not isinstance(plate_points[0], tuple)
+                                  and _is_point_set(plate_points[0])))):
         plate_points = [plate_points]
-    if len(plate_points) != npl:
-        raise ValueError(f"plate_points must give one array (2, k) or None per plate "
-                         f"({npl}), got {len(plate_points)}")
-    return [None if pts is None else panel.plates[i].probes(pts)
+    if not isinstance(plate_points, list | tuple | np.ndarray) or len(plate_points) != npl:
+        raise ValueError(f"plate_points must give one set of points (an array (2, k) or a "
+                         f"list of tuples (x, y)) or None per plate ({npl}), got "
+                         f"{plate_points!r}")
+    names = ["plate_points"] if npl == 1 else [f"plate_points[{i}]" for i in range(npl)]
+    return [None if pts is None else panel.plates[i].probes(pts, name=names[i])
             for i, pts in enumerate(plate_points)]
 
 
 def probe_outputs(panel: CoupledPanel, plate_points, pressure_points
                   ) -> tuple[dict[str, sp.csr_matrix], dict[str, np.ndarray]]:
     """Probe matrices on the unknowns, ``"w i"`` (plate i) and ``"p"`` (pressure), and the
-    probes' values of each plate's rigid translation (for absolute displacements)."""
+    probes' values of each plate's rigid translation (for absolute displacements).
+
+    Points are arrays of shape (2, k) (row 0 the x, row 1 the y, m) or lists of tuples
+    ``(x, y)`` (:func:`~skfem_narrowgap.fe.plate.as_points`); each must lie on its mesh.
+    """
     out, rigid = {}, {}
     for i, pr in enumerate(_plate_probes(panel, plate_points)):
         if pr is not None:
             out[f"w {i}"] = (pr @ panel.dofs.restriction(f"plate {i}")).tocsr()
             rigid[f"w {i}"] = pr @ panel.rigid_modes[i]
     if pressure_points is not None:
-        pts = np.asarray(check_finite("pressure_points", pressure_points), dtype=float)
-        if pts.ndim != 2 or pts.shape[0] != 2:
-            raise ValueError(f"pressure_points must have shape (2, k) (m), got {pts.shape}")
-        out["p"] = (panel.gap.basis.probes(pts).tocsr()
-                    @ panel.dofs.restriction("pressure")).tocsr()
+        probe = probe_matrix(panel.gap.basis, pressure_points, "pressure_points",
+                             "the gap mesh")
+        out["p"] = (probe @ panel.dofs.restriction("pressure")).tocsr()
     return out, rigid
 
 
 def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=None,
                       pressure_points=None, fields: bool = True,
-                      progress: ProgressLike = None) -> HarmonicResponse:
+                      progress: ProgressLike = None, stacklevel: int = 1) -> HarmonicResponse:
     """:meth:`CoupledPanel.harmonic_response <skfem_narrowgap.coupled.panel.CoupledPanel.
-    harmonic_response>` (its docstring has the parameters)."""
-    f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+    harmonic_response>` (its docstring has the parameters).
+
+    ``stacklevel`` says where the validity warning (a reduced frequency ``k = omega h0 / c0``
+    above 0.1 at the highest frequency, once per call) points: 1 the line calling this
+    function, 2 its caller.
+    """
+    f = np.atleast_1d(as_number_array("frequency_hz", frequency_hz))  # TypeError for "5"
     if f.ndim != 1 or f.size == 0:
         raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
                          f"{f.shape}")
-    check_positive("frequency_hz", f, "Hz")
+    f = np.asarray(check_positive("frequency_hz", f, "Hz"), dtype=float)
     panel.check_plates_unchanged()
     loads = load_list(load, len(panel.plates))
     outputs, rigid_w = probe_outputs(panel, plate_points, pressure_points)
+    gap = panel.gap  # narrowness and Knudsen number: warned when the gap was built
+    h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
+    gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
+                          g_max=np.inf, knudsen_max=np.inf)
     result = sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads), outputs=outputs,
                    keep_states=fields, progress=progress, label="harmonic response")
     base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
@@ -138,4 +167,5 @@ def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=N
         w.append(wi)
     p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
     amp = loads[0].amplitude if len(loads) == 1 else 1.0
-    return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp))
+    return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp),
+                            panel_fingerprint=panel.fingerprint)

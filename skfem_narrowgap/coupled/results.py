@@ -42,6 +42,12 @@ class HarmonicResponse:
     load_amplitude : complex
         Amplitude of the single load of the sweep (N, Pa or m; 1 for several loads), the
         divisor of :meth:`transfer`.
+    panel_fingerprint : str or None
+        :attr:`CoupledPanel.fingerprint
+        <skfem_narrowgap.coupled.panel.CoupledPanel.fingerprint>` of the panel that computed
+        the sweep (meshes, elements, DOF maps), checked by
+        :func:`~skfem_narrowgap.io.export.write_response`; None (not checked) for a response
+        built by hand.
     """
 
     frequency_hz: np.ndarray
@@ -52,6 +58,7 @@ class HarmonicResponse:
     load_unit: str
     seconds: float = 0.0
     load_amplitude: complex = 1.0
+    panel_fingerprint: str | None = None
 
     def transfer(self, plate: int = 0) -> np.ndarray:
         """w at plate ``plate``'s points per unit load amplitude (m/N, m/Pa or m/m)."""
@@ -273,6 +280,11 @@ class CoupledModes:
         Share of that vacuum mode in the coupled plate motion, ``|phi_j^T M u|^2 /
         sum_i |phi_i^T M u|^2`` (1 for a mode that keeps its vacuum shape; small for a root
         of the gap's own acoustics, whose added mass then means little).
+    panel_fingerprint : str or None
+        :attr:`CoupledPanel.fingerprint
+        <skfem_narrowgap.coupled.panel.CoupledPanel.fingerprint>` of the panel whose modes
+        these are, checked by :func:`~skfem_narrowgap.io.export.write_modes`; None (not
+        checked) when unknown. Kept by :meth:`select`.
     """
 
     omega: np.ndarray
@@ -288,6 +300,7 @@ class CoupledModes:
     tol: float
     vacuum_mode: np.ndarray
     vacuum_share: np.ndarray
+    panel_fingerprint: str | None = None
 
     @property
     def frequency_hz(self) -> np.ndarray:
@@ -390,7 +403,9 @@ class CoupledModes:
         return write_csv(path, self._columns(), n_rows=len(self))
 
     def select(self, indices) -> CoupledModes:
-        """The modes ``indices`` (a sequence of positions) as a new :class:`CoupledModes`."""
+        """The modes ``indices`` (a sequence of positions; negative ones count from the end)
+        as a new :class:`CoupledModes`, e.g. ``modes.select([0])`` for the first mode alone
+        (to export it: ``write_modes(prefix, panel, modes.select([0]))``)."""
         idx = np.asarray(indices, dtype=int)
         if idx.ndim != 1 or (idx.size and (idx.min() < -len(self) or idx.max() >= len(self))):
             raise ValueError(f"indices must be positions in [0, {len(self) - 1}], got "
@@ -407,4 +422,5 @@ class CoupledModes:
             shear_wave_number=pick(self.shear_wave_number), residual=self.residual[idx],
             omega_change=self.omega_change[idx], iterations=self.iterations[idx],
             omega_reduced=self.omega_reduced[idx], tol=self.tol,
-            vacuum_mode=self.vacuum_mode[idx], vacuum_share=self.vacuum_share[idx])
+            vacuum_mode=self.vacuum_mode[idx], vacuum_share=self.vacuum_share[idx],
+            panel_fingerprint=self.panel_fingerprint)

@@ -44,6 +44,7 @@ from __future__ import annotations
 
 import copy
 import pickle
+import warnings
 from collections.abc import Iterable, Mapping
 
 import numpy as np
@@ -51,10 +52,10 @@ import scipy.sparse as sp
 import skfem
 from skfem import Basis
 
-from .._checks import check_positive, warn_validity
+from .._checks import ModelValidityWarning, check_positive, warn_validity
 from ..physics.gas import PAPER_AIR, Gas
 from ..physics.narrow_gap import Model, gap_coefficients
-from ..physics.parameters import NARROWNESS_LIMIT
+from ..physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
 from ..solvers.linalg import ScaledLU, check_omega
 from ..solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
 from .edges import VEIJOLA, classify_edges, edge_elongation
@@ -180,7 +181,7 @@ class GapFE:
                              "pressure needs a scalar H1 element")
         self._set_h0(h0)
         self._geometry: dict = {}  # h0-independent lengths, shared with with_parameters()
-        self.check_narrowness()
+        self.check_narrowness(stacklevel=2)  # narrowness and Knudsen number: the user's line
         self._open_names = open
         self._end_correction_spec = dict(end_correction or {})
         self._intorder = intorder
@@ -195,7 +196,7 @@ class GapFE:
         self._coupling_cache: dict[int, tuple[skfem.CellBasis, sp.csr_matrix]] = {}
 
     def with_parameters(self, *, h0: float | None = None, gas: Gas | None = None,
-                        model: Model | str | None = None) -> GapFE:
+                        model: Model | str | None = None, stacklevel: int = 1) -> GapFE:
         """The same gap mesh, edges and matrices with another uniform h0 (m), gas or model.
 
         For a uniform gap K, M and R do not depend on h0, the gas or the model (only the
@@ -203,6 +204,9 @@ class GapFE:
         :meth:`modes`, once computed -- instead of re-assembling: the cheap way to sweep
         gap widths or switch between model options. A Veijola end correction depends on h0
         and the gas; with one, the copy is rebuilt from scratch.
+
+        The copy's validity warnings (:meth:`check_narrowness`) point ``stacklevel`` frames
+        up: 1 (default) the line calling this method, 2 that line's caller.
         """
         if not self.uniform:
             raise ValueError("with_parameters() needs a uniform gap (h0 a number)")
@@ -210,16 +214,20 @@ class GapFE:
         new_gas = self.gas if gas is None else gas
         new_model = self.model if model is None else Model.parse(model)
         if VEIJOLA in self._end_correction_spec.values():
-            return GapFE(self.mesh, self.element, h0=new_h0, gas=new_gas, model=new_model,
-                         open=self._open_names, end_correction=self._end_correction_spec,
-                         intorder=self._intorder)
+            with warnings.catch_warnings():  # warned below, at the caller's line
+                warnings.simplefilter("ignore", ModelValidityWarning)
+                other = GapFE(self.mesh, self.element, h0=new_h0, gas=new_gas, model=new_model,
+                              open=self._open_names, end_correction=self._end_correction_spec,
+                              intorder=self._intorder)
+            other.check_narrowness(stacklevel=stacklevel + 1)
+            return other
         check_positive("h0", new_h0, "m")
         if not isinstance(new_gas, Gas):
             raise TypeError(f"gas must be a Gas, got {type(new_gas).__name__}")
         other = copy.copy(self)
         other.h0, other.gas, other.model = float(new_h0), new_gas, new_model
         other.clear_cache()
-        other.check_narrowness()
+        other.check_narrowness(stacklevel=stacklevel + 1)
         return other
 
     def __copy__(self):
@@ -289,9 +297,20 @@ class GapFE:
         """Drop the kept factorization (it is rebuilt at the next solve)."""
         self._lu_cache = None
 
-    def check_narrowness(self) -> None:
+    def check_narrowness(self, stacklevel: int = 1) -> None:
         """Warn (:class:`~skfem_narrowgap.ModelValidityWarning`) when the narrowness
-        g = h0 / l exceeds the model's limit (paper eq. 4)."""
+        g = h0 / l exceeds the model's limit (paper eq. 4), and when the Knudsen number
+        (mean free path / smallest h0) exceeds 0.01 (no-slip walls;
+        :func:`~skfem_narrowgap.physics.parameters.gap_validity_warnings`).
+
+        Called when the gap is built (and by :meth:`with_parameters`), the warnings pointing
+        at the user's line. ``stacklevel``: where the warnings point, 1 (default) the line
+        calling this method, 2 that line's caller. The reduced frequency is checked per
+        harmonic sweep (:meth:`CoupledPanel.harmonic_response
+        <skfem_narrowgap.coupled.panel.CoupledPanel.harmonic_response>`).
+        """
+        if isinstance(stacklevel, bool) or not isinstance(stacklevel, int) or stacklevel < 1:
+            raise ValueError(f"stacklevel must be an integer >= 1, got {stacklevel!r}")
         g = self.narrowness
         if g > NARROWNESS_LIMIT:
             warn_validity(
@@ -300,7 +319,9 @@ class GapFE:
                 f" m, panel half-width l = {self.half_width:.4g} m): the gap is not narrow "
                 "and the model's edge effects are not small"
                 + (". Is h0 in metres?" if g > 1 else ""),
-                stacklevel=4)
+                stacklevel=stacklevel + 2)
+        gap_validity_warnings(self.h0 if self.uniform else self._h0_cells, self.half_width,
+                              self.gas, stacklevel=stacklevel + 1, g_max=np.inf)
 
     # ---------------------------------------------------------------- set-up
     def _set_h0(self, h0) -> None:
@@ -327,18 +348,21 @@ class GapFE:
 
         Parameters
         ----------
-        omega : float or complex
+        omega : float or complex, or 1-D array of them
             Angular frequency, rad/s (``exp(i omega t)``; complex for eigenvalue searches).
 
         Returns
         -------
-        a_K, a_M : complex
-            ``a_K = h0 B`` (m) and ``a_M = h0 rho0 / (n p0)`` (s^2/m); their ratio is
+        a_K, a_M : complex or ndarray
+            (Arrays for an array of frequencies, of its shape.) ``a_K = h0 B`` (m) and ``a_M = h0 rho0 / (n p0)`` (s^2/m); their ratio is
             ``a_M / a_K = gamma / (c0^2 n B) = 1 / c_eff^2`` (eq. 13, 14).
         """
         if not self.uniform:
             raise ValueError("coefficients() needs a uniform gap (h0 a number); for a field "
                              "h0(x, y) use system_matrix(omega)")
+        if np.ndim(omega) == 1:  # many frequencies at once (checked by gap_coefficients)
+            B, n = gap_coefficients(np.asarray(omega), self.h0, self.gas, self.model)
+            return self.h0 * B, self.h0 * self.gas.density / (n * self.gas.mean_pressure)
         om = check_omega(omega)
         B, n = gap_coefficients(om, self.h0, self.gas, self.model)
         return complex(self.h0 * B), complex(self.h0 * self.gas.density

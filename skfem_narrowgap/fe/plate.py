@@ -9,7 +9,17 @@ with :math:`K_s` from the bending energy :math:`\tfrac12 \int \kappa^T D \kappa 
 curvatures in Voigt form :math:`\kappa = (w_{,xx}, w_{,yy}, 2 w_{,xy})` (1/m) and bending
 stiffness matrix :math:`D` (N m), and :math:`M_s` from :math:`\tfrac12 \omega^2 \int \mu w^2 dA`
 with mass per area :math:`\mu` (kg/m^2). Point masses (kg) and springs to ground (N/m) sit on
-the w-DOF of the nearest mesh vertex.
+the w-DOF of the mesh vertex nearest the point given; a point outside the plate is an error,
+and a point farther than half the local cell size from every vertex warns
+(:class:`PointSnapWarning`): the load moves by that distance.
+
+Points (m) are given, everywhere (:meth:`Plate.probes`, the ``plate_points`` and
+``pressure_points`` of a harmonic response), as an array of shape (2, k) -- row 0 the x, row 1
+the y of k points, also as nested lists ``[[x0, x1, ...], [y0, y1, ...]]`` -- or as a list (or
+tuple) of k tuples ``(x, y)``: :func:`as_points`. The type decides, not the shape: a (2, 2)
+array or ``[[x0, x1], [y0, y1]]`` is two rows, ``[(x0, y0), (x1, y1)]`` is two points. A point
+counts as on a mesh when it lies in a cell or is closer to the mesh's boundary than
+:data:`POINT_TOLERANCE` times the mesh's median edge length (round-off).
 
 Elements: :class:`~skfem.ElementQuadBFS` (Bogner-Fox-Schmit, conforming on axis-parallel
 rectangles; vertex DOFs ``u, u_x, u_y, u_xy``), :class:`~skfem.ElementTriMorley`
@@ -21,6 +31,7 @@ value of w there: :attr:`Plate.w_dofs`.
 
 from __future__ import annotations
 
+import warnings
 from dataclasses import dataclass
 from functools import cached_property
 
@@ -37,14 +48,26 @@ from skfem import (
     MeshTri1,
     MeshTri2,
 )
+from skfem.mesh.mesh_2d_2 import Mesh2D2
 
-from .._checks import check_finite, check_in_range, check_nonnegative, check_positive
+from .._checks import (
+    as_number_array,
+    check_finite,
+    check_in_range,
+    check_nonnegative,
+    check_positive,
+)
 from ..solvers.linalg import ScaledLU
 from .forms import curvature, plate_bending, plate_mass
 
 __all__ = [
     "PlateMaterial",
     "Plate",
+    "PointSnapWarning",
+    "POINT_TOLERANCE",
+    "as_points",
+    "locate_points",
+    "probe_matrix",
     "curvature",
     "plate_bending",
     "plate_mass",
@@ -52,6 +75,210 @@ __all__ = [
 ]
 
 CONDITIONS = ("clamped", "simply_supported", "free")
+
+#: A point within this fraction of the median edge length of a mesh from the mesh's boundary
+#: counts as on the mesh (round-off in coordinates typed or computed by the user).
+POINT_TOLERANCE = 1e-6
+
+#: A point mass, spring or point support moved to a vertex farther than this fraction of the
+#: mean length of the edges at that vertex warns (:class:`PointSnapWarning`).
+SNAP_WARNING_FRACTION = 0.5
+
+
+class PointSnapWarning(UserWarning):
+    """A point mass, spring or point support was moved to a mesh vertex farther from the point
+    given than half the local cell size."""
+
+
+def as_points(name: str, points) -> np.ndarray:
+    """The points ``points`` (m) as a float array of shape (2, k): row 0 the x, row 1 the y.
+
+    Parameters
+    ----------
+    name : str
+        The argument's name, for the error messages.
+    points : array_like or sequence of tuple
+        Either an array (or nested lists) of shape (2, k), row 0 the x and row 1 the y of k
+        points, or a list or tuple of k tuples ``(x, y)``. The type decides: a (2, 2) array
+        or ``[[x0, x1], [y0, y1]]`` is two rows, ``[(x0, y0), (x1, y1)]`` two points. One
+        point is ``[(x, y)]`` or ``[[x], [y]]``; a bare ``(x, y)`` is rejected (in a
+        sequence per plate it would be ambiguous).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape (2, k), m.
+
+    Raises
+    ------
+    TypeError
+        An entry is not a number (a string, a bool, None).
+    ValueError
+        Not finite, complex, or of another shape; the message names ``name``, the shape and
+        the accepted forms.
+    """
+    pairs = (isinstance(points, list | tuple) and len(points) > 0
+             and all(isinstance(q, tuple) for q in points))
+    arr = as_number_array(name, list(points) if pairs else points)
+    if np.iscomplexobj(arr):
+        raise ValueError(f"{name} must be real (m), got {points!r}")
+    check_finite(name, arr)
+    arr = np.asarray(arr, dtype=float)
+    if pairs:
+        if arr.ndim != 2 or arr.shape[1] != 2:
+            raise ValueError(f"{name} must be a list of points (x, y) in m, each a tuple of "
+                             f"two numbers, got {points!r}")
+        return np.ascontiguousarray(arr.T)
+    if arr.ndim != 2 or arr.shape[0] != 2:
+        hint = ""
+        if arr.shape == (2,):
+            hint = "; for one point write [(x, y)] or [[x], [y]]"
+        elif arr.ndim == 2 and arr.shape[1] == 2:
+            hint = ("; for k points given as rows (x, y) pass the transpose (shape (2, k)) or "
+                    "a list of tuples (x, y)")
+        raise ValueError(f"{name} must have shape (2, k) (row 0 the x, row 1 the y of k "
+                         f"points, m) or be a list of tuples (x, y), got shape "
+                         f"{arr.shape}{hint}")
+    return arr
+
+
+def _linear(mesh):
+    """The straight-sided mesh of the vertices of ``mesh`` (MeshTri1 or MeshQuad1)."""
+    if isinstance(mesh, Mesh2D2):
+        return (MeshTri1 if isinstance(mesh, MeshTri1) else MeshQuad1)(mesh.p, mesh.t)
+    return mesh
+
+
+def _triangles(mesh) -> tuple[np.ndarray, int]:
+    """Triangles (3, n) of the linear mesh (quads split in two) and the number of cells: the
+    cell of triangle j is ``j % ncells``, as in scikit-fem's element finder."""
+    lin = _linear(mesh)
+    tri = lin if isinstance(lin, MeshTri1) else lin.to_meshtri()
+    return tri.t, lin.t.shape[1]
+
+
+def _mesh_scale(mesh) -> float:
+    """The median edge length of ``mesh``, m."""
+    f = mesh.facets
+    return float(np.median(np.linalg.norm(mesh.p[:, f[1]] - mesh.p[:, f[0]], axis=0)))
+
+
+def _boundary_projection(mesh, xy: np.ndarray) -> tuple[float, np.ndarray, int]:
+    """Distance (m) from the point ``xy`` (2,) to the boundary of ``mesh``, the nearest point
+    of the boundary and the cell on that boundary edge."""
+    facets = mesh.boundary_facets()
+    f = mesh.facets[:, facets]
+    a, b = mesh.p[:, f[0]], mesh.p[:, f[1]]
+    d = b - a
+    t = np.clip(np.sum((xy[:, None] - a) * d, axis=0) / np.sum(d * d, axis=0), 0.0, 1.0)
+    q = a + t * d
+    dist = np.hypot(*(xy[:, None] - q))
+    i = int(np.argmin(dist))
+    return float(dist[i]), q[:, i], int(mesh.f2t[0, facets[i]])
+
+
+def _violation(mesh, xy: np.ndarray) -> tuple[int, float]:
+    """The cell whose (split) triangle the point ``xy`` violates least, and that violation
+    (the most negative barycentric coordinate, negated: <= 0 inside)."""
+    t, ncells = _triangles(mesh)
+    a, b, c = (mesh.p[:, t[i]] for i in range(3))
+    v0, v1, v2 = b - a, c - a, xy[:, None] - a
+    det = v0[0] * v1[1] - v0[1] * v1[0]
+    l1 = (v2[0] * v1[1] - v2[1] * v1[0]) / det
+    l2 = (v0[0] * v2[1] - v0[1] * v2[0]) / det
+    violation = -np.minimum(np.minimum(l1, l2), 1.0 - l1 - l2)
+    j = int(np.argmin(violation))
+    return j % ncells, float(violation[j])
+
+
+def locate_points(mesh, points, name: str, what: str) -> tuple[np.ndarray, np.ndarray]:
+    """The cell of ``mesh`` holding each point; raise for a point off the mesh.
+
+    Parameters
+    ----------
+    mesh : skfem.Mesh
+        A 2-D mesh (MeshTri1/2, MeshQuad1/2; a curved cell is taken as straight-sided), m.
+    points : array_like or sequence of tuple
+        The points, m (:func:`as_points`).
+    name : str
+        The argument's name, for the error message.
+    what : str
+        The mesh, for the error message (``"the plate mesh"``).
+
+    Returns
+    -------
+    cells : numpy.ndarray of int
+        A cell per point.
+    points : numpy.ndarray
+        Shape (2, k), m: the points, those outside the mesh but closer to its boundary than
+        :data:`POINT_TOLERANCE` times its median edge length moved onto the boundary (of the
+        cell returned).
+
+    Raises
+    ------
+    ValueError
+        A point lies outside the mesh: the message names ``name``, the point, its distance to
+        the mesh and the mesh's extent.
+    """
+    pts = as_points(name, points)
+    if pts.shape[1] == 0:
+        return np.zeros(0, dtype=int), pts
+    finder = _linear(mesh).element_finder()
+    try:
+        return np.asarray(finder(pts[0], pts[1]), dtype=int), pts
+    except ValueError:
+        pass
+    tol = POINT_TOLERANCE * _mesh_scale(mesh)
+    cells = np.zeros(pts.shape[1], dtype=int)
+    pts = pts.copy()
+    outside = []
+    for j, xy in enumerate(pts.T.copy()):
+        try:
+            cells[j] = int(finder(xy[:1], xy[1:])[0])
+            continue
+        except ValueError:
+            pass
+        dist, q, cell = _boundary_projection(mesh, xy)
+        if dist <= tol:  # on the boundary up to round-off: evaluated there
+            cells[j], pts[:, j] = cell, q
+            continue
+        cells[j], violation = _violation(mesh, xy)
+        if violation > 1e-13:  # not round-off on an inner edge
+            outside.append((j, xy, dist))
+    if outside:
+        j, xy, dist = outside[0]
+        label = name if pts.shape[1] == 1 else f"{name}[{j}]"
+        more = (f"; {len(outside) - 1} more of the {pts.shape[1]} points are outside too"
+                if len(outside) > 1 else "")
+        lo, hi = mesh.p.min(axis=1), mesh.p.max(axis=1)
+        raise ValueError(
+            f"{label} = ({xy[0]:.6g}, {xy[1]:.6g}) m lies outside {what}, {dist:.3g} m from it "
+            f"(valid: a point on the mesh, which spans x in [{lo[0]:.6g}, {hi[0]:.6g}] m and "
+            f"y in [{lo[1]:.6g}, {hi[1]:.6g}] m; a point within {tol:.2g} m of its boundary "
+            f"counts as on it){more}")
+    return cells, pts
+
+
+def probe_matrix(basis, points, name: str = "points",
+                 what: str = "the mesh") -> sp.csr_matrix:
+    """Matrix (k, basis.N) evaluating a scalar field of ``basis`` at ``points`` (m).
+
+    ``basis.probes`` with clear errors: the points in either form of :func:`as_points`, a
+    point off the mesh raising the ``ValueError`` of :func:`locate_points` (naming ``name``,
+    the point and its distance to ``what``), a point on the boundary up to round-off
+    (:data:`POINT_TOLERANCE`) evaluated on the boundary. Quadratic (curved) meshes are
+    searched on their straight-sided cells.
+    """
+    pts = as_points(name, points)
+    if pts.shape[1] == 0:
+        return sp.csr_matrix((0, basis.N))
+    cells, pts = locate_points(basis.mesh, pts, name, what)
+    X = basis.mapping.invF(pts[:, :, np.newaxis], tind=cells)
+    phis = np.array([np.asarray(basis.elem.gbasis(basis.mapping, X, k, tind=cells)[0])
+                     for k in range(basis.Nbfun)]).ravel()
+    rows = np.tile(np.arange(pts.shape[1]), basis.Nbfun)
+    cols = basis.element_dofs[:, cells].ravel()
+    return sp.coo_matrix((phis, (rows, cols)), shape=(pts.shape[1], basis.N)).tocsr()
 
 
 @dataclass(frozen=True, eq=False)
@@ -286,24 +513,66 @@ class Plate:
         return self.basis.get_dofs(nodes=np.arange(self.mesh.nvertices)).nodal["u"]
 
     def nearest_vertex(self, xy) -> int:
-        """Index of the mesh vertex closest to the point ``xy`` (m)."""
+        """Index of the mesh vertex closest to the point ``xy`` (m).
+
+        A plain geometric query: the point may lie anywhere, even off the plate.
+        :meth:`add_point_mass`, :meth:`add_spring` and the point supports of :meth:`dofs_for`
+        check that their points are on the plate.
+        """
         xy = np.asarray(check_finite("xy", xy), dtype=float)
         if xy.shape != (2,):
             raise ValueError(f"xy must be a point (x, y) in m, got {xy!r}")
         return int(np.argmin(np.sum((self.mesh.p - xy[:, None]) ** 2, axis=0)))
 
+    def _snap(self, xy, name: str, what: str) -> int:
+        """The vertex for a point item (a point mass, spring or support) at ``xy`` (m): raise
+        if ``xy`` is off the plate, warn if it is far from every vertex (stacklevel: the
+        caller of the public method)."""
+        raw = as_number_array(name, xy)
+        if np.iscomplexobj(raw) or raw.shape != (2,):
+            raise ValueError(f"{name} must be a point (x, y) of two real numbers in m, "
+                             f"got {xy!r}")
+        pt = np.asarray(check_finite(name, raw), dtype=float)
+        locate_points(self.mesh, pt[:, None], name, "the plate mesh")
+        vertex = self.nearest_vertex(pt)
+        p = self.mesh.p
+        dist = float(np.hypot(*(p[:, vertex] - pt)))
+        f = self.mesh.facets
+        at = np.any(f == vertex, axis=0)
+        h = float(np.mean(np.linalg.norm(p[:, f[1, at]] - p[:, f[0, at]], axis=0)))
+        if dist > SNAP_WARNING_FRACTION * h:
+            warnings.warn(
+                f"{name} = ({pt[0]:.6g}, {pt[1]:.6g}) m is {dist:.3g} m from the nearest mesh "
+                f"vertex {vertex} at ({p[0, vertex]:.6g}, {p[1, vertex]:.6g}) m, more than "
+                f"{SNAP_WARNING_FRACTION:g} x the local cell size ({h:.3g} m): the {what} is "
+                "applied at that vertex; refine the mesh or put a vertex at the point",
+                PointSnapWarning, stacklevel=3)
+        return vertex
+
     def add_point_mass(self, xy, mass: float) -> int:
-        """Add a point mass (kg) at the vertex nearest ``xy`` (m); return the vertex index."""
+        """Add a point mass (kg) at the vertex nearest ``xy`` (m); return the vertex index.
+
+        The mass sits on the w-DOF of that vertex, not at ``xy`` itself: put a vertex where
+        the mass is. A point off the plate raises ``ValueError`` (naming ``xy``, the point
+        and its distance to the mesh); a point farther than half the local cell size (the
+        mean length of the edges at the vertex) from the vertex warns
+        (:class:`PointSnapWarning`): the mass moves by more than a rounding of the mesh.
+        """
         check_positive("mass", mass, "kg")
-        vertex = self.nearest_vertex(xy)
+        vertex = self._snap(xy, "add_point_mass: xy", "point mass")
         self.point_masses.append((vertex, float(mass)))
         return vertex
 
     def add_spring(self, xy, stiffness: float) -> int:
         """Add a translational spring to ground (N/m) at the vertex nearest ``xy`` (m); return
-        the vertex index."""
+        the vertex index.
+
+        As for :meth:`add_point_mass`: the spring acts on the w-DOF of that vertex; a point off
+        the plate raises ``ValueError``, one farther than half the local cell size from the
+        vertex warns (:class:`PointSnapWarning`).
+        """
         check_positive("stiffness", stiffness, "N/m")
-        vertex = self.nearest_vertex(xy)
+        vertex = self._snap(xy, "add_spring: xy", "spring")
         self.springs.append((vertex, float(stiffness)))
         return vertex
 
@@ -320,12 +589,31 @@ class Plate:
         """Mass matrix M_s (kg on w-DOFs): distributed mass plus point masses."""
         return (self._M + self._lumped(self.point_masses)).tocsr()
 
-    def probes(self, points) -> sp.csr_matrix:
-        """Matrix (n_points, ndofs) evaluating w at ``points`` (shape (2, n_points), m)."""
-        points = np.asarray(check_finite("points", points), dtype=float)
-        if points.ndim != 2 or points.shape[0] != 2:
-            raise ValueError(f"points must have shape (2, n_points), got {points.shape}")
-        return self.basis.probes(points).tocsr()
+    def probes(self, points, *, name: str = "points") -> sp.csr_matrix:
+        """Matrix (n_points, ndofs) evaluating w at ``points`` (m).
+
+        Parameters
+        ----------
+        points : array_like or sequence of tuple
+            An array of shape (2, n_points) (row 0 the x, row 1 the y; nested lists too) or a
+            list of tuples ``(x, y)`` (:func:`as_points`: a (2, 2) array is two rows,
+            ``[(x0, y0), (x1, y1)]`` two points).
+        name : str
+            The argument's name in the error messages.
+
+        Returns
+        -------
+        scipy.sparse.csr_matrix
+            Shape (n_points, ndofs): ``probes(points) @ U`` is w (m) at the points.
+
+        Raises
+        ------
+        ValueError
+            A point lies off the plate (the message gives the point and its distance to the
+            mesh; a point within :data:`POINT_TOLERANCE` times the median edge length of the
+            boundary counts as on it), or ``points`` has another shape.
+        """
+        return probe_matrix(self.basis, points, name, "the plate mesh")
 
     def dofs_for(self, bc_by_edge: dict[str, str], point_supports=()) -> np.ndarray:
         """DOF indices to eliminate (e.g. ``skfem.condense(K, M, D=...)``) for the supports.
@@ -336,7 +624,10 @@ class Plate:
             Boundary name (a key of ``mesh.boundaries``) to ``"clamped"``,
             ``"simply_supported"`` (w = 0) or ``"free"``. Unlisted boundaries are free.
         point_supports : sequence of (x, y), optional
-            Points (m) where w = 0, snapped to the nearest vertex.
+            Points (m) where w = 0, each item one point: w = 0 at the vertex nearest it. A
+            point off the plate raises ``ValueError``; one farther than half the local cell
+            size from that vertex warns (:class:`PointSnapWarning`), as for
+            :meth:`add_point_mass`.
 
         Returns
         -------
@@ -354,7 +645,10 @@ class Plate:
         """
         names = sorted(self.mesh.boundaries or {})
         table = _EDGE_DOFS[type(self.element)]
-        dofs = [self.w_dofs[[self.nearest_vertex(xy) for xy in point_supports]]]
+        vertices = []
+        for j, xy in enumerate(point_supports):  # a loop, not a comprehension: stacklevel
+            vertices.append(self._snap(xy, f"dofs_for: point_supports[{j}]", "point support"))
+        dofs = [self.w_dofs[np.asarray(vertices, dtype=int)]]
         for name, condition in bc_by_edge.items():
             if name not in names:
                 raise ValueError(f"unknown boundary {name!r}; the mesh has boundaries {names}")

@@ -235,6 +235,22 @@ def _outputs(prefix, system: CoupledPanel, fmt: str,
             p.with_name(f"{p.name}_gap.{fmt}"))
 
 
+def _check_fingerprint(system: CoupledPanel, result, what: str) -> None:
+    """Raise unless ``result`` (modes or a response) was computed on a panel whose meshes,
+    elements and DOF maps are those of ``system`` (its ``panel_fingerprint``; None: not
+    known, not checked)."""
+    if not isinstance(system, CoupledPanel):
+        raise TypeError(f"system must be a CoupledPanel, got {type(system).__name__}")
+    fp = result.panel_fingerprint
+    if fp is not None and fp != system.fingerprint:
+        these = "these modes were" if what == "modes" else f"this {what} was"
+        raise ValueError(
+            f"{these} computed on another panel: {what}.panel_fingerprint = {fp!r}, but "
+            f"system.fingerprint = {system.fingerprint!r} (valid: the CoupledPanel that "
+            f"computed them, or one with the same meshes, elements and DOF maps); the DOFs "
+            "would be written on the wrong vertices: pass that panel as system")
+
+
 def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledModes,
                 fmt: str = "vtu") -> list[Path]:
     """Complex mode shapes: ``<prefix>_plate.<fmt>`` (or ``_upper``/``_lower`` for a stack)
@@ -245,10 +261,15 @@ def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledMode
     ``vtu``: one file per mesh with the fields ``mode_1``, ``mode_2``, ... in the order of
     ``modes`` (w in m at unit mean-square displacement; pressure in Pa per unit RMS
     displacement). ``xdmf``: a series whose steps hold one mode each as ``mode``, the step's
-    "time" being the mode's frequency ``|omega| / 2 pi`` in Hz.
+    "time" being the mode's frequency ``|omega| / 2 pi`` in Hz. One mode alone:
+    ``write_modes(prefix, system, modes.select([k]))``.
+
+    ``modes.panel_fingerprint``, when set, must be ``system.fingerprint`` (``ValueError``
+    otherwise: the shapes belong to another panel).
     """
     if not isinstance(modes, CoupledModes):
         raise TypeError(f"modes must be CoupledModes, got {type(modes).__name__}")
+    _check_fingerprint(system, modes, "modes")
     plate_paths, gap_path = _outputs(prefix, system, fmt)
     written = []
     targets = [(pth, pl.mesh, pl.basis, sh, True) for pth, pl, sh in
@@ -278,10 +299,12 @@ def write_response(prefix: str | PathLike, system: CoupledPanel, response: Harmo
     a prefix (``.vtu`` is an error: the response is always written as XDMF).
 
     ``indices`` selects frequencies of the sweep (default all); the sweep must have been run
-    with ``fields=True``.
+    with ``fields=True``, on ``system`` (``response.panel_fingerprint``, set by the sweep,
+    must be ``system.fingerprint``: ``ValueError`` otherwise).
     """
     if not isinstance(response, HarmonicResponse):
         raise TypeError(f"response must be a HarmonicResponse, got {type(response).__name__}")
+    _check_fingerprint(system, response, "response")
     if response.displacement is None or response.pressure is None:
         raise ValueError("the response has no fields: run harmonic_response(..., fields=True)")
     nf = len(response.frequency_hz)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._checks import check_finite, check_in_range, check_positive
+from .._checks import as_number_array, check_finite, check_in_range, check_positive
 from ..physics.gas import Gas
 from ..physics.narrow_gap import Model, gap_coefficients
 from .series import first_mode_amplitude, modal_integral, pressure_series
@@ -39,12 +39,8 @@ def _check_common(h0, lx, ly, gas, tol, max_terms):
 def _gap_constants(omega, h0, gas, model):
     """K^2 (1/m^2) and Q (Pa/m^2 per m of W) of P_xx + P_yy + K^2 P = -Q W."""
     Model.parse(model)
-    if isinstance(omega, bool) or omega is None:
-        raise ValueError(f"omega must be a number (rad/s), got {omega!r}")
-    try:
-        om = np.asarray(omega, dtype=complex)
-    except (TypeError, ValueError):
-        raise ValueError(f"omega must be a number or array (rad/s), got {omega!r}") from None
+    # TypeError for "5", True, None before the conversion to complex (which would parse "5")
+    om = np.asarray(as_number_array("omega", omega), dtype=complex)
     Bv, n = gap_coefficients(om, h0, gas, model)
     Bv, n = np.asarray(Bv), np.asarray(n)
     K2 = om**2 * gas.gamma / (gas.speed_of_sound**2 * n * Bv)

@@ -22,6 +22,7 @@ from collections.abc import Callable
 import numpy as np
 import scipy.linalg as sla
 import scipy.sparse as sp
+import scipy.sparse.linalg  # noqa: F401 (sp.linalg.norm)
 
 from .linalg import ScaledLU, derivative
 from .operator import SplitOperator
@@ -52,6 +53,10 @@ def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi:
     """All roots of det T(omega) = 0 with ``r_lo <= |omega| < r_hi`` in the sector of
     :data:`THETA_MIN`, :data:`THETA_MAX`, by Beyn's contour integral method (2012).
 
+    ``T`` maps one omega to an (m, m) array; if it has an attribute ``batch`` (a callable
+    mapping a 1-D array of omega to an (n, m, m) array), all quadrature points are evaluated
+    in one call.
+
     With ``A_k = (1 / 2 pi i) oint omega^k T(omega)^-1 d omega`` over the boundary (a
     rectangle in log omega, Gauss-Legendre on each side), ``A_0 = V0 S W0^H`` (rank = number
     of roots inside, fewer than m), the roots are the eigenvalues of
@@ -64,17 +69,15 @@ def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi:
                complex(a, THETA_MAX)]
     x, w = np.polynomial.legendre.leggauss(CONTOUR_POINTS)
     x, w = 0.5 * (x + 1), 0.5 * w
-    A0 = np.zeros((m, m), dtype=complex)
-    A1 = np.zeros((m, m), dtype=complex)
-    scale = 0.0
-    for P, Q in zip(corners, corners[1:] + corners[:1], strict=True):
-        for xk, wk in zip(x, w, strict=True):
-            z = np.exp(P + xk * (Q - P))
-            Ti = np.linalg.inv(T(z))
-            dz = z * (Q - P) * wk
-            A0 += Ti * dz
-            A1 += (z * dz) * Ti
-            scale = max(scale, abs(z) * float(np.abs(Ti).max()))
+    sides = list(zip(corners, corners[1:] + corners[:1], strict=True))
+    z = np.concatenate([np.exp(P + x * (Q - P)) for P, Q in sides])
+    dz = np.concatenate([np.exp(P + x * (Q - P)) * (Q - P) * w for P, Q in sides])
+    batch = getattr(T, "batch", None)  # T_r at all contour points in one call, if it can
+    Tz = batch(z) if batch is not None else np.array([T(zk) for zk in z])
+    Ti = np.linalg.inv(Tz)  # (points, m, m)
+    A0 = np.einsum("p,pij->ij", dz, Ti)
+    A1 = np.einsum("p,pij->ij", z * dz, Ti)
+    scale = float(np.max(np.abs(z) * np.abs(Ti).reshape(len(z), -1).max(axis=1)))
     A0 /= 2j * np.pi
     A1 /= 2j * np.pi
     V, sv, Wh = sla.svd(A0)
@@ -185,6 +188,9 @@ def merge_roots(found: list[tuple[complex, np.ndarray]],
 #: Relative residual (as :meth:`SplitOperator.residual_norm`) at which the vector of a pair
 #: from :func:`subspace_eigenpairs` has converged.
 RESIDUAL_TOL = 1e-15
+#: A vector that stops improving is accepted only below this residual (round-off of a stiff
+#: plate); above it the pair counts as not converged and the caller iterates it on its own.
+STAGNATION_TOL = 1e-13
 
 
 def _small_eigenpair(Ar: list[np.ndarray], terms, om: complex, z: np.ndarray,
@@ -218,7 +224,7 @@ def _small_eigenpair(Ar: list[np.ndarray], terms, om: complex, z: np.ndarray,
 
 
 def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.ndarray]],
-                        tol: float, maxiter: int = 40, sigma: complex | None = None
+                        tol: float, maxiter: int = 60, sigma: complex | None = None
                         ) -> list[tuple[complex, np.ndarray, int, float]]:
     """Eigenpairs of a complex-symmetric split operator near the starting pairs, all from
     ONE factorization: nonlinear Arnoldi with residual inverse iteration (H. Voss, *An
@@ -247,8 +253,9 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
 
     Returns
     -------
-    list of (omega, x, iterations, change)
-        In the order of ``starts``; ``x`` unscaled, unit norm. A pair that did not converge
+    list of tuple
+        ``(omega, x, iterations, change)`` per starting pair, in the order of ``starts``;
+        ``x`` unscaled, unit norm. A pair that did not converge
         has ``change > tol`` (the caller decides what to do with it).
     """
     if not operator.is_split or not operator.symmetric:
@@ -261,7 +268,8 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
     d = 1.0 / np.sqrt(np.maximum(np.abs(T.diagonal()), 1e-300))
     D = sp.diags(d)
     At = [(D @ t.matrix @ D).tocsr() for t in operator.terms]
-    lu = ScaledLU((D @ T @ D).tocsc())
+    lu_matrix = (D @ T @ D).tocsc()
+    lu = ScaledLU(lu_matrix)
     del T
     Y = np.zeros((operator.n, 0), dtype=complex)
     AY = [np.zeros((operator.n, 0), dtype=complex) for _ in At]
@@ -288,12 +296,8 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
     out: list = [None] * len(starts)
     prev = oms.copy()
     last_res = np.full(len(starts), np.inf)
-    cols = np.repeat(np.arange(operator.n), np.diff(operator.matrix(sigma).indptr))
-
-    def frob(om: complex) -> float:
-        """|D T(om) D|_F (for the relative residual of residual_norm)."""
-        Tm = operator.matrix(om)
-        return float(np.sqrt(np.sum(np.abs(Tm.data * d[Tm.indices] * d[cols]) ** 2)))
+    frob = float(sp.linalg.norm(lu_matrix))  # |D T(sigma) D|_F: the residuals' scale
+    del lu_matrix
 
     for it in range(1, maxiter + 1):
         Ar = [Y.T @ W for W in AY]
@@ -311,10 +315,11 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
             prev[j] = om
             x = d * u
             x /= np.linalg.norm(x)
-            res = float(np.linalg.norm(r) / (frob(om) * np.linalg.norm(u)))
+            res = float(np.linalg.norm(r) / (frob * np.linalg.norm(u)))
             # omega converges twice as fast as the vector (symmetric T): the vector must
             # converge too, to RESIDUAL_TOL, or stagnate at round-off (a stiff plate)
-            vector_done = res <= RESIDUAL_TOL or (it >= 8 and res > 0.9 * last_res[j])
+            vector_done = res <= RESIDUAL_TOL or (it >= 8 and res > 0.9 * last_res[j]
+                                                  and res <= STAGNATION_TOL)
             last_res[j] = res
             if it > 1 and vector_done and (change <= tol
                                            or change <= rounding_bound(operator, om, x)):

@@ -237,7 +237,8 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     reduced model ``V^T A V``, so that ``q_i^T r~ = 0`` up to round-off),
     ``l~_i^T e~ = -q_i^T r~ - (q - q_i)^T r~``, hence
     ``|error| <= |q_i^T r~| + |A~^-1| |r~_dual,i| |r~|``, with ``|A~^-1|`` estimated by
-    ``|A_r^-1|``; relative to the largest |y|. Without outputs, ``|A_r^-1| |r~| / |x~|``.
+    ``|A_r^-1|``; relative to the largest ``|y|``. Without outputs,
+    ``|A_r^-1| |r~| / |x~|``.
     """
     Z, f, g, M, inv_norm = basis.solve(omega)
     Rq = basis.residual_factor()
