@@ -354,8 +354,9 @@ class GapFE:
         Returns
         -------
         a_K, a_M : complex or ndarray
-            (Arrays for an array of frequencies, of its shape.) ``a_K = h0 B`` (m) and ``a_M = h0 rho0 / (n p0)`` (s^2/m); their ratio is
-            ``a_M / a_K = gamma / (c0^2 n B) = 1 / c_eff^2`` (eq. 13, 14).
+            ``a_K = h0 B`` (m) and ``a_M = h0 rho0 / (n p0)`` (s^2/m), arrays for an array of
+            frequencies; their ratio is ``a_M / a_K = gamma / (c0^2 n B) = 1 / c_eff^2``
+            (eq. 13, 14).
         """
         if not self.uniform:
             raise ValueError("coefficients() needs a uniform gap (h0 a number); for a field "
