@@ -13,7 +13,7 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import spsolve
 
 from skfem_narrowgap.coupled import response
-from skfem_narrowgap.coupled.loads import BaseMotion, PointForce
+from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
 from skfem_narrowgap.paper.flexible_panel import panel_system
 from skfem_narrowgap.solvers.rom import ReducedBasis, reduced_sweep, taylor_coefficients
 
@@ -115,3 +115,26 @@ def test_bad_arguments(panel, kwargs, match):
     omega = args.pop("omega")
     with pytest.raises(ValueError, match=match):
         reduced_sweep(panel.operator, omega, rhs, outputs=outputs, **args)
+
+
+@pytest.mark.parametrize("load", [PointForce((0.31, 0.17)), BaseMotion(),
+                                  OuterPressure(1.0)], ids=["force", "base", "pressure"])
+def test_harmonic_response_rom_equals_direct(panel, load):
+    """The panel's own sweep, reduced (the default for a uniform gap) and direct: the same
+    transfer functions, pressures and fields."""
+    f = np.linspace(2.0, 40.0, 25)
+    kw = dict(plate_points=[(0.31, 0.17), (-0.2, 0.1)], pressure_points=[(0.0, 0.0)])
+    rom = panel.harmonic_response(f, load, **kw)
+    direct = panel.harmonic_response(f, load, method="direct", **kw)
+    assert rom.method == "rom" and direct.method == "direct"
+    assert rom.factorizations < direct.factorizations == f.size
+    assert np.all(rom.error_estimate <= 1e-8)
+    for a, b in [(rom.w[0], direct.w[0]), (rom.p, direct.p)]:
+        assert np.max(np.abs(a - b) / np.abs(b).max(axis=0)) < 1e-8
+    assert np.max(np.abs(rom.displacement[0] - direct.displacement[0])) \
+        < 1e-7 * np.abs(direct.displacement[0]).max()
+
+
+def test_harmonic_response_method_is_checked(panel):
+    with pytest.raises(ValueError, match="method must be one of"):
+        panel.harmonic_response([5.0], PointForce((0.3, 0.2)), method="fast")

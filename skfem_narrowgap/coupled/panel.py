@@ -425,7 +425,8 @@ class CoupledPanel:
 
     def harmonic_response(self, frequency_hz, load, *, plate_points=None,
                           pressure_points=None, fields: bool = True,
-                          progress: ProgressLike = None) -> HarmonicResponse:
+                          progress: ProgressLike = None, method: str = "auto",
+                          tol: float = 1e-8) -> HarmonicResponse:
         """Steady-state response to a harmonic load over a frequency sweep.
 
         Parameters
@@ -447,12 +448,23 @@ class CoupledPanel:
             Keep the full displacement and pressure fields (memory: n_f x DOFs complex).
         progress : None, True or callable
             True prints progress on stderr (:mod:`skfem_narrowgap.solvers.progress`); a
-            callable ``progress(i, n, f_hz)`` is called after every frequency.
+            callable ``progress(i, n, f_hz)`` is called after every frequency (direct) or
+            expansion point (reduced).
+        method : {"auto", "rom", "direct"}
+            ``"rom"``: a reduced model built from a few factorizations
+            (:mod:`skfem_narrowgap.solvers.rom`), its error estimated at every frequency
+            and frequencies above ``tol`` solved directly; ``"direct"``: one sparse LU per
+            frequency; ``"auto"``: the reduced model for a uniform gap and 8 or more
+            frequencies, else direct.
+        tol : float
+            Relative tolerance on the outputs (``plate_points``, ``pressure_points``; on
+            the state without them) for ``method="rom"``, in (0, 1e-2].
 
         Returns
         -------
         HarmonicResponse
-            With ``panel_fingerprint`` = :attr:`fingerprint`.
+            With ``panel_fingerprint`` = :attr:`fingerprint`, ``error_estimate`` per
+            frequency (reduced model), ``method`` and ``factorizations``.
 
         Warns
         -----
@@ -463,7 +475,8 @@ class CoupledPanel:
         return response.harmonic_response(self, frequency_hz, load,
                                           plate_points=plate_points,
                                           pressure_points=pressure_points, fields=fields,
-                                          progress=progress, stacklevel=2)
+                                          progress=progress, method=method, tol=tol,
+                                          stacklevel=2)
 
     def __repr__(self) -> str:
         kind = "plate over a wall" if len(self.plates) == 1 else "two plates"

@@ -22,6 +22,7 @@ from ..physics.parameters import gap_validity_warnings
 from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
+from ..solvers.rom import DEFAULT_TOL, reduced_sweep
 from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
 from .results import HarmonicResponse
 
@@ -128,9 +129,15 @@ def probe_outputs(panel: CoupledPanel, plate_points, pressure_points
     return out, rigid
 
 
+#: ``method="auto"`` uses the reduced model from this many frequencies on.
+ROM_MIN_FREQUENCIES = 8
+METHODS = ("auto", "rom", "direct")
+
+
 def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=None,
                       pressure_points=None, fields: bool = True,
-                      progress: ProgressLike = None, stacklevel: int = 1) -> HarmonicResponse:
+                      progress: ProgressLike = None, method: str = "auto",
+                      tol: float = DEFAULT_TOL, stacklevel: int = 1) -> HarmonicResponse:
     """:meth:`CoupledPanel.harmonic_response <skfem_narrowgap.coupled.panel.CoupledPanel.
     harmonic_response>` (its docstring has the parameters).
 
@@ -150,8 +157,19 @@ def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=N
     h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
     gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
                           g_max=np.inf, knudsen_max=np.inf)
-    result = sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads), outputs=outputs,
-                   keep_states=fields, progress=progress, label="harmonic response")
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if method == "auto":
+        method = ("rom" if panel.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
+                  else "direct")
+    if method == "rom":
+        result = reduced_sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads),
+                               outputs=outputs, tol=tol, keep_states=fields,
+                               progress=progress, label="harmonic response (reduced)")
+    else:
+        result = sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads),
+                       outputs=outputs, keep_states=fields, progress=progress,
+                       label="harmonic response")
     base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
     U = P = None
     if fields:
@@ -168,4 +186,6 @@ def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=N
     p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
     amp = loads[0].amplitude if len(loads) == 1 else 1.0
     return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp),
-                            panel_fingerprint=panel.fingerprint)
+                            panel_fingerprint=panel.fingerprint,
+                            error_estimate=result.error_estimate, method=method,
+                            factorizations=result.factorizations)

@@ -48,6 +48,15 @@ class HarmonicResponse:
         the sweep (meshes, elements, DOF maps), checked by
         :func:`~skfem_narrowgap.io.export.write_response`; None (not checked) for a response
         built by hand.
+    error_estimate : ndarray or None
+        Per frequency, the estimated relative error of the outputs (of the state without
+        outputs) that the reduced model adds (``method="rom"``,
+        :mod:`skfem_narrowgap.solvers.rom`), or the scaled residual of a frequency solved
+        directly; None when not computed (``method="direct"``).
+    method : str
+        ``"rom"`` or ``"direct"``: how the sweep was solved.
+    factorizations : int
+        Sparse LU factorizations the sweep made.
     """
 
     frequency_hz: np.ndarray
@@ -59,6 +68,9 @@ class HarmonicResponse:
     seconds: float = 0.0
     load_amplitude: complex = 1.0
     panel_fingerprint: str | None = None
+    error_estimate: np.ndarray | None = None
+    method: str = "direct"
+    factorizations: int = 0
 
     def transfer(self, plate: int = 0) -> np.ndarray:
         """w at plate ``plate``'s points per unit load amplitude (m/N, m/Pa or m/m)."""
@@ -99,6 +111,8 @@ class HarmonicResponse:
 
     def _columns(self) -> dict[str, np.ndarray]:
         cols: dict[str, np.ndarray] = {"frequency_hz": np.asarray(self.frequency_hz, float)}
+        if self.error_estimate is not None:
+            cols["error_estimate"] = np.asarray(self.error_estimate, dtype=float)
         for i, wi in enumerate(self.w):
             for k in range(np.shape(wi)[1]):
                 cols.update(complex_columns(f"w{i}_p{k}", np.asarray(wi)[:, k], "m"))
@@ -117,7 +131,8 @@ class HarmonicResponse:
             ``frequency_hz`` (list, Hz); ``load_unit``; ``load_amplitude_re`` and
             ``load_amplitude_im`` (N, Pa or m); ``transfer_unit`` (``"m/N"``, ...);
             ``seconds``; ``n_plate_points`` (list, per plate); ``n_pressure_points``;
-            ``fields_kept`` (bool); ``w_re_m`` and ``w_im_m``: per plate a list over the
+            ``fields_kept`` (bool); ``method``, ``factorizations`` and ``error_estimate``
+            (list per frequency, or None); ``w_re_m`` and ``w_im_m``: per plate a list over the
             frequencies of lists over the points (m, ``exp(i omega t)``); ``pressure_re_pa``
             and ``pressure_im_pa``: a list over the frequencies of lists over the pressure
             points (Pa). Complex values are always split into ``_re`` / ``_im`` keys of the
@@ -152,6 +167,9 @@ class HarmonicResponse:
             "n_plate_points": [int(wi.shape[1]) for wi in w],
             "n_pressure_points": int(p.shape[1]),
             "fields_kept": self.displacement is not None,
+            "method": self.method, "factorizations": int(self.factorizations),
+            "error_estimate": (None if self.error_estimate is None
+                               else np.asarray(self.error_estimate, dtype=float)),
             "w_re_m": [wi.real for wi in w], "w_im_m": [wi.imag for wi in w],
             "pressure_re_pa": p.real, "pressure_im_pa": p.imag,
         })
