@@ -21,8 +21,6 @@ from collections.abc import Callable
 
 import numpy as np
 import scipy.linalg as sla
-import scipy.sparse as sp
-import scipy.sparse.linalg  # noqa: F401 (sp.linalg.norm)
 
 from .linalg import ScaledLU, derivative
 from .operator import SplitOperator
@@ -266,13 +264,19 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
         sigma = complex(oms[np.argmin(np.abs(oms - centre))])
     T = operator.matrix(sigma)
     d = 1.0 / np.sqrt(np.maximum(np.abs(T.diagonal()), 1e-300))
-    D = sp.diags(d)
-    At = [(D @ t.matrix @ D).tocsr() for t in operator.terms]
-    lu_matrix = (D @ T @ D).tocsc()
-    lu = ScaledLU(lu_matrix)
-    del T
+    cols = np.repeat(np.arange(operator.n), np.diff(T.indptr))
+    frob = float(np.sqrt(np.sum(np.abs(T.data * d[T.indices] * d[cols]) ** 2)))  # |D T D|_F
+    del cols
+    lu = ScaledLU(T)  # scales by the same d: solves T x = b
+    del T  # memory: only the factors stay
+    terms = [t.matrix for t in operator.terms]  # scaled products as d * (A (d * Y))
+
+    def scaled_solve(r: np.ndarray) -> np.ndarray:
+        """``(D T(sigma) D)^-1 r``."""
+        return lu.solve(r / d) / d
+
     Y = np.zeros((operator.n, 0), dtype=complex)
-    AY = [np.zeros((operator.n, 0), dtype=complex) for _ in At]
+    AY = [np.zeros((operator.n, 0), dtype=complex) for _ in terms]
 
     def extend(vectors):
         nonlocal Y, AY
@@ -289,15 +293,14 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
         if new:
             N = np.column_stack(new)
             Y = np.hstack([Y, N])
-            AY = [np.hstack([W, A @ N]) for W, A in zip(AY, At, strict=True)]
+            AY = [np.hstack([W, d[:, None] * (A @ (d[:, None] * N))])
+                  for W, A in zip(AY, terms, strict=True)]
 
     extend([np.asarray(s[1], dtype=complex) / d for s in starts])
     zs = [Y.conj().T @ (np.asarray(s[1], dtype=complex) / d) for s in starts]
     out: list = [None] * len(starts)
     prev = oms.copy()
     last_res = np.full(len(starts), np.inf)
-    frob = float(sp.linalg.norm(lu_matrix))  # |D T(sigma) D|_F: the residuals' scale
-    del lu_matrix
 
     for it in range(1, maxiter + 1):
         Ar = [Y.T @ W for W in AY]
@@ -328,8 +331,7 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
                 residuals.append(r)
         if all(o is not None for o in out):
             break
-        extend([lu.solve(r) for r in residuals])
-    del lu
+        extend([scaled_solve(r) for r in residuals])
     for j, o in enumerate(out):
         if o is None:
             x = d * (Y @ zs[j])
