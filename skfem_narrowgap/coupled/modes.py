@@ -58,6 +58,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.sparse.linalg import eigsh
 
 from ..fe.forms import plate_mass
 from ..solvers.nep import (
@@ -119,6 +120,31 @@ def _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter) -> int:
             or n_vacuum < 1:
         raise ValueError(f"n_vacuum must be an integer >= 1, got {n_vacuum!r}")
     return int(n_vacuum)
+
+
+def _check_target(system: CoupledPanel, target_hz: float) -> None:
+    """Refuse a target above every frequency the discretization has: the highest vacuum
+    frequency of the plates (the air only lowers the plate modes) and the highest acoustic
+    frequency of the gap mesh at the adiabatic speed of sound ``c0`` (``c_eff <= c0``)."""
+    top = 0.0
+    for i in range(len(system.plates)):
+        free = system.free[i]
+        K = system.stiffness_matrices[i][free][:, free]
+        M = system.mass_matrices[i][free][:, free]
+        lam = eigsh(K.tocsc(), k=1, M=M.tocsc(), which="LA", return_eigenvectors=False,
+                    tol=1e-3)
+        top = max(top, float(np.sqrt(max(lam[0], 0.0))) / (2 * np.pi))
+    gap, block = system.gap, system.gap_block
+    if block.uniform and block.S.shape[0] > 1:
+        mu = eigsh(block.S.tocsc(), k=1, M=block.Ma.tocsc(), which="LA",
+                   return_eigenvectors=False, tol=1e-3)[0]
+        top = max(top, gap.gas.speed_of_sound * float(np.sqrt(max(mu, 0.0))) / (2 * np.pi))
+    if target_hz > top:
+        raise ValueError(
+            f"target_hz = {target_hz:.4g} Hz is above the highest frequency the meshes can "
+            f"represent ({top:.4g} Hz: the plates' highest vacuum mode, the gap's highest "
+            f"acoustic mode; valid range: (0, {top:.4g}] Hz); ask for a lower target, or "
+            "refine the meshes to reach higher")
 
 
 def _enclosed(found: list, n_modes: int, target_hz: float | None, r: float) -> bool:
@@ -326,6 +352,8 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
     """
     n_vacuum = _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter)
     system.check_plates_unchanged()
+    if target_hz is not None:
+        _check_target(system, target_hz)
     report = Progress(progress, "coupled modes", total=n_modes, unit="Hz")
     red, candidates = _search(system, n_vacuum, n_modes, target_hz, report)
     norm = _Normaliser(system, red)
