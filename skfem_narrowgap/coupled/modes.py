@@ -115,7 +115,7 @@ def _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter) -> int:
         raise ValueError(f"target_hz must be > 0 Hz (a number; valid range: (0, inf)), got "
                          f"{target_hz!r}")
     if n_vacuum is None:
-        return max(24, 4 * n_modes + 16)
+        return 4 * n_modes + 16
     if isinstance(n_vacuum, bool) or not isinstance(n_vacuum, int | np.integer) \
             or n_vacuum < 1:
         raise ValueError(f"n_vacuum must be an integer >= 1, got {n_vacuum!r}")
@@ -328,7 +328,7 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
         Frequency ``|omega| / 2 pi`` (Hz, > 0) around which the modes are taken.
     n_vacuum : int, optional
         Vacuum modes per plate in the reduction that gives the starting values; default
-        ``max(24, 4 n_modes + 16)``, doubled while the search reaches above
+        ``4 n_modes + 16``, doubled while the search reaches above
         1 / :data:`LOWERING_BOUND` of the highest of them.
     tol : float
         Relative change of omega at which the full-problem iteration stops, in (0, 1e-3];

@@ -245,17 +245,20 @@ class RigidPanel:
 
     def _newton(self, f: Callable[[complex], complex], z: complex, scale: float,
                 tol: float = 1e-13, maxiter: int = 50) -> complex | None:
+        fz = f(z)
         for _ in range(maxiter):
-            h = 1e-6 * abs(z)
-            fz = f(z)
-            dfz = (f(z + h) - f(z - h)) / (2 * h)  # analytic: any direction gives f'
+            # analytic f: a one-sided difference in any direction gives f' to ~1e-8, which
+            # keeps Newton's convergence all but quadratic at two evaluations per step
+            h = 1e-8 * abs(z)
+            dfz = (f(z + h) - fz) / h
             if dfz == 0:
                 return None
             step = fz / dfz
             z -= step
             if not cmath.isfinite(z):
                 return None
-            if abs(step) < tol * abs(z) and abs(f(z)) < 1e-9 * scale:
+            fz = f(z)
+            if abs(step) < tol * abs(z) and abs(fz) < 1e-9 * scale:
                 return z
         return None
 
