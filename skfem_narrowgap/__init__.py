@@ -52,7 +52,7 @@ _EXPORTS = {
     "union_boundary": "fe.mesh",
     # plates
     "Plate": "fe.plate",
-    "PlateMaterial": "fe.plate",
+    "PlateMaterial": "fe.material",
     "vacuum_modes": "fe.plate",
     # plates coupled to a gap (section 4)
     "CoupledPanel": "coupled.panel",

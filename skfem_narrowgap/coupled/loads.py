@@ -15,7 +15,7 @@ from skfem import asm
 
 from .._checks import as_number_array, check_finite
 from ..fe.forms import wall_load
-from ..fe.plate import probe_matrix
+from ..fe.points import probe_matrix
 
 if TYPE_CHECKING:
     from .panel import CoupledPanel

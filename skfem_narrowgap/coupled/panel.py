@@ -439,7 +439,7 @@ class CoupledPanel:
         plate_points : array_like or sequence, optional
             Points (m) where w is returned: an array of shape (2, k) (row 0 the x, row 1 the
             y; nested lists too) or a list of tuples ``(x, y)``
-            (:func:`~skfem_narrowgap.fe.plate.as_points`: a (2, 2) array is two rows,
+            (:func:`~skfem_narrowgap.fe.points.as_points`: a (2, 2) array is two rows,
             ``[(x0, y0), (x1, y1)]`` two points); for a stack a sequence with one such set
             (or None) per plate. Each point must lie on its plate.
         pressure_points : array_like or sequence of tuple, optional
