@@ -61,13 +61,13 @@ import numpy as np
 from scipy.sparse.linalg import eigsh
 
 from ..fe.forms import plate_mass
+from ..solvers.arnoldi import subspace_eigenpairs
 from ..solvers.nep import (
     THETA_MAX,
     contour_roots,
     mac,
     merge_roots,
     refine_eigenpair,
-    subspace_eigenpairs,
 )
 from ..solvers.progress import Progress, ProgressLike
 from .panel import CoupledPanel
@@ -217,7 +217,7 @@ def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.n
 def _converge_together(system: CoupledPanel, red: VacuumReduction, candidates: list,
                        tol: float, report: Progress) -> list:
     """All requested eigenpairs from one factorization (nonlinear Arnoldi,
-    :func:`~skfem_narrowgap.solvers.nep.subspace_eigenpairs`), for a uniform gap; for a
+    :func:`~skfem_narrowgap.solvers.arnoldi.subspace_eigenpairs`), for a uniform gap; for a
     varying one (no split form) nothing: each mode is then iterated on its own."""
     if not system.operator.is_split:
         return [(om, None, 0, np.inf) for om, _ in candidates]

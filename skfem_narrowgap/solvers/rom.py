@@ -271,6 +271,18 @@ def _radius(sigma: float, omega: np.ndarray) -> float:
     return max(min(0.5 * sigma, span), 1e-3 * sigma)
 
 
+def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
+                    indices: np.ndarray, X: np.ndarray, est: np.ndarray) -> None:
+    """Solve the frequencies ``indices`` directly into the columns of X; their estimate
+    becomes the scaled residual of the direct solve."""
+    for i in indices:
+        lu = operator.factorize(om[i])
+        bi = b_of(om[i])
+        X[:, i] = lu.solve(bi)
+        del lu  # freed before the next factorization
+        est[i] = operator.residual_norm(om[i], X[:, i], bi)
+
+
 def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
                   outputs: Mapping[str, sp.spmatrix] | None = None, tol: float = DEFAULT_TOL,
                   keep_states: bool = True, max_points: int = 12, moments: int = MOMENTS,
@@ -342,12 +354,7 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         sigma = float(om[worst])
     X = (basis.V @ Z) * d[:, None]  # (n, n_f)
     direct = np.flatnonzero(est > tol)
-    for i in direct:
-        lu = operator.factorize(om[i])
-        bi = b_of(om[i])
-        X[:, i] = lu.solve(bi)
-        del lu
-        est[i] = operator.residual_norm(om[i], X[:, i], bi)  # a direct solve: its residual
+    _solve_directly(operator, om, b_of, direct, X, est)
     report.close()
     ys = {k: np.asarray(L @ X).T for k, L in outputs.items()}
     return Sweep(om, X.T.copy() if keep_states else None, ys, np.full(om.size, np.nan),

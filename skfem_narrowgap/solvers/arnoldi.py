@@ -1,0 +1,199 @@
+r"""Eigenpairs of a large split operator near given starting pairs, all from one
+factorization: nonlinear Arnoldi with residual inverse iteration (matrices only).
+
+H. Voss, *An Arnoldi method for nonlinear eigenvalue problems*, BIT 44 (2004): the search
+space grows by ``T(sigma)^-1 r`` with the residuals ``r`` of the current approximations; the
+problem projected onto it is small and dense, solved by the Rayleigh functional iteration
+(:func:`_small_eigenpair`). Time convention ``exp(i omega t)``, omega in rad/s.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .linalg import ScaledLU, derivative
+from .nep import rounding_bound
+from .operator import SplitOperator
+
+__all__ = ["subspace_eigenpairs", "ShiftedBasis", "RESIDUAL_TOL", "STAGNATION_TOL"]
+
+#: Relative residual (as :meth:`SplitOperator.residual_norm`) at which the vector of a pair
+#: from :func:`subspace_eigenpairs` has converged.
+RESIDUAL_TOL = 1e-15
+#: A vector that stops improving is accepted only below this residual (round-off of a stiff
+#: plate); above it the pair counts as not converged and the caller iterates it on its own.
+STAGNATION_TOL = 1e-13
+
+
+def _small_eigenpair(Ar: list[np.ndarray], terms, om: complex, z: np.ndarray,
+                     maxiter: int = 60) -> tuple[complex, np.ndarray]:
+    """One eigenpair of the small dense split problem ``M(omega) = sum_k f_k(omega) Ar_k``
+    near (om, z): the Rayleigh functional iteration (as :func:`refine_eigenpair`, dense)."""
+    z = z / np.linalg.norm(z)
+    for _ in range(maxiter):
+        forms = np.array([z @ (A @ z) for A in Ar])
+
+        def p(w: complex, forms=forms) -> complex:
+            return complex(np.dot([t.coefficient(w) for t in terms], forms))
+
+        for _ in range(50):  # scalar Newton on z^T M(omega) z = 0
+            step = p(om) / derivative(p, om)
+            om = om - step
+            if abs(step) <= 1e-15 * abs(om):
+                break
+        M_om = sum(complex(t.coefficient(om)) * A for t, A in zip(terms, Ar, strict=True))
+        Mp = sum(complex(t.slope(om)) * A for t, A in zip(terms, Ar, strict=True))
+        try:
+            z_new = np.linalg.solve(M_om, Mp @ z)
+        except np.linalg.LinAlgError:  # om is an eigenvalue to working precision
+            break
+        z_new /= np.linalg.norm(z_new)
+        if abs(abs(np.vdot(z_new, z)) - 1) <= 1e-15:
+            z = z_new
+            break
+        z = z_new
+    return om, z
+
+
+class ShiftedBasis:
+    """The search space of :func:`subspace_eigenpairs`: an orthonormal basis Y in the
+    symmetrically scaled coordinates (``x = d * y``), the products ``A~_k Y`` of every term,
+    and one LU of ``T(sigma)``.
+
+    Parameters
+    ----------
+    operator : SplitOperator
+    sigma : complex
+        The shift (rad/s).
+    """
+
+    def __init__(self, operator: SplitOperator, sigma: complex) -> None:
+        self.operator = operator
+        T = operator.matrix(sigma)
+        self.d = d = 1.0 / np.sqrt(np.maximum(np.abs(T.diagonal()), 1e-300))
+        cols = np.repeat(np.arange(operator.n), np.diff(T.indptr))
+        #: |D T(sigma) D|_F: the scale of the relative residuals
+        self.frob = float(np.sqrt(np.sum(np.abs(T.data * d[T.indices] * d[cols]) ** 2)))
+        del cols
+        self.lu = ScaledLU(T)  # scales by the same d: solves T x = b
+        del T  # memory: only the factors stay
+        self.terms = [t.matrix for t in operator.terms]  # products as d * (A (d * Y))
+        self.Y = np.zeros((operator.n, 0), dtype=complex)
+        self.AY = [np.zeros((operator.n, 0), dtype=complex) for _ in self.terms]
+
+    @property
+    def size(self) -> int:
+        """Number of basis vectors."""
+        return self.Y.shape[1]
+
+    def solve(self, r: np.ndarray) -> np.ndarray:
+        """``(D T(sigma) D)^-1 r``."""
+        return self.lu.solve(r / self.d) / self.d
+
+    def extend(self, vectors) -> None:
+        """Orthonormalize ``vectors`` against Y (twice) and append the new directions."""
+        new = []
+        for v in vectors:
+            v = v / np.linalg.norm(v)
+            for _ in range(2):
+                for W in (self.Y, *([np.column_stack(new)] if new else [])):
+                    v = v - W @ (W.conj().T @ v)
+            # keep every direction above round-off: with the shift next to an eigenvalue,
+            # T(sigma)^-1 r is nearly the eigenvector, the new part small but essential
+            if np.linalg.norm(v) > 1e-13:
+                new.append(v / np.linalg.norm(v))
+        if new:
+            N = np.column_stack(new)
+            d = self.d[:, None]
+            self.Y = np.hstack([self.Y, N])
+            self.AY = [np.hstack([W, d * (A @ (d * N))])
+                       for W, A in zip(self.AY, self.terms, strict=True)]
+
+    def projected(self) -> list[np.ndarray]:
+        """``[Y^T A~_k Y]``: the small split problem (symmetric)."""
+        return [self.Y.T @ W for W in self.AY]
+
+    def residual(self, om: complex, z: np.ndarray) -> tuple[np.ndarray, float, np.ndarray]:
+        """For the lifted ``u = Y z`` at om: the scaled residual ``A~(om) u``, its norm
+        relative to ``|D T(sigma) D|_F |u|``, and the unscaled unit vector ``x = d u``."""
+        r = sum(complex(t.coefficient(om)) * (W @ z)
+                for t, W in zip(self.operator.terms, self.AY, strict=True))
+        u = self.Y @ z
+        x = self.d * u
+        return r, float(np.linalg.norm(r) / (self.frob * np.linalg.norm(u))), x / np.linalg.norm(x)
+
+
+def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.ndarray]],
+                        tol: float, maxiter: int = 60, sigma: complex | None = None
+                        ) -> list[tuple[complex, np.ndarray, int, float]]:
+    """Eigenpairs of a complex-symmetric split operator near the starting pairs, all from
+    ONE factorization: nonlinear Arnoldi with residual inverse iteration (H. Voss, *An
+    Arnoldi method for nonlinear eigenvalue problems*, BIT 44, 2004).
+
+    The basis V (symmetrically scaled coordinates, orthonormal) starts from the starting
+    vectors; the problem projected onto it, ``V^T A~_k V`` (split: one small matrix per
+    term), gives each eigenpair by :func:`_small_eigenpair`; V grows by
+    ``T~(sigma)^-1 r~_j`` with the residuals ``r~_j`` of the lifted pairs, one LU of
+    ``T(sigma)`` serving every mode and iteration. A pair has converged when the relative
+    change of its omega is <= ``tol`` (or below the rounding bound of
+    :func:`rounding_bound`, for a stiff plate).
+
+    Parameters
+    ----------
+    operator : SplitOperator
+        Complex symmetric and split.
+    starts : list of (complex, ndarray)
+        Starting eigenvalues (rad/s) and vectors (length n).
+    tol : float
+        Relative change of omega at which a pair has converged.
+    maxiter : int
+        Expansions of V.
+    sigma : complex, optional
+        The shift; default the starting eigenvalue nearest the centre of the others.
+
+    Returns
+    -------
+    list of tuple
+        ``(omega, x, iterations, change)`` per starting pair, in the order of ``starts``;
+        ``x`` unscaled, unit norm. A pair that did not converge
+        has ``change > tol`` (the caller decides what to do with it).
+    """
+    if not operator.is_split or not operator.symmetric:
+        raise ValueError("subspace_eigenpairs needs a split, complex-symmetric operator")
+    oms = np.array([complex(s[0]) for s in starts])
+    if sigma is None:
+        centre = np.exp(np.mean(np.log(oms)))
+        sigma = complex(oms[np.argmin(np.abs(oms - centre))])
+    basis = ShiftedBasis(operator, sigma)
+    basis.extend([np.asarray(s[1], dtype=complex) / basis.d for s in starts])
+    zs = [basis.Y.conj().T @ (np.asarray(s[1], dtype=complex) / basis.d) for s in starts]
+    out: list = [None] * len(starts)
+    prev = oms.copy()
+    last_res = np.full(len(starts), np.inf)
+    for it in range(1, maxiter + 1):
+        Ar = basis.projected()
+        residuals = []
+        for j in (j for j in range(len(starts)) if out[j] is None):
+            z0 = np.concatenate([zs[j], np.zeros(basis.size - zs[j].size)])
+            om, zs[j] = _small_eigenpair(Ar, operator.terms, prev[j], z0)
+            r, res, x = basis.residual(om, zs[j])
+            change = abs(om - prev[j]) / abs(om)
+            prev[j] = om
+            # omega converges twice as fast as the vector (symmetric T): the vector must
+            # converge too, to RESIDUAL_TOL, or stagnate at round-off (a stiff plate)
+            vector_done = res <= RESIDUAL_TOL or (it >= 8 and res > 0.9 * last_res[j]
+                                                  and res <= STAGNATION_TOL)
+            last_res[j] = res
+            if it > 1 and vector_done and (change <= tol
+                                           or change <= rounding_bound(operator, om, x)):
+                out[j] = (om, x, it, change)
+            else:
+                residuals.append(r)
+        if all(o is not None for o in out):
+            break
+        basis.extend([basis.solve(r) for r in residuals])
+    for j, o in enumerate(out):
+        if o is None:
+            x = basis.d * (basis.Y @ zs[j])
+            out[j] = (prev[j], x / np.linalg.norm(x), maxiter, np.inf)
+    return out
