@@ -72,7 +72,7 @@ class ShiftedBasis:
         T = operator.matrix(sigma)
         self.d = d = 1.0 / np.sqrt(np.maximum(np.abs(T.diagonal()), 1e-300))
         cols = np.repeat(np.arange(operator.n), np.diff(T.indptr))
-        #: |D T(sigma) D|_F: the scale of the relative residuals
+        #: ``|D T(sigma) D|_F``: the scale of the relative residuals
         self.frob = float(np.sqrt(np.sum(np.abs(T.data * d[T.indices] * d[cols]) ** 2)))
         del cols
         self.lu = ScaledLU(T)  # scales by the same d: solves T x = b
