@@ -20,6 +20,14 @@ DOFs, about 2 GB). Run: ``python benchmarks/assembly_speed.py [max_dofs]``.
 
 from __future__ import annotations
 
+import os
+
+# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
+# BLAS threads on a shared 2-core machine
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
+
 import sys
 import time
 

@@ -19,9 +19,16 @@ Run: ``python benchmarks/eigen_speed.py [--sizes 16 128] [--gaps-mm 10 3] [--qui
 
 from __future__ import annotations
 
+import os
+
+# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
+# BLAS threads on a shared 2-core machine
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
+
 import argparse
 import json
-import os
 import resource
 import subprocess
 import sys

@@ -22,6 +22,14 @@ benchmarks/flexible_panel.py [--n-elements 16] [--meshes 8 16 32 64] [--quick]``
 
 from __future__ import annotations
 
+import os
+
+# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
+# BLAS threads on a shared 2-core machine
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
+
 import argparse
 import math
 import time

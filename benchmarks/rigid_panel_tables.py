@@ -9,6 +9,14 @@ Definitions of every quantity: ``skfem_narrowgap.reference.rigid``.
 Run: ``python benchmarks/rigid_panel_tables.py``
 """
 
+import os
+
+# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
+# BLAS threads on a shared 2-core machine
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
+
 from skfem_narrowgap.paper.experiments import table1, table2
 
 

@@ -38,6 +38,14 @@ is asserted. Run: ``python benchmarks/sweep_speed.py [--n-elements 64] [--n-freq
 
 from __future__ import annotations
 
+import os
+
+# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
+# BLAS threads on a shared 2-core machine
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
+
 import argparse
 import multiprocessing as mp
 import time

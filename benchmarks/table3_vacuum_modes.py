@@ -14,6 +14,14 @@ Run: ``python benchmarks/table3_vacuum_modes.py``.
 
 from __future__ import annotations
 
+import os
+
+# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
+# BLAS threads on a shared 2-core machine
+os.environ["OMP_NUM_THREADS"] = "1"
+os.environ["OPENBLAS_NUM_THREADS"] = "1"
+os.environ["MKL_NUM_THREADS"] = "1"
+
 from skfem_narrowgap.fe.plate import table3
 
 

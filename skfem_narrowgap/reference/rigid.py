@@ -236,6 +236,16 @@ class RigidPanel:
         i = int(np.argmin(mag))
         if i == 0 or i == grid.size - 1:
             return None
+        # |D|^2 is flat at its minimum, so minimizing it locates the peak to sqrt(eps) only;
+        # its slope 2 Re(conj(D) D') crosses zero there and is found to round-off
+        def slope(w: float) -> float:
+            h = 1e-6 * w
+            dD = (self.dynamic_stiffness(w + h) - self.dynamic_stiffness(w - h)) / (2 * h)
+            return (self.dynamic_stiffness(w).conjugate() * dD).real
+
+        lo, hi = grid[i - 1], grid[i + 1]
+        if slope(lo) < 0 < slope(hi):
+            return brentq(slope, lo, hi, xtol=1e-14 * w0)
         res = minimize_scalar(
             lambda lw: abs(self.dynamic_stiffness(math.exp(lw))),
             bracket=(math.log(grid[i - 1]), math.log(grid[i]), math.log(grid[i + 1])),
