@@ -21,7 +21,7 @@ from .panel import CoupledPanel, GapBlock
 __all__ = ["VacuumReduction", "FastAirLoad", "DENSE_GAP_LIMIT", "GAP_MODES"]
 
 #: Free pressure DOFs up to which the fast air load uses all acoustic modes of the gap.
-DENSE_GAP_LIMIT = 1500
+DENSE_GAP_LIMIT = 300
 #: Acoustic modes of a larger gap in the fast air load (plus a static correction).
 GAP_MODES = 120
 
