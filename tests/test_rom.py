@@ -138,3 +138,17 @@ def test_harmonic_response_rom_equals_direct(panel, load):
 def test_harmonic_response_method_is_checked(panel):
     with pytest.raises(ValueError, match="method must be one of"):
         panel.harmonic_response([5.0], PointForce((0.3, 0.2)), method="fast")
+
+
+def test_roundoff_is_eps_times_the_condition_number():
+    """The round-off level reported with a reduced sweep: eps times the 1-norm condition
+    number of the scaled operator at the expansion point (numpy's dense cond here)."""
+    small = panel_system(10e-3, 4)
+    rhs, outputs = _problem(small, PointForce((0.31, 0.17)))
+    om = OMEGA[:20]
+    r = reduced_sweep(small.operator, om, rhs, outputs=outputs, max_points=1)
+    sigma = om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))]
+    T = small.operator.matrix(sigma)
+    d = 1.0 / np.sqrt(np.abs(T.diagonal()))
+    kappa = np.linalg.cond((sp.diags(d) @ T @ sp.diags(d)).toarray(), 1)
+    assert np.allclose(r.roundoff, np.finfo(float).eps * kappa, rtol=0.5)

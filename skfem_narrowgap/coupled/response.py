@@ -188,4 +188,4 @@ def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=N
     return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp),
                             panel_fingerprint=panel.fingerprint,
                             error_estimate=result.error_estimate, method=method,
-                            factorizations=result.factorizations)
+                            factorizations=result.factorizations, roundoff=result.roundoff)

@@ -57,6 +57,10 @@ class HarmonicResponse:
         ``"rom"`` or ``"direct"``: how the sweep was solved.
     factorizations : int
         Sparse LU factorizations the sweep made.
+    roundoff : ndarray or None
+        Per frequency, the round-off level of the factorized operator (eps times a condition
+        estimate; reduced sweep only): errors below it are those of any double-precision
+        solve, reduced or direct, and not part of ``error_estimate``.
     """
 
     frequency_hz: np.ndarray
@@ -71,6 +75,7 @@ class HarmonicResponse:
     error_estimate: np.ndarray | None = None
     method: str = "direct"
     factorizations: int = 0
+    roundoff: np.ndarray | None = None
 
     def transfer(self, plate: int = 0) -> np.ndarray:
         """w at plate ``plate``'s points per unit load amplitude (m/N, m/Pa or m/m)."""
@@ -131,9 +136,9 @@ class HarmonicResponse:
             ``frequency_hz`` (list, Hz); ``load_unit``; ``load_amplitude_re`` and
             ``load_amplitude_im`` (N, Pa or m); ``transfer_unit`` (``"m/N"``, ...);
             ``seconds``; ``n_plate_points`` (list, per plate); ``n_pressure_points``;
-            ``fields_kept`` (bool); ``method``, ``factorizations`` and ``error_estimate``
-            (list per frequency, or None); ``w_re_m`` and ``w_im_m``: per plate a list over the
-            frequencies of lists over the points (m, ``exp(i omega t)``); ``pressure_re_pa``
+            ``fields_kept`` (bool); ``method``, ``factorizations``, ``error_estimate``
+            and ``roundoff`` (lists per frequency, or None); ``w_re_m`` and ``w_im_m``: per
+            plate a list over the frequencies of lists over the points (m, ``exp(i omega t)``); ``pressure_re_pa``
             and ``pressure_im_pa``: a list over the frequencies of lists over the pressure
             points (Pa). Complex values are always split into ``_re`` / ``_im`` keys of the
             same nesting; non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
@@ -170,6 +175,8 @@ class HarmonicResponse:
             "method": self.method, "factorizations": int(self.factorizations),
             "error_estimate": (None if self.error_estimate is None
                                else np.asarray(self.error_estimate, dtype=float)),
+            "roundoff": (None if self.roundoff is None
+                         else np.asarray(self.roundoff, dtype=float)),
             "w_re_m": [wi.real for wi in w], "w_im_m": [wi.imag for wi in w],
             "pressure_re_pa": p.real, "pressure_im_pa": p.imag,
         })

@@ -47,6 +47,10 @@ class Sweep:
         Indices of the frequencies solved directly (all of them for :func:`sweep`).
     basis_size : int
         Size of the reduced basis (0 for a direct sweep).
+    roundoff : ndarray or None
+        Per frequency, eps times a condition estimate of the factorized operator: the
+        round-off level below which no solve of this operator in double precision can be
+        trusted (reduced sweep; None for a direct one).
     """
 
     omega: np.ndarray
@@ -58,6 +62,7 @@ class Sweep:
     factorizations: int = 0
     direct: np.ndarray | None = None
     basis_size: int = 0
+    roundoff: np.ndarray | None = None
 
 
 def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
