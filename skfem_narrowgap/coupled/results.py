@@ -140,8 +140,8 @@ class HarmonicResponse:
             and ``roundoff`` (lists per frequency, or None); ``w_re_m`` and ``w_im_m``: per
             plate a list over the frequencies of lists over the points (m,
             ``exp(i omega t)``); ``pressure_re_pa`` and ``pressure_im_pa``: a list over the
-            frequencies of lists over the pressure points (Pa). Complex values are always split into ``_re`` / ``_im`` keys of the
-            same nesting; non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
+            frequencies of lists over the pressure points (Pa). Complex values are always
+            split into ``_re`` / ``_im`` keys of the same nesting; non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
             works. The transfer function is ``(w_re + i w_im) / load_amplitude``.
 
         Examples
