@@ -134,15 +134,15 @@ class HarmonicResponse:
         -------
         dict
             ``frequency_hz`` (list, Hz); ``load_unit``; ``load_amplitude_re`` and
-            ``load_amplitude_im`` (N, Pa or m); ``transfer_unit`` (``"m/N"``, ...);
-            ``seconds``; ``n_plate_points`` (list, per plate); ``n_pressure_points``;
-            ``fields_kept`` (bool); ``method``, ``factorizations``, ``error_estimate``
-            and ``roundoff`` (lists per frequency, or None); ``w_re_m`` and ``w_im_m``: per
-            plate a list over the frequencies of lists over the points (m,
-            ``exp(i omega t)``); ``pressure_re_pa`` and ``pressure_im_pa``: a list over the
-            frequencies of lists over the pressure points (Pa). Complex values are always
-            split into ``_re`` / ``_im`` keys of the same nesting; non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
-            works. The transfer function is ``(w_re + i w_im) / load_amplitude``.
+            ``load_amplitude_im`` (N, Pa or m); ``transfer_unit`` (``"m/N"``, ...); ``seconds``;
+            ``n_plate_points`` (list, per plate); ``n_pressure_points``; ``fields_kept`` (bool);
+            ``method``, ``factorizations``, ``error_estimate`` and ``roundoff`` (lists per
+            frequency, or None); ``w_re_m`` and ``w_im_m``: per plate a list over the frequencies of
+            lists over the points (m, ``exp(i omega t)``); ``pressure_re_pa`` and
+            ``pressure_im_pa``: a list over the frequencies of lists over the pressure points (Pa).
+            Complex values are always split into ``_re`` / ``_im`` keys of the same nesting;
+            non-finite numbers are None, so ``json.dumps(d, allow_nan=False)`` works. The transfer
+            function is ``(w_re + i w_im) / load_amplitude``.
 
         Examples
         --------
