@@ -215,7 +215,7 @@ class RigidPanel:
     def phase_resonance(self) -> float:
         """Lowest real angular frequency (rad/s) where ``Re D(omega) = 0``."""
         w0 = self.omega_vacuum
-        grid = w0 * np.logspace(-3, 1, 161)
+        grid = w0 * np.logspace(-3, 1, 81)
         values = self._dynamic_stiffness_array(grid).real
         change = np.nonzero(np.sign(values[:-1]) != np.sign(values[1:]))[0]
         if change.size == 0:
@@ -231,7 +231,7 @@ class RigidPanel:
     def amplitude_resonance(self) -> float | None:
         """Real angular frequency (rad/s) of the FRF peak ``max |1/D|``; None if none."""
         w0 = self.omega_vacuum
-        grid = w0 * np.logspace(-3, 1, 201)
+        grid = w0 * np.logspace(-3, 1, 81)
         mag = np.abs(self._dynamic_stiffness_array(grid))
         i = int(np.argmin(mag))
         if i == 0 or i == grid.size - 1:
@@ -254,7 +254,7 @@ class RigidPanel:
         return math.exp(res.x)
 
     def _newton(self, f: Callable[[complex], complex], z: complex, scale: float,
-                tol: float = 1e-13, maxiter: int = 50) -> complex | None:
+                tol: float = 1e-13, maxiter: int = 50, ftol: float = 1e-9) -> complex | None:
         fz = f(z)
         for _ in range(maxiter):
             # analytic f: a one-sided difference in any direction gives f' to ~1e-8, which
@@ -268,7 +268,7 @@ class RigidPanel:
             if not cmath.isfinite(z):
                 return None
             fz = f(z)
-            if abs(step) < tol * abs(z) and abs(fz) < 1e-9 * scale:
+            if abs(step) < tol * abs(z) and abs(fz) < ftol * scale:
                 return z
         return None
 
@@ -295,7 +295,10 @@ class RigidPanel:
             guess = z
             if prev is not None:  # linear predictor in t
                 guess = z + (z - prev[1]) * (t_new - t) / (t - prev[0])
-            root = self._newton(f, guess, k)
+            # the intermediate steps only guide the continuation: a loose tolerance
+            final = t_new == 1.0
+            root = self._newton(f, guess, k, tol=1e-13 if final else 1e-7,
+                                ftol=1e-9 if final else 1e-5)
             if root is None or root.real <= 1e-9 * abs(root):
                 dt /= 2
                 if dt < 1e-6:
@@ -312,7 +315,7 @@ class RigidPanel:
                 continue
             prev = (t, z)
             t, z = t_new, root
-            dt = min(2 * dt, 0.25)
+            dt = min(2 * dt, 0.5)
         return z
 
     def response(self) -> RigidPanelResponse:
