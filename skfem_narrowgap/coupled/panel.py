@@ -50,6 +50,7 @@ from functools import cached_property
 import numpy as np
 import scipy.sparse as sp
 
+from .._copying import SharedCopy
 from ..fe.gap import GapFE
 from ..fe.mesh import MeshWarning, check_mesh_scales
 from ..fe.plate import Plate
@@ -106,7 +107,7 @@ def _hash_layout(h, tag: str, mesh, element, basis) -> None:
         h.update(a.tobytes())
 
 
-class CoupledPanel:
+class CoupledPanel(SharedCopy):
     r"""One or two Kirchhoff plates coupled to a narrow gap: the operator T(omega) and the
     harmonic response (module docstring for the equations; ``exp(i omega t)``, SI units).
 
@@ -216,13 +217,6 @@ class CoupledPanel:
         self.dofs = DofMap([*fields, Field("pressure", gap.basis.N, gf)])
         self.operator = self._build_operator()
         self.reduction_cache: dict = {}
-
-    def __copy__(self):
-        """A shallow copy sharing everything, caches included (``copy.copy`` would
-        otherwise go through :meth:`__getstate__`, which drops them)."""
-        other = type(self).__new__(type(self))
-        other.__dict__.update(self.__dict__)
-        return other
 
     def __getstate__(self) -> dict:
         """The state to pickle, without the :attr:`reduction_cache` (vacuum modes and the

@@ -53,6 +53,7 @@ import skfem
 from skfem import Basis
 
 from .._checks import ModelValidityWarning, check_positive, warn_validity
+from .._copying import SharedCopy
 from ..physics.gas import PAPER_AIR, Gas
 from ..physics.narrow_gap import Model, gap_coefficients
 from ..physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
@@ -70,7 +71,7 @@ __all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
 def _omega_squared(omega: complex) -> complex:
     return omega * omega
 
-class GapFE:
+class GapFE(SharedCopy):
     """Finite element model of a thin air layer between a wall and a panel (section 4.2).
 
     Parameters
@@ -228,13 +229,6 @@ class GapFE:
         other.h0, other.gas, other.model = float(new_h0), new_gas, new_model
         other.clear_cache()
         other.check_narrowness(stacklevel=stacklevel + 1)
-        return other
-
-    def __copy__(self):
-        """A shallow copy sharing everything, caches included (``copy.copy`` would
-        otherwise go through :meth:`__getstate__`, which drops them)."""
-        other = type(self).__new__(type(self))
-        other.__dict__.update(self.__dict__)
         return other
 
     def __getstate__(self) -> dict:

@@ -53,6 +53,7 @@ from .._checks import (
     check_finite,
     check_positive,
 )
+from .._copying import SharedCopy
 from ..solvers.linalg import ScaledLU
 from .forms import curvature, plate_bending, plate_mass
 from .material import PlateMaterial
@@ -102,7 +103,7 @@ _EDGE_DOFS = {
 _INTORDER = {ElementQuadBFS: 6, ElementTriMorley: 4, ElementTriArgyris: 10}
 
 
-class Plate:
+class Plate(SharedCopy):
     r"""A Kirchhoff plate on a scikit-fem mesh: bases, matrices, supports, added masses/springs.
 
     Parameters
@@ -156,13 +157,6 @@ class Plate:
         self._M = plate_mass(material.mass_per_area).assemble(self.basis).tocsr()
         self.point_masses: list[tuple[int, float]] = []
         self.springs: list[tuple[int, float]] = []
-
-    def __copy__(self):
-        """A shallow copy sharing everything, caches included (``copy.copy`` would
-        otherwise go through :meth:`__getstate__`, which drops them)."""
-        other = type(self).__new__(type(self))
-        other.__dict__.update(self.__dict__)
-        return other
 
     def __getstate__(self) -> dict:
         """The state to pickle: the element as its class and the basis as its quadrature

@@ -11,6 +11,7 @@ from skfem import MeshQuad1, MeshTri1
 from skfem.mesh.mesh_2d_2 import Mesh2D2
 
 from .._checks import as_number_array, check_finite
+from .probes import values_in_cells
 
 __all__ = ["POINT_TOLERANCE", "SNAP_WARNING_FRACTION", "PointSnapWarning", "as_points",
            "locate_points", "probe_matrix"]
@@ -213,9 +214,4 @@ def probe_matrix(basis, points, name: str = "points",
     if pts.shape[1] == 0:
         return sp.csr_matrix((0, basis.N))
     cells, pts = locate_points(basis.mesh, pts, name, what)
-    X = basis.mapping.invF(pts[:, :, np.newaxis], tind=cells)
-    phis = np.array([np.asarray(basis.elem.gbasis(basis.mapping, X, k, tind=cells)[0])
-                     for k in range(basis.Nbfun)]).ravel()
-    rows = np.tile(np.arange(pts.shape[1]), basis.Nbfun)
-    cols = basis.element_dofs[:, cells].ravel()
-    return sp.coo_matrix((phis, (rows, cols)), shape=(pts.shape[1], basis.N)).tocsr()
+    return values_in_cells(basis, cells, pts)

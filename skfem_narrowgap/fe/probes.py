@@ -9,7 +9,7 @@ import scipy.sparse as sp
 import skfem
 from skfem.mesh.mesh_2d_2 import Mesh2D2
 
-__all__ = ["same_mesh", "probes", "quadrature_coupling"]
+__all__ = ["same_mesh", "probes", "values_in_cells", "quadrature_coupling"]
 
 
 def same_mesh(a: skfem.Mesh, b: skfem.Mesh) -> bool:
@@ -32,6 +32,13 @@ def probes(basis: skfem.CellBasis, pts: np.ndarray) -> sp.csr_matrix:
                          "wall displacement w and the gap pressure are scalar fields")
     linear = (skfem.MeshTri1 if isinstance(mesh, skfem.MeshTri1) else skfem.MeshQuad1)
     cells = linear(mesh.p, mesh.t).element_finder()(*pts)
+    return values_in_cells(basis, cells, pts)
+
+
+def values_in_cells(basis: skfem.CellBasis, cells: np.ndarray, pts: np.ndarray
+                    ) -> sp.csr_matrix:
+    """The basis functions' values at the points ``pts`` (2, k) known to lie in ``cells``:
+    shape (k, basis.N), the point mapped back through its (possibly curved) cell."""
     X = basis.mapping.invF(pts[:, :, np.newaxis], tind=cells)
     phis = np.array([np.asarray(basis.elem.gbasis(basis.mapping, X, k, tind=cells)[0])
                      for k in range(basis.Nbfun)]).ravel()
