@@ -37,6 +37,10 @@ The system presents itself to the solvers as a
 terms ``K`` (coefficient 1), ``M`` (:math:`-\omega^2`), ``C`` (1), ``S`` (:math:`g_K`) and
 ``Ma`` (:math:`g_M`), fields ``"plate 0"`` (``"plate 1"``) and ``"pressure"``; a varying gap
 enters as its remainder :math:`G(\omega)`.
+
+The harmonic-response plumbing is :mod:`~skfem_narrowgap.coupled.response`, the gap rows
+:mod:`~skfem_narrowgap.coupled.gap_block`; what stays (about 480 lines, half of them numpydoc)
+is the one class that owns the coupled operator and its DOF maps.
 """
 
 from __future__ import annotations
