@@ -165,15 +165,22 @@ def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float 
     frequency until the requested roots are enclosed: the ``n_modes`` lowest, or the
     ``n_modes`` nearest to ``target_hz`` (all roots closer to it than the last one found).
     The reduction is enlarged (more vacuum modes) whenever the searched |omega| exceeds
-    1 / :data:`LOWERING_BOUND` of its highest vacuum frequency: the air lowers a plate mode by
+    1 / :data:`LOWERING_BOUND` of its highest vacuum frequency, and the search goes on from
+    there (the roots found below are carried over into the larger reduction's coordinates):
+    the air lowers a plate mode by
     the factor sqrt(1 + m_a / m_gen), largest for the fundamental (7.4 for the flexible panel
     at 2 mm; higher modes, with less air per modal mass, 1-4), so vacuum modes far above the
     search can still enter it.
     """
     n_free_total = sum(len(f) for f in system.free)
+    found: list[tuple[complex, np.ndarray]] = []
+    r = None
+    old = None
     while True:
         report.note(f"vacuum-mode reduction, {n_vacuum} modes per plate")
         red = VacuumReduction(system, n_vacuum)
+        if old is not None:  # the roots found so far, in the coordinates of the larger one
+            found = [(om, _remap(system, old, red, v)) for om, v in found]
         if red.m < n_modes:
             raise ValueError(f"n_modes = {n_modes} exceeds the {red.m} vacuum modes the plates "
                              "have")
@@ -183,8 +190,8 @@ def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float 
                              "springs (a free plate only moves as a rigid body)")
         w_top = math.sqrt(red.lam.max())
         complete = red.m >= n_free_total - 2
-        r = 0.01 * math.sqrt(lam_pos.min())
-        found: list[tuple[complex, np.ndarray]] = []
+        if r is None:
+            r = 0.01 * math.sqrt(lam_pos.min())
         while complete or 2 * r * LOWERING_BOUND <= w_top:
             report.note(f"contour search {r / (2 * np.pi):.4g}-{r / np.pi:.4g} Hz, "
                         f"{len(found)} roots so far")
@@ -197,7 +204,18 @@ def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float 
                     f"found {len(found)} of the {n_modes} requested oscillatory roots below "
                     f"{r / (2 * np.pi):.4g} Hz; the others may be overdamped (damping "
                     f"ratio above {math.sin(THETA_MAX):.4f})")
-        n_vacuum *= 2  # the search reached too close to the top of the reduction
+        # the search reached too close to the top of the reduction: enlarge it and go on
+        # from r (the sectors below were within its reach, LOWERING_BOUND)
+        old = red
+        n_vacuum *= 2
+
+
+def _remap(system: CoupledPanel, old: VacuumReduction, new: VacuumReduction,
+           v: np.ndarray) -> np.ndarray:
+    """A reduced vector of ``old`` in the (M-orthonormal) vacuum modes of ``new``, which
+    hold those of ``old``: ``Phi_new^T M Phi_old v``."""
+    w = new.phi.T @ (system.mass_matrix @ (old.phi @ v))
+    return w / np.linalg.norm(w)
 
 
 def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.ndarray,
