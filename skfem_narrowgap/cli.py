@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
 
 from . import __version__
@@ -119,8 +120,17 @@ def _interrupted(args: argparse.Namespace) -> str:
     return f"narrowgap {args.command}: interrupted"
 
 
+#: BLAS thread variables the command sets to 1 unless the user set them: the work is sparse
+#: LU (single-threaded SuperLU) with small dense blocks, for which BLAS threads only compete
+#: for the cores (factorizations 2-10x slower on a shared 2-core machine).
+BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``narrowgap`` console script; returns the exit code."""
+    if "numpy" not in sys.modules:  # only effective before numpy loads its BLAS
+        for name in BLAS_THREAD_VARIABLES:
+            os.environ.setdefault(name, "1")
     parser = _Parser(
         prog="narrowgap",
         description="Viscothermal narrow-gap air layers (Beltman et al., 'Air loads on solar "

@@ -152,3 +152,24 @@ def test_ctrl_c_is_one_line_and_exit_code_130(monkeypatch, capsys):
                         interrupted)
     assert no_escape(PARAMS) == 130
     assert capsys.readouterr().err == "narrowgap parameters: interrupted\n"
+
+
+def test_the_command_sets_blas_threads_unless_the_user_did():
+    """The CLI's work is sparse LU: BLAS threads default to 1 before numpy loads; a value
+    the user set stays."""
+    import os
+    import subprocess
+    import sys
+
+    code = ("import os; from skfem_narrowgap import cli; "
+            "cli.main(['parameters', '--frequency', '5', '--gap-mm', '3']); "
+            "print('THREADS', os.environ['OPENBLAS_NUM_THREADS'], os.environ['OMP_NUM_THREADS'])")
+    env = {k: v for k, v in os.environ.items()
+           if k not in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS")}
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True).stdout
+    assert "THREADS 1 1" in out
+    env["OMP_NUM_THREADS"] = "2"
+    out = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True,
+                         text=True, check=True).stdout
+    assert "THREADS 1 2" in out
