@@ -168,13 +168,9 @@ class VacuumReduction:
         """``T_r`` at every omega of the 1-D array ``oms``: (n, m, m)."""
         if not self.block.uniform:
             return np.array([self(om) for om in oms])
-        gK, gM = self.block.g_K(oms), self.block.g_M(oms)
-        if np.ndim(gK) == 0:  # a gap whose coefficients take one omega at a time
-            gK = np.array([self.block.g_K(om) for om in oms])
-            gM = np.array([self.block.g_M(om) for om in oms])
-        lam = np.einsum("p,i->pi", -oms**2, np.ones(self.m)) + self.lam
-        T = -self._fast().batch(np.asarray(gK), np.asarray(gM))
-        T[:, np.arange(self.m), np.arange(self.m)] += lam
+        gK, gM = self.block.g_K(oms), self.block.g_M(oms)  # a uniform gap takes arrays
+        T = -self._fast().batch(gK, gM)
+        T[:, np.arange(self.m), np.arange(self.m)] += self.lam[None, :] - oms[:, None] ** 2
         return T
 
     def __call__(self, om: complex) -> np.ndarray:

@@ -52,14 +52,25 @@ class _Constant:
     def __call__(self, omega: complex) -> complex:
         return self.value
 
+    def derivative(self, omega: complex) -> complex:
+        return 0.0
 
-def minus_omega_squared(omega: complex) -> complex:
+
+class _MinusOmegaSquared:
     """The coefficient of a mass matrix, ``f(omega) = -omega^2`` (rad^2/s^2)."""
-    return -omega * omega
+
+    def __call__(self, omega: complex) -> complex:
+        return -omega * omega
+
+    def derivative(self, omega: complex) -> complex:
+        return -2.0 * omega
+
+    def __reduce__(self):
+        return "minus_omega_squared"  # pickles as the module's one instance
 
 
-def _minus_two_omega(omega: complex) -> complex:
-    return -2.0 * omega
+#: The coefficient of a mass matrix, ``f(omega) = -omega^2`` (rad^2/s^2).
+minus_omega_squared = _MinusOmegaSquared()
 
 
 @dataclass(frozen=True)
@@ -75,7 +86,8 @@ class Term:
     coefficient : callable
         ``f(omega)`` (complex omega in rad/s -> complex).
     derivative : callable, optional
-        ``f'(omega)``; default: the five-point difference of
+        ``f'(omega)``; default: the coefficient's own ``derivative`` method if it has one
+        (:func:`constant`, :data:`minus_omega_squared`), else the five-point difference of
         :func:`~skfem_narrowgap.solvers.linalg.derivative` (relative error about 1e-12).
     """
 
@@ -88,10 +100,9 @@ class Term:
         """``f'(omega)``."""
         if self.derivative is not None:
             return self.derivative(omega)
-        if isinstance(self.coefficient, _Constant):
-            return 0.0
-        if self.coefficient is minus_omega_squared:
-            return _minus_two_omega(omega)
+        own = getattr(self.coefficient, "derivative", None)
+        if callable(own):
+            return own(omega)
         return derivative(self.coefficient, omega)
 
 

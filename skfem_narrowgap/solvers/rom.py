@@ -230,14 +230,15 @@ class ReducedBasis:
 
     def solve(self, omega: np.ndarray):
         """Reduced solutions ``z`` (r x n_f), the coefficients, the reduced matrices
-        (n_f x r x r) and ``|A_r^-1|_2`` at every omega."""
+        (n_f x r x r), ``|A_r^-1|_2`` and the reduced right-hand sides (n_f x r) at every
+        omega."""
         Ar, br = self.reduced()
         f, g = self.coefficients(omega)
         M = np.einsum("fk,kij->fij", f, np.array(Ar))
         rhs = np.einsum("fj,ji->fi", g, np.array(br))
         Z = np.linalg.solve(M, rhs[..., None])[..., 0].T  # (r, n_f)
         inv_norm = 1.0 / np.linalg.svd(M, compute_uv=False)[:, -1]
-        return Z, f, g, M, inv_norm
+        return Z, f, g, M, inv_norm, rhs
 
 
 def _residual_norms(Rq: np.ndarray, Z: np.ndarray, f: np.ndarray, tail: np.ndarray
@@ -259,7 +260,7 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     ``|A_r^-1|``; relative to the largest ``|y|``. Without outputs,
     ``|A_r^-1| |r~| / |x~|``.
     """
-    Z, f, g, M, inv_norm = basis.solve(omega)
+    Z, f, g, M, inv_norm, rhs = basis.solve(omega)
     Rq = basis.residual_factor()
     nj, nd = len(basis.b), basis.duals.shape[1]
     res = _residual_norms(Rq, Z, f, np.hstack([-g, np.zeros((omega.size, nd))]))
@@ -271,15 +272,15 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     scale = np.maximum(np.abs(y).max(axis=0), 1e-300)
     worst = np.zeros(omega.size)
     Mt = np.transpose(M, (0, 2, 1))
+    # V^T r~ = V^T A V z - V^T b: zero with the V^T projection, but for round-off
+    reduced_residual = np.einsum("fij,jf->if", M, Z) - rhs.T
     for i in range(nd):
         Wd = np.linalg.solve(Mt, np.broadcast_to(VtL[:, i], (omega.size, basis.size))[..., None]
                              )[..., 0].T
         tail = np.zeros((omega.size, nj + nd), dtype=complex)
         tail[:, nj + i] = -1.0
         res_d = _residual_norms(Rq, Wd, f, tail)
-        # q_i^T r~ = w^T (V^T A V z - V^T b) vanishes with the V^T projection: round-off
-        dwr = np.abs(np.einsum("rf,rf->f", Wd, np.einsum("fij,jf->if", M, Z)
-                               - np.einsum("fj,ji->if", g, np.array(basis.reduced()[1]))))
+        dwr = np.abs(np.einsum("rf,rf->f", Wd, reduced_residual))  # q_i^T r~
         worst = np.maximum(worst, dwr + inv_norm * res_d * res)
     return Z, worst / scale
 
