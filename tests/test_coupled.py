@@ -393,11 +393,11 @@ def test_bad_input_raises_clear_errors():
     plate = system.plates[0]
     with pytest.raises(TypeError, match="gap must be a GapFE"):
         CoupledPanel(plate, PANEL_BCS, "gap")
-    with pytest.raises(TypeError, match="plate must be a Plate"):
+    with pytest.raises(TypeError, match="plate must be a structure"):
         CoupledPanel(None, PANEL_BCS, gap)
-    with pytest.raises(TypeError, match="lower must be a Plate"):
+    with pytest.raises(TypeError, match="lower must be a structure"):
         CoupledPanel(plate, PANEL_BCS, gap, lower=3)
-    with pytest.raises(ValueError, match="two Plate objects"):
+    with pytest.raises(ValueError, match="two structure objects"):
         CoupledPanel(plate, PANEL_BCS, gap, lower=plate)
     with pytest.raises(TypeError, match="plate_bcs"):
         CoupledPanel(plate, "clamped", gap)

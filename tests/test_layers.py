@@ -18,11 +18,12 @@ ALLOWED = {
     "reference": {"physics"},
     "solvers": set(),
     "fe": {"physics", "solvers"},
-    "coupled": {"physics", "solvers", "fe"},
-    "io": {"physics", "solvers", "fe", "coupled"},
-    "paper": {"physics", "reference", "solvers", "fe", "coupled", "io"},
-    "study": {"physics", "reference", "solvers", "fe", "coupled", "io"},
-    "launch": {"physics", "solvers", "fe", "coupled", "io"},
+    "structures": {"physics", "solvers", "fe"},
+    "coupled": {"physics", "solvers", "fe", "structures"},
+    "io": {"physics", "solvers", "fe", "structures", "coupled"},
+    "paper": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io"},
+    "study": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io"},
+    "launch": {"physics", "solvers", "fe", "structures", "coupled", "io"},
 }
 SHARED = {"_checks", "io.tables"}
 

@@ -179,8 +179,8 @@ def test_stack_pressure_fields_and_points():
     ({"hold_downs": HoldDowns(CORNERS, [1e5, 1e5, 1e5])}, ValueError,
      "one stiffness per interface"),
     ({"hold_downs": "corners"}, TypeError, "HoldDowns"),
-    ({"plates": "x"}, TypeError, "must be a Plate"),
-    ({"plates": Plate}, TypeError, "sequence of Plate"),
+    ({"plates": "x"}, TypeError, "must be a non-empty sequence of structures"),
+    ({"plates": Plate}, TypeError, "sequence of structures"),
     ({"supports": SUPPORTS}, ValueError, "fixed by its supports"),  # springs on an edge
 ])
 def test_stack_bad_input(kwargs, error, match):

@@ -7,14 +7,12 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ..fe.plate import Plate
-
-__all__ = ["fixed_dofs", "lumped_state", "hash_layout", "diagonal_block", "embed",
-           "leading_block"]
+__all__ = ["fixed_dofs", "diagonal_block", "embed", "leading_block"]
 
 
-def fixed_dofs(plate: Plate, bcs, name: str) -> np.ndarray:
-    """The plate DOFs that ``bcs`` (edge conditions, DOF indices or None) eliminates."""
+def fixed_dofs(plate, bcs, name: str) -> np.ndarray:
+    """The DOFs of a structure (:class:`~skfem_narrowgap.structures.contract.Structure`)
+    that ``bcs`` (its edge conditions, DOF indices or None) eliminates."""
     if bcs is None:
         return np.zeros(0, dtype=int)
     if isinstance(bcs, dict):
@@ -28,24 +26,6 @@ def fixed_dofs(plate: Plate, bcs, name: str) -> np.ndarray:
         raise ValueError(f"{name}: DOF index {int(bad)} is outside the plate's DOFs (valid "
                          f"range: [0, {plate.ndofs - 1}])")
     return np.unique(d.astype(int))
-
-
-def lumped_state(plate: Plate) -> tuple:
-    return (tuple(plate.point_masses), tuple(plate.springs))
-
-
-def hash_layout(h, tag: str, mesh, element, basis) -> None:
-    """Feed a mesh (coordinates rounded to 1e-9 of its size, so that round-off in re-reading
-    a file does not matter), its connectivity, the element type and the DOF map to ``h``."""
-    p = np.asarray(mesh.p, dtype=float)
-    scale = float(np.hypot(*(p.max(axis=1) - p.min(axis=1)))) or 1.0
-    arrays = (np.round(p / scale, 9) + 0.0, np.asarray(mesh.t), np.asarray(basis.element_dofs))
-    h.update(f"{tag} {type(mesh).__name__} {type(element).__name__} N={basis.N} "
-             f"scale={scale:.9e};".encode())
-    for a in arrays:
-        a = np.ascontiguousarray(a, dtype="<f8" if a.dtype.kind == "f" else "<i8")
-        h.update(f"{a.shape};".encode())
-        h.update(a.tobytes())
 
 
 def diagonal_block(A: sp.spmatrix, start: int, stop: int) -> sp.csr_matrix:

@@ -13,7 +13,6 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from .._checks import as_number_array, check_finite
-from ..fe.points import probe_matrix
 
 if TYPE_CHECKING:
     from .panel import CoupledPanel
@@ -70,8 +69,7 @@ class PointForce:
 
     def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
         pt = np.asarray(self.xy, dtype=float)
-        row = probe_matrix(panel.plates[i].dof_basis, pt[:, None], "PointForce.xy",
-                           f"the mesh of plate {i}")
+        row = panel.plates[i].face.probes(pt[:, None], "PointForce.xy", f"the mesh of plate {i}")
         return self.amplitude * np.asarray(row.todense()).ravel()
 
 
@@ -102,7 +100,7 @@ class OuterPressure:
         return self.p if isinstance(self.p, numbers.Number) else 1.0
 
     def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
-        f = panel.plates[i].pressure_load(self.p, name="OuterPressure.p")
+        f = panel.plates[i].face.pressure_load(self.p, name="OuterPressure.p")
         return -panel.sides[i] * f
 
 

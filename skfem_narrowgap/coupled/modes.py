@@ -262,7 +262,7 @@ class _Normaliser:
 
     def __init__(self, system: CoupledPanel, red: VacuumReduction) -> None:
         self.system, self.red = system, red
-        self.area_forms = [pl.area_matrix() for pl in system.plates]
+        self.area_forms = [pl.face.area_matrix() for pl in system.plates]
         self.area = sum(float(r @ (A @ r)) for r, A in
                         zip(system.rigid_modes, self.area_forms, strict=True))
 
@@ -273,8 +273,8 @@ class _Normaliser:
     def shape(self, x: np.ndarray) -> tuple[list[np.ndarray], np.ndarray]:
         plates, P = self.system.split(x)
         scale = math.sqrt(self.area / self.mean_square(plates))
-        wdofs = np.concatenate([u[pl.w_dofs] for u, pl in zip(plates, self.system.plates,
-                                                              strict=True)])
+        wdofs = np.concatenate([pl.face.vertex_values(u) for u, pl in
+                                zip(plates, self.system.plates, strict=True)])
         big = wdofs[np.argmax(np.abs(wdofs))]
         scale *= abs(big) / big
         return [u * scale for u in plates], P * scale

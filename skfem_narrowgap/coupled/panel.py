@@ -56,10 +56,10 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._copying import SharedCopy
+from ..fe.face import hash_layout
 from ..fe.gap import GapFE
 from ..fe.mesh import MeshWarning, check_mesh_scales
-from ..fe.plate import Plate
-from ..solvers.linalg import PERMC_SPEC, ScaledLU, check_omega  # noqa: F401 (PERMC_SPEC: 0.1 path)
+from ..solvers.linalg import ScaledLU, check_omega
 from ..solvers.operator import (
     DofMap,
     Field,
@@ -70,16 +70,14 @@ from ..solvers.operator import (
     minus_omega_squared,
 )
 from ..solvers.progress import ProgressLike
+from ..structures.contract import Structure, check_structure
 from . import response
 from .gap_block import EmbeddedBlock, EmbeddedBlocks, GapBlock
-from .layout import diagonal_block, embed, fixed_dofs, hash_layout, leading_block, lumped_state
+from .layout import diagonal_block, embed, fixed_dofs, leading_block
 from .radiation_terms import OuterRadiation, RadiationBlock
 from .results import HarmonicResponse
 
 __all__ = ["CoupledPanel", "GapBlock"]
-
-# PERMC_SPEC and ScaledLU, imported above, were defined here in version 0.1; they live in
-# skfem_narrowgap.solvers.linalg (kept importable from here)
 
 def outer_air_list(outer_air) -> tuple:
     """``outer_air`` (None, one :class:`OuterRadiation` or a sequence) as a tuple."""
@@ -171,16 +169,15 @@ class CoupledPanel(SharedCopy):
     unpickles with its own copies.
     """
 
-    def __init__(self, plate: Plate, plate_bcs, gap: GapFE, *, lower: Plate | None = None,
-                 lower_bcs=None, outer_air=None) -> None:
+    def __init__(self, plate: Structure, plate_bcs, gap: GapFE, *,
+                 lower: Structure | None = None, lower_bcs=None, outer_air=None) -> None:
         if not isinstance(gap, GapFE):
             raise TypeError(f"gap must be a GapFE, got {type(gap).__name__}")
         plates = [plate] if lower is None else [plate, lower]
         for name, pl in zip(("plate", "lower"), plates, strict=False):
-            if not isinstance(pl, Plate):
-                raise TypeError(f"{name} must be a Plate, got {type(pl).__name__}")
+            check_structure(pl, name)
         if lower is not None and lower is plate:
-            raise ValueError("plate and lower must be two Plate objects (two panels)")
+            raise ValueError("plate and lower must be two structure objects (two panels)")
         bcs = [plate_bcs, lower_bcs][: len(plates)]
         fixed = [fixed_dofs(pl, b, name)
                  for pl, b, name in zip(plates, bcs, ("plate_bcs", "lower_bcs"), strict=False)]
@@ -188,7 +185,7 @@ class CoupledPanel(SharedCopy):
         self._setup(plates, fixed, [gap], [tuple(enumerate(sides))], sides,
                     radiation=outer_air_list(outer_air))
 
-    def _setup(self, plates: list[Plate], fixed: list[np.ndarray], gaps: list[GapFE],
+    def _setup(self, plates: list[Structure], fixed: list[np.ndarray], gaps: list[GapFE],
                gap_plates: Sequence[tuple[tuple[int, int], ...]], sides: Sequence[int],
                links: tuple = (), loss_factor: float = 0.0, radiation: Sequence = ()
                ) -> None:
@@ -201,22 +198,18 @@ class CoupledPanel(SharedCopy):
         :class:`~skfem_narrowgap.coupled.radiation_terms.OuterRadiation` of outer faces."""
         for j, touching in enumerate(gap_plates):  # a mesh in mm under one in m: warn
             for i, _ in touching:
-                check_mesh_scales(plates[i].mesh, gaps[j].mesh, stacklevel=3)
+                check_mesh_scales(plates[i].face.mesh, gaps[j].mesh, stacklevel=3)
         self.__dict__.pop("_hold_down_outputs", None)  # a stack's, for the old layout
         self.plates, self.gaps = plates, list(gaps)
         self.gap_plates, self.sides, self.links = tuple(gap_plates), tuple(sides), links
         self.loss_factor = float(loss_factor)
         self.fixed = fixed
-        self.free = [pl.dof_basis.complement_dofs(f) for pl, f in zip(plates, self.fixed,
-                                                                  strict=True)]
+        self.free = [np.setdiff1d(np.arange(pl.ndofs), f) for pl, f in zip(plates, self.fixed,
+                                                                           strict=True)]
         self.stiffness_matrices = [pl.stiffness() for pl in plates]
         self.mass_matrices = [pl.mass() for pl in plates]
-        self.rigid_modes = []
-        for pl in plates:
-            r = np.zeros(pl.ndofs)
-            r[pl.w_dofs] = 1.0
-            self.rigid_modes.append(r)
-        self.lumped = [lumped_state(pl) for pl in plates]
+        self.rigid_modes = [np.asarray(pl.rigid_translation(), dtype=float) for pl in plates]
+        self.revisions = [pl.revision for pl in plates]
         self.couplings = [self._gap_coupling(g, touching)
                           for g, touching in zip(self.gaps, self.gap_plates, strict=True)]
         self.coupling = (sp.vstack(self.couplings).tocsr() if self.couplings else
@@ -244,7 +237,8 @@ class CoupledPanel(SharedCopy):
         if [s.plate for s in self.radiation_specs].count(i) > 1:
             raise ValueError(f"plate {i} has two OuterRadiation loads: give one per face")
         f = self.free[i]
-        return RadiationBlock(spec, self.plates[i], self.stiffness_matrices[i][f][:, f],
+        return RadiationBlock(spec, self.plates[i], self.rigid_modes[i],
+                              self.stiffness_matrices[i][f][:, f],
                               self.mass_matrices[i][f][:, f], f)
 
     def _gap_coupling(self, gap: GapFE, touching) -> sp.csr_matrix:
@@ -252,7 +246,7 @@ class CoupledPanel(SharedCopy):
         all plates, m^2); zero blocks for the plates it does not touch."""
         sigma = dict(touching)
         gf = gap.free_dofs
-        blocks = [sigma[i] * gap.coupling_matrix(pl.quadrature_values).tocsr()[gf][:, f]
+        blocks = [sigma[i] * pl.face.coupling(gap)[gf][:, f]
                   if i in sigma else sp.csr_matrix((len(gf), len(f)))
                   for i, (pl, f) in enumerate(zip(self.plates, self.free, strict=True))]
         return sp.hstack(blocks).tocsr()
@@ -406,7 +400,7 @@ class CoupledPanel(SharedCopy):
         """
         h = hashlib.sha1()
         for i, (pl, side) in enumerate(zip(self.plates, self.sides, strict=True)):
-            hash_layout(h, f"plate {i} side {side}", pl.mesh, pl.element, pl.dof_basis)
+            pl.face.hash_layout(h, f"plate {i} side {side}")
         for j, g in enumerate(self.gaps):
             tag = "gap" if len(self.gaps) == 1 else f"gap {j} {self.gap_plates[j]}"
             hash_layout(h, tag, g.mesh, g.element, g.basis)
@@ -461,7 +455,7 @@ class CoupledPanel(SharedCopy):
         """Raise if a point mass or spring was added to a plate after this system was built
         (its matrices were read once, at construction)."""
         for i, pl in enumerate(self.plates):
-            if lumped_state(pl) != self.lumped[i]:
+            if pl.revision != self.revisions[i]:
                 raise ValueError(
                     f"plate {i} has point masses or springs added after the CoupledPanel was "
                     "built; the system holds the matrices it was built with. Add them first, "

@@ -105,8 +105,8 @@ class RadiationBlock:
     (free DOFs x m, kg) and ``E_n`` (m x m, kg), with the coefficients ``e_n`` (module
     docstring)."""
 
-    def __init__(self, spec: OuterRadiation, plate, Kf: sp.spmatrix, Mf: sp.spmatrix,
-                 free: np.ndarray) -> None:
+    def __init__(self, spec: OuterRadiation, plate, rigid: np.ndarray, Kf: sp.spmatrix,
+                 Mf: sp.spmatrix, free: np.ndarray) -> None:
         nf = len(free)
         m = min(spec.n_modes, nf)
         if m >= nf - 1:  # every mode: dense
@@ -119,17 +119,18 @@ class RadiationBlock:
         # the supported DOFs' rigid translation: under a base motion they move too, and
         # their rows of the kernel load the free DOFs (not projected: a load vector)
         fixed = np.setdiff1d(np.arange(plate.ndofs), free)
-        r_fixed = np.zeros(len(fixed))
-        r_fixed[np.isin(fixed, plate.w_dofs)] = 1.0
+        r_fixed = rigid[fixed]
+        face = plate.face  # the matrices on the face's DOFs, lifted to the structure's
         if spec.free_face is not None:  # one face in free space: its added mass only
-            Mface = spec.free_face.face_mass_matrix(plate)
+            Mface = face.lift(spec.free_face.face_mass_matrix(face.values))
             self.E = [full.T @ (Mface @ full)]
             self.edge = [Mface[np.ix_(free, fixed)] @ r_fixed]
         else:
-            rad = BaffledRadiation(plate, spec.gas)
+            rad = BaffledRadiation(face.values, spec.gas)
             rho = spec.gas.density
             self.E, self.edge = [], []
             for A in rad.series_matrices(spec.n_terms):
+                A = face.lift(A)
                 self.E.append(rho / (2 * np.pi) * (full.T @ (A @ full)))
                 self.edge.append(rho / (2 * np.pi) * (A[np.ix_(free, fixed)] @ r_fixed))
         self.E = [0.5 * (E + E.T) for E in self.E]

@@ -128,7 +128,7 @@ def _plate_probes(panel: CoupledPanel, plate_points) -> list:
                          f"list of tuples (x, y)) or None per plate ({npl}), got "
                          f"{plate_points!r}")
     names = ["plate_points"] if npl == 1 else [f"plate_points[{i}]" for i in range(npl)]
-    return [None if pts is None else panel.plates[i].probes(pts, name=names[i])
+    return [None if pts is None else panel.plates[i].normal_displacement(pts, name=names[i])
             for i, pts in enumerate(plate_points)]
 
 

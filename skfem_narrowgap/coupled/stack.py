@@ -35,8 +35,8 @@ import scipy.sparse as sp
 
 from .._checks import as_number_array
 from ..fe.gap import GapFE
-from ..fe.plate import Plate
 from ..fe.points import as_points
+from ..structures.contract import Structure, check_structure
 from .layout import fixed_dofs
 from .panel import CoupledPanel, outer_air_list
 
@@ -99,17 +99,17 @@ class HoldDowns:
         return k
 
 
-def _plate_list(plates) -> list[Plate]:
-    if isinstance(plates, Plate) or not isinstance(plates, Sequence) or not plates:
-        raise TypeError(f"plates must be a non-empty sequence of Plate, got {plates!r}")
+def _plate_list(plates) -> list[Structure]:
+    if isinstance(plates, str) or not isinstance(plates, Sequence) or not plates:
+        raise TypeError(f"plates must be a non-empty sequence of structures (Plate, ...), got "
+                        f"{plates!r}")
     for i, pl in enumerate(plates):
-        if not isinstance(pl, Plate):
-            raise TypeError(f"plates[{i}] must be a Plate, got {type(pl).__name__}")
+        check_structure(pl, f"plates[{i}]")
     for i, pl in enumerate(plates):
         same = [j for j, q in enumerate(plates) if q is pl and j != i]
         if same:
-            raise ValueError(f"plates[{i}] and plates[{same[0]}] are the same Plate object: "
-                             "give one Plate per panel")
+            raise ValueError(f"plates[{i}] and plates[{same[0]}] are the same object: "
+                             "give one structure per panel")
     return list(plates)
 
 
@@ -154,7 +154,7 @@ class PanelStack(CoupledPanel):
     columns in that order.
     """
 
-    def __init__(self, plates: Sequence[Plate], supports, gaps: Sequence[GapFE], *,
+    def __init__(self, plates: Sequence[Structure], supports, gaps: Sequence[GapFE], *,
                  hold_downs: HoldDowns | None = None, wall: bool = True,
                  loss_factor: float = 0.0, outer_air=None) -> None:
         plates = _plate_list(plates)
@@ -297,7 +297,7 @@ class PanelStack(CoupledPanel):
                 sigma = dict(touching).get(i)
                 if sigma is not None:
                     g = self.gaps[j]
-                    Cd = g.coupling_matrix(pl.quadrature_values).tocsr()[:, d].T  # (d, N_j)
+                    Cd = pl.face.coupling(g)[:, d].T  # (d, N_j)
                     B = B + sigma * (Cd @ self.dofs.restriction(self.pressure_field(j)))
             out[f"plate {i}"] = {"K": A, "C": B.tocsr(), "M": D}
         return out, True

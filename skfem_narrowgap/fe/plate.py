@@ -31,7 +31,6 @@ value of w there: :attr:`Plate.w_dofs`.
 
 from __future__ import annotations
 
-import numbers
 import warnings
 from functools import cached_property
 
@@ -57,6 +56,7 @@ from .._checks import (
 )
 from .._copying import SharedCopy
 from .assembly import QuadratureValues, assemble_bilinear, assemble_with_values
+from .face import Face
 from .forms import curvature, plate_bending, plate_mass
 from .material import PlateMaterial
 from .points import (  # noqa: F401 (PointSnapWarning, POINT_TOLERANCE, as_points: 0.1 path)
@@ -140,6 +140,9 @@ class Plate(SharedCopy):
     on unpickling, so the copy assembles and evaluates exactly as the original.
     """
 
+    #: what it is, for messages (the structure contract, :mod:`skfem_narrowgap.structures`)
+    name = "plate"
+
     def __init__(self, mesh, material: PlateMaterial, element=None, intorder: int | None = None):
         if not isinstance(material, PlateMaterial):
             raise TypeError(f"material must be a PlateMaterial, got {material!r}")
@@ -174,7 +177,7 @@ class Plate(SharedCopy):
         global elements hold lambdas, which do not pickle; the quadrature travels) and the
         cached :attr:`w_dofs`."""
         state = self.__dict__.copy()
-        for key in ("w_dofs", "_full"):
+        for key in ("w_dofs", "_full", "face"):
             state.pop(key, None)
         qv = state.pop("quadrature_values")
         state["values"] = (qv.values, qv.dx, qv.x)
@@ -191,6 +194,37 @@ class Plate(SharedCopy):
         self.quadrature_values = QuadratureValues(
             self.mesh, element, self.quadrature, Basis(self.mesh, element, intorder=1), *values)
         self._full = {}
+
+    @cached_property
+    def face(self) -> Face:
+        """The plate's face over a gap (the structure contract): ``w`` on the plate mesh, the
+        plate's own DOFs (no trace), its :attr:`quadrature_values`."""
+        return Face(self.quadrature_values)
+
+    @property
+    def revision(self) -> int:
+        """The number of point masses and springs added: a coupled system built before one
+        was added refuses to run on its old matrices."""
+        return len(self.point_masses) + len(self.springs)
+
+    def normal_displacement(self, points, *, name: str = "points") -> sp.csr_matrix:
+        """Matrix (k, ndofs): ``w`` (m) at ``points`` (m), :meth:`probes` (the structure
+        contract)."""
+        return self.probes(points, name=name)
+
+    def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
+        """The springs to ground (:meth:`add_spring`): their vertices' points (2, k), m, and
+        stiffnesses (k,), N/m (the structure contract: a launch analysis reports their
+        forces)."""
+        vertices = [v for v, _ in self.springs]
+        return (self.mesh.p[:, vertices] if vertices else np.zeros((2, 0)),
+                np.array([s for _, s in self.springs], dtype=float))
+
+    def rigid_translation(self) -> np.ndarray:
+        """The DOF vector of the rigid translation ``w = 1`` m (slopes zero)."""
+        r = np.zeros(self.ndofs)
+        r[self.w_dofs] = 1.0
+        return r
 
     @property
     def dof_basis(self) -> CellBasis:
@@ -220,28 +254,9 @@ class Plate(SharedCopy):
 
     def pressure_load(self, p, name: str = "p") -> np.ndarray:
         """``int p w' dA`` (N per unit DOF) for a pressure ``p`` (Pa) on the plate: a number
-        (complex for a phase) or a function ``p(x, y)`` (x, y in m), integrated with the
-        :attr:`quadrature_values`. ``name`` is the argument's name in the error messages.
-
-        Raises
-        ------
-        TypeError
-            ``p`` is neither a number nor callable.
-        ValueError
-            ``p`` is not finite at a quadrature point.
-        """
-        if not callable(p) and not (isinstance(p, numbers.Number) and not isinstance(p, bool)):
-            raise TypeError(f"{name} must be a number (Pa) or a function p(x, y), got "
-                            f"{type(p).__name__}")
-
-        qv = self.quadrature_values
-        if callable(p):
-            q = np.broadcast_to(np.asarray(p(qv.x[0], qv.x[1])), qv.dx.shape)
-        else:
-            q = np.full(qv.dx.shape, complex(p))
-        if not np.all(np.isfinite(q)):
-            raise ValueError(f"{name} must be finite (Pa) at every quadrature point")
-        return qv.load(q).astype(complex)
+        (complex for a phase) or a function ``p(x, y)`` (x, y in m); see
+        :meth:`Face.pressure_load <skfem_narrowgap.fe.face.Face.pressure_load>`."""
+        return self.face.pressure_load(p, name)
 
     @staticmethod
     def _directions(mesh) -> np.ndarray:

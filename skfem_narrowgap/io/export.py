@@ -285,13 +285,13 @@ def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledMode
     _check_fingerprint(system, modes, "modes")
     plate_paths, gap_paths = _outputs(prefix, system, fmt)
     written = []
-    targets = [(pth, pl.mesh, pl.dof_basis, sh, True) for pth, pl, sh in
+    # a structure's face (its w on the face mesh's vertices), a gap's pressure
+    targets = [(pth, pl.face.mesh, pl.face.vertex_values(sh), True) for pth, pl, sh in
                zip(plate_paths, system.plates, modes.plate_shapes, strict=True)]
-    targets += [(pth, g.mesh, g.basis, sh, False) for pth, g, sh in
+    targets += [(pth, g.mesh, vertex_values(g.basis, sh), False) for pth, g, sh in
                 zip(gap_paths, system.gaps, system.split_pressure(modes.pressure_shapes),
                     strict=True)]
-    for pth, mesh, basis, shapes, vec in targets:
-        vals = vertex_values(basis, shapes)
+    for pth, mesh, vals, vec in targets:
         if fmt == "vtu":
             points, cells = _cells(mesh)
             data = _point_data(mesh, {f"mode_{j + 1}": vals[:, j] for j in range(len(modes))},
@@ -329,9 +329,9 @@ def write_response(prefix: str | PathLike, system: CoupledPanel, response: Harmo
     plate_paths, gap_paths = _outputs(prefix, system, "xdmf", "the format of write_response")
     written = []
     for pth, pl, U in zip(plate_paths, system.plates, response.displacement, strict=True):
-        vals = vertex_values(pl.dof_basis, U.T)
-        write_series(pth, pl.mesh, [(response.frequency_hz[i], {"w": vals[:, i]}) for i in idx],
-                     vector=True)
+        vals = pl.face.vertex_values(U.T)
+        write_series(pth, pl.face.mesh,
+                     [(response.frequency_hz[i], {"w": vals[:, i]}) for i in idx], vector=True)
         written.append(pth)
     for pth, g, P in zip(gap_paths, system.gaps, system.split_pressure(response.pressure.T),
                          strict=True):

@@ -96,17 +96,15 @@ def diffuse_directions(kr_max: float) -> tuple[np.ndarray, np.ndarray]:
 
 
 def face_quadrature(plate) -> tuple[np.ndarray, np.ndarray]:
-    """The plate's quadrature points ``x`` (2, n_qp) and weights ``dx`` (n_qp,) (m, m^2)."""
-    qv = plate.quadrature_values
-    return np.asarray(qv.x).reshape(2, -1), np.asarray(qv.dx).ravel()
+    """The quadrature points ``x`` (2, n_qp) and weights ``dx`` (n_qp,) (m, m^2) of a
+    structure's face (:class:`~skfem_narrowgap.fe.face.Face`)."""
+    return plate.face.points, plate.face.weights
 
 
 def _at_quadrature(plate, U: np.ndarray) -> np.ndarray:
-    """DOF vectors ``U`` (ndofs, K) of the plate at its quadrature points, (n_qp, K)."""
-    qv = plate.quadrature_values
-    dofs = qv.dof_basis.element_dofs  # (n_bf, n_cells)
-    z = np.einsum("beq,beK->eqK", qv.values, U[dofs])
-    return z.reshape(-1, U.shape[1])
+    """DOF vectors ``U`` (ndofs, K) of a structure: w at its face's quadrature points,
+    (n_qp, K)."""
+    return plate.face.at_quadrature(U)
 
 
 def _plane_wave_sums(x: np.ndarray, weighted: np.ndarray, kappa: np.ndarray) -> np.ndarray:

@@ -103,9 +103,7 @@ def base_transfer(panel, plate_points, pressure_points=None, *, springs: bool = 
     probe_sets = []
     for i, pl in enumerate(panel.plates):
         pts = plate_points[i]
-        k = [] if not springs else pl.springs
-        xy = pl.mesh.p[:, [v for v, _ in k]] if k else np.zeros((2, 0))
-        stiff = np.array([s for _, s in k])
+        xy, stiff = pl.base_springs() if springs else (np.zeros((2, 0)), np.zeros(0))
         spring.append((0 if pts is None else pts.shape[1], stiff))
         both = xy if pts is None else np.hstack([pts, xy])
         probe_sets.append(both if both.shape[1] else None)

@@ -1,0 +1,10 @@
+"""Structures over a narrow gap: the contract (:class:`Structure`, the face :class:`Face`)
+and its implementations besides the package's :class:`~skfem_narrowgap.fe.plate.Plate`: a
+user's own scikit-fem forms, the face of a 3-D elastic solid, a rigid body on springs."""
+
+from ..fe.face import Face
+from .contract import Structure, check_structure
+from .custom import SkfemStructure
+from .rigid import RigidBody
+
+__all__ = ["Face", "RigidBody", "SkfemStructure", "Structure", "check_structure"]
