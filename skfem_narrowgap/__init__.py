@@ -10,6 +10,7 @@ so ``import skfem_narrowgap`` stays cheap (the finite element parts import sciki
 from __future__ import annotations
 
 import importlib
+from typing import TYPE_CHECKING
 
 from . import _aliases
 
@@ -25,6 +26,7 @@ _EXPORTS = {
     "effective_speed_of_sound": "physics.narrow_gap",
     "shear_wave_number": "physics.narrow_gap",
     "gap_coefficients": "physics.narrow_gap",
+    "gap_scalars": "physics.narrow_gap",
     "Model": "physics.narrow_gap",
     "DimensionlessParameters": "physics.parameters",
     "dimensionless_parameters": "physics.parameters",
@@ -60,6 +62,19 @@ _EXPORTS = {
     "Plate": "fe.plate",
     "PlateMaterial": "fe.material",
     "vacuum_modes": "fe.vacuum",
+    # any structure over a gap: the contract and its implementations
+    "Structure": "structures.contract",
+    "Face": "fe.face",
+    "SkfemStructure": "structures.custom",
+    "RigidBody": "structures.rigid",
+    # the solvers' contract and sweeps (matrices only)
+    "SplitOperator": "solvers.operator",
+    "Term": "solvers.operator",
+    "DofMap": "solvers.operator",
+    "Field": "solvers.operator",
+    "SplitVector": "solvers.operator",
+    "sweep": "solvers.harmonic",
+    "reduced_sweep": "solvers.rom",
     # plates coupled to a gap (section 4)
     "CoupledPanel": "coupled.panel",
     "PanelStack": "coupled.stack",
@@ -95,6 +110,67 @@ _EXPORTS = {
     "RigidResponse": "study.tasks",
     "read_study": "study.files",
 }
+
+if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/test_public_api.py)
+    from ._checks import ModelValidityWarning
+    from .coupled.loads import BaseMotion, OuterPressure, PointForce
+    from .coupled.modes import coupled_modes
+    from .coupled.panel import CoupledPanel
+    from .coupled.radiation_terms import OuterRadiation
+    from .coupled.results import CoupledModes, HarmonicResponse
+    from .coupled.stack import HoldDowns, PanelStack
+    from .fe.face import Face
+    from .fe.gap import GapFE
+    from .fe.material import PlateMaterial
+    from .fe.mesh import from_meshio, load_mesh, rectangle_mesh, require_boundaries, union_boundary
+    from .fe.plate import Plate
+    from .fe.rigid_fe import RigidGapFE
+    from .fe.vacuum import vacuum_modes
+    from .io.export import write_fields, write_modes, write_response
+    from .launch.bands import EXAMPLE_FAIRING_140DB, BandSpectrum
+    from .launch.noise import acoustic_response
+    from .launch.random_response import random_response
+    from .launch.results import RandomResponse
+    from .launch.spectra import GEVS_COMPONENT_QUALIFICATION, AccelerationSpectrum
+    from .launch.vibration import random_vibration
+    from .physics.gas import PAPER_AIR, Gas, air
+    from .physics.narrow_gap import (
+        B,
+        Model,
+        effective_speed_of_sound,
+        gap_coefficients,
+        gap_scalars,
+        polytropic_constant,
+        shear_wave_number,
+    )
+    from .physics.parameters import (
+        DimensionlessParameters,
+        check_validity,
+        dimensionless_parameters,
+    )
+    from .physics.profiles import temperature_profile, velocity_profile
+    from .physics.rarefaction import Rarefaction, effective_viscosity, knudsen_number
+    from .physics.slip import slip_B, slip_polytropic_constant
+    from .reference.analytical import (
+        rigid_panel_loads,
+        rigid_panel_pressure,
+        rotating_panel_moment,
+        rotating_panel_pressure,
+        rotation_about_axis,
+        translating_panel_force,
+        translating_panel_pressure,
+    )
+    from .reference.rigid import CriticalDampingError, RigidPanel, RigidPanelResponse
+    from .solvers.harmonic import sweep
+    from .solvers.operator import DofMap, Field, SplitOperator, SplitVector, Term
+    from .solvers.rom import reduced_sweep
+    from .structures.contract import Structure
+    from .structures.custom import SkfemStructure
+    from .structures.rigid import RigidBody
+    from .study.files import read_study
+    from .study.points import grid
+    from .study.run import Study, run_study
+    from .study.tasks import Harmonic, Modes, RigidResponse
 
 __all__ = sorted(_EXPORTS) + ["__version__"]
 

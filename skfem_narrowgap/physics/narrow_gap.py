@@ -31,6 +31,7 @@ __all__ = [
     "effective_speed_of_sound",
     "Model",
     "gap_coefficients",
+    "gap_scalars",
     "shear_wave_number",
 ]
 
@@ -353,6 +354,31 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
     if Bv.ndim == 0:
         return Bv[()], n[()]
     return Bv, n
+
+
+def gap_scalars(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
+                rarefaction: Rarefaction | str | None = None):
+    r"""The two complex scalars of a uniform gap in the symmetric coupled operator,
+    :math:`G(\omega) = g_K (K_a + R) + g_M M_a` (the gap rows divided by
+    :math:`\omega^2 \rho_0`; :mod:`skfem_narrowgap.coupled.panel`):
+
+    .. math:: g_K = \frac{h_0 B}{\omega^2 \rho_0}, \qquad g_M = -\frac{h_0}{n p_0},
+
+    ``g_K`` in m^4 s^2/kg, ``g_M`` in m/Pa, with B and n of :func:`gap_coefficients` (same
+    parameters: ``omega`` in rad/s, real or complex, ``exp(i omega t)``; ``h0`` in m; any
+    model option and rarefaction). With them a user's own assembly of the gap forms
+    (:func:`~skfem_narrowgap.fe.forms.gap_stiffness`, :func:`~skfem_narrowgap.fe.forms.gap_mass`,
+    :func:`~skfem_narrowgap.fe.forms.wall_coupling`) gives the package's coupled operator.
+
+    Returns
+    -------
+    g_K, g_M : complex or ndarray
+        Broadcast over omega and h0.
+    """
+    Bv, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction)
+    omega = np.asarray(omega) if np.ndim(omega) else omega
+    a_K, a_M = h0 * Bv, h0 * gas.density / (n * gas.mean_pressure)
+    return a_K / (omega**2 * gas.density), -a_M / gas.density
 
 
 def _rarefied(beta2, h0, gas, model, rare, Bv, n, Bt):
