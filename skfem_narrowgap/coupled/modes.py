@@ -128,7 +128,7 @@ def _check_target(system: CoupledPanel, target_hz: float) -> None:
     frequency of the gap mesh at the adiabatic speed of sound ``c0`` (``c_eff <= c0``)."""
     top = 0.0
     # per plate; all plates together when hold-down springs join them
-    for i in (range(len(system.plates)) if not system.links else [None]):
+    for i in (range(len(system.plates)) if not system.joined else [None]):
         K, M = system.plate_block("K", i), system.plate_block("M", i)
         lam = eigsh(K.tocsc(), k=1, M=M.tocsc(), which="LA", return_eigenvectors=False,
                     tol=1e-3)

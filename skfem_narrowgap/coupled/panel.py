@@ -33,15 +33,15 @@ C_1, \sigma_2 C_2]`. For a uniform gap every matrix is real and frequency-indepe
 once on one sparsity pattern: a frequency costs a linear combination of five data arrays and one
 sparse LU. Supports and open gap edges (P = 0) are eliminated.
 
-The system presents itself to the solvers as a
-:class:`~skfem_narrowgap.solvers.operator.SplitOperator` (:attr:`CoupledPanel.operator`):
-terms ``K`` (coefficient 1), ``M`` (:math:`-\omega^2`), ``C`` (1), ``S`` (:math:`g_K`) and
-``Ma`` (:math:`g_M`), fields ``"plate 0"`` (``"plate 1"``) and ``"pressure"``; a varying gap
-enters as its remainder :math:`G(\omega)`.
-
-The harmonic-response plumbing is :mod:`~skfem_narrowgap.coupled.response`, the gap rows
-:mod:`~skfem_narrowgap.coupled.gap_block`; what stays (about 480 lines, half of them numpydoc)
-is the one class that owns the coupled operator and its DOF maps.
+The system is its structures (fields ``"plate i"``, terms ``K`` and ``M``) and a list of
+blocks (:mod:`~skfem_narrowgap.coupled.blocks`): each gap (:mod:`~skfem_narrowgap.coupled.
+gap_block`: field ``"pressure"``, terms ``C``, ``S`` (:math:`g_K`) and ``Ma`` (:math:`g_M`),
+or its remainder :math:`G(\omega)` when its width varies), each radiating outer face, the
+springs between structures, a structural loss factor and the user's own blocks, assembled
+generically into a :class:`~skfem_narrowgap.solvers.operator.SplitOperator`
+(:attr:`CoupledPanel.operator`), the contract between models and solvers. The structures
+enter only through :class:`~skfem_narrowgap.structures.contract.Structure`. The harmonic
+response is :mod:`~skfem_narrowgap.coupled.response`.
 """
 
 from __future__ import annotations
@@ -63,7 +63,6 @@ from ..solvers.linalg import ScaledLU, check_omega
 from ..solvers.operator import (
     DofMap,
     Field,
-    Remainder,
     SplitOperator,
     Term,
     constant,
@@ -72,7 +71,8 @@ from ..solvers.operator import (
 from ..solvers.progress import ProgressLike
 from ..structures.contract import Structure, check_structure
 from . import response
-from .gap_block import EmbeddedBlock, EmbeddedBlocks, GapBlock
+from .blocks import LossFactor, RemainderSum, SpringLinks, check_block
+from .gap_block import GapBlock
 from .layout import diagonal_block, embed, fixed_dofs, leading_block
 from .radiation_terms import OuterRadiation, RadiationBlock
 from .results import HarmonicResponse
@@ -111,6 +111,9 @@ class CoupledPanel(SharedCopy):
     outer_air : OuterRadiation or sequence of them, optional
         The baffled radiation of outer faces (:mod:`~skfem_narrowgap.coupled.radiation_terms`):
         further split-form terms and auxiliary unknowns ``"radiation i"``.
+    blocks : sequence of Block, optional
+        Further physics parts (:class:`~skfem_narrowgap.coupled.blocks.Block`: a lumped
+        element, a perforation, ...), each its fields, terms and right-hand sides.
 
     Attributes
     ----------
@@ -170,7 +173,8 @@ class CoupledPanel(SharedCopy):
     """
 
     def __init__(self, plate: Structure, plate_bcs, gap: GapFE, *,
-                 lower: Structure | None = None, lower_bcs=None, outer_air=None) -> None:
+                 lower: Structure | None = None, lower_bcs=None, outer_air=None,
+                 blocks: Sequence = ()) -> None:
         if not isinstance(gap, GapFE):
             raise TypeError(f"gap must be a GapFE, got {type(gap).__name__}")
         plates = [plate] if lower is None else [plate, lower]
@@ -183,19 +187,21 @@ class CoupledPanel(SharedCopy):
                  for pl, b, name in zip(plates, bcs, ("plate_bcs", "lower_bcs"), strict=False)]
         sides = (1, -1)[: len(plates)]
         self._setup(plates, fixed, [gap], [tuple(enumerate(sides))], sides,
-                    radiation=outer_air_list(outer_air))
+                    radiation=outer_air_list(outer_air), blocks=blocks)
 
     def _setup(self, plates: list[Structure], fixed: list[np.ndarray], gaps: list[GapFE],
                gap_plates: Sequence[tuple[tuple[int, int], ...]], sides: Sequence[int],
-               links: tuple = (), loss_factor: float = 0.0, radiation: Sequence = ()
-               ) -> None:
+               links: tuple = (), loss_factor: float = 0.0, radiation: Sequence = (),
+               blocks: Sequence = ()) -> None:
         """Build the system: ``gap_plates[j]`` lists ``(plate index, sigma)`` of the plates
         bounding gap j (sigma = +1: the plate lies above the gap, its +w opens it; -1: below);
         ``sides[i]`` is +1 when plate i's outer face looks in +z; ``links`` are springs
         ``(i, dof_i, k, dof_k, stiffness)`` between w-DOFs of two plates (``k`` None: to the
         base), N/m; ``loss_factor`` eta makes the plates' stiffness (with springs and links)
         ``(1 + i eta) K``, structural damping; ``radiation`` the
-        :class:`~skfem_narrowgap.coupled.radiation_terms.OuterRadiation` of outer faces."""
+        :class:`~skfem_narrowgap.coupled.radiation_terms.OuterRadiation` of outer faces;
+        ``blocks`` further :class:`~skfem_narrowgap.coupled.blocks.Block` objects. Each of
+        these parts is a block; the operator is assembled from the blocks generically."""
         for j, touching in enumerate(gap_plates):  # a mesh in mm under one in m: warn
             for i, _ in touching:
                 check_mesh_scales(plates[i].face.mesh, gaps[j].mesh, stacklevel=3)
@@ -210,21 +216,41 @@ class CoupledPanel(SharedCopy):
         self.mass_matrices = [pl.mass() for pl in plates]
         self.rigid_modes = [np.asarray(pl.rigid_translation(), dtype=float) for pl in plates]
         self.revisions = [pl.revision for pl in plates]
-        self.couplings = [self._gap_coupling(g, touching)
-                          for g, touching in zip(self.gaps, self.gap_plates, strict=True)]
-        self.coupling = (sp.vstack(self.couplings).tocsr() if self.couplings else
-                         sp.csr_matrix((0, sum(len(f) for f in self.free))))  # in vacuum
-        self.gap_blocks = [GapBlock(g) for g in self.gaps]
-        fields = [Field(f"plate {i}", pl.ndofs, f) for i, (pl, f) in
-                  enumerate(zip(plates, self.free, strict=True))]
-        fields += [Field(self.pressure_field(j), g.basis.N, g.free_dofs)
-                   for j, g in enumerate(self.gaps)]
+        sfx = ["" if len(self.gaps) == 1 else f" {j}" for j in range(len(self.gaps))]
+        self.gap_blocks = [GapBlock(g, touching, s) for g, touching, s in
+                           zip(self.gaps, self.gap_plates, sfx, strict=True)]
         self.radiation_specs = tuple(radiation)
         self.radiation = [self._radiation_block(spec) for spec in self.radiation_specs]
-        fields += [Field(f"radiation {b.plate}", b.m, np.arange(b.m)) for b in self.radiation]
+        self.user_blocks = tuple(check_block(b, f"blocks[{k}]") for k, b in enumerate(blocks))
+        self.other_blocks = [*self.radiation, *([SpringLinks(links)] if links else []),
+                             *([LossFactor(loss_factor)] if loss_factor else []),
+                             *self.user_blocks]
+        self._assemble()
+        self.reduction_cache: dict = {}
+
+    @property
+    def blocks(self) -> list:
+        """Every block of the system: the gaps, then the outer faces, links, loss factor and
+        the user's blocks (:mod:`~skfem_narrowgap.coupled.blocks`)."""
+        return [*self.gap_blocks, *self.other_blocks]
+
+    def _assemble(self) -> None:
+        """The unknowns (the plates', then each block's fields) and the operator."""
+        fields = [Field(f"plate {i}", pl.ndofs, f) for i, (pl, f) in
+                  enumerate(zip(self.plates, self.free, strict=True))]
+        for b in self.blocks:
+            fields += b.fields(self)
         self.dofs = DofMap(fields)
         self.operator = self._build_operator()
-        self.reduction_cache: dict = {}
+        self.couplings = [b.coupling for b in self.gap_blocks]
+        self.coupling = (sp.vstack(self.couplings).tocsr() if self.couplings else
+                         sp.csr_matrix((0, self.n_plate)))  # in vacuum
+
+    @property
+    def joined(self) -> bool:
+        """True when a block's stiffness joins the structures (springs between them): their
+        vacuum modes are then those of all structures together."""
+        return any(b.structure_stiffness(self) is not None for b in self.blocks)
 
     def _radiation_block(self, spec) -> RadiationBlock:
         """The radiating face ``spec`` (an :class:`OuterRadiation`) on its plate."""
@@ -240,16 +266,6 @@ class CoupledPanel(SharedCopy):
         return RadiationBlock(spec, self.plates[i], self.rigid_modes[i],
                               self.stiffness_matrices[i][f][:, f],
                               self.mass_matrices[i][f][:, f], f)
-
-    def _gap_coupling(self, gap: GapFE, touching) -> sp.csr_matrix:
-        """``sigma_i C_i`` of the plates bounding ``gap`` (free pressure x free plate DOFs of
-        all plates, m^2); zero blocks for the plates it does not touch."""
-        sigma = dict(touching)
-        gf = gap.free_dofs
-        blocks = [sigma[i] * pl.face.coupling(gap)[gf][:, f]
-                  if i in sigma else sp.csr_matrix((len(gf), len(f)))
-                  for i, (pl, f) in enumerate(zip(self.plates, self.free, strict=True))]
-        return sp.hstack(blocks).tocsr()
 
     def pressure_field(self, j: int = 0) -> str:
         """The name of gap j's pressure field: ``"pressure"`` (one gap) or ``"pressure j"``."""
@@ -300,60 +316,33 @@ class CoupledPanel(SharedCopy):
 
     # ---------------------------------------------------------------- the operator
     def _build_operator(self) -> SplitOperator:
-        """The terms of T on the free DOFs (module docstring), each (n, n); a stack has the
-        terms ``S j``, ``Ma j`` of each uniform gap j, and its varying gaps in the
-        remainder."""
+        """T on the free DOFs (module docstring): the plates' ``K`` (with the blocks'
+        structure stiffness) and ``M``, then every block's terms and remainder."""
         n, npd = self.dofs.n, self.n_plate
 
         def plates(mats):
             blocks = [m[f][:, f] for m, f in zip(mats, self.free, strict=True)]
-            return embed(sp.block_diag(blocks, format="csr"), 0, n)
+            return sp.block_diag(blocks, format="csr") if blocks else sp.csr_matrix((0, 0))
 
-        Chat = self.coupling
-        terms = [Term("K", plates(self.stiffness_matrices) + self._link_matrix(),
-                      constant(complex(1.0, self.loss_factor)) if self.loss_factor
-                      else constant(1.0)),
-                 Term("M", plates(self.mass_matrices), minus_omega_squared),
-                 Term("C", embed(sp.bmat([[sp.csr_matrix((npd, npd)), -Chat.T],
-                                          [-Chat, sp.csr_matrix((Chat.shape[0],) * 2)]],
-                                         format="csr"), 0, n)
-                      if Chat.shape[0] else sp.csr_matrix((n, n)), constant(1.0))]
-        for b in self.radiation:
-            aux = int(self.dofs.block(f"radiation {b.plate}").start)
-            terms += [Term(name, A, c) for name, A, c in
-                      b.terms(int(self.offsets[b.plate]), aux, n)]
-        varying = []
-        for j, g in enumerate(self.gap_blocks):
-            start = int(self.offsets[len(self.plates) + j])
-            if g.uniform:
-                sfx = "" if len(self.gaps) == 1 else f" {j}"
-                terms += [Term("S" + sfx, embed(g.S, start, n), g.g_K),
-                          Term("Ma" + sfx, embed(g.Ma, start, n), g.g_M)]
-            else:
-                varying.append(EmbeddedBlock(g, start, n))
-        remainder = None
-        if varying:
-            blocks = EmbeddedBlocks(varying)
-            remainder = Remainder(blocks.pattern(), blocks)
+        K = plates(self.stiffness_matrices)
+        for b in self.blocks:
+            extra = b.structure_stiffness(self)
+            if extra is not None:
+                K = K + extra
+        #: the K term's matrix (n, n): the plates' stiffness and the blocks' springs, N/m
+        self.operator_stiffness = embed(K, 0, n) if npd else sp.csr_matrix((n, n))
+        terms = [Term("K", self.operator_stiffness, constant(1.0)),
+                 Term("M", embed(plates(self.mass_matrices), 0, n), minus_omega_squared)]
+        parts = []
+        for b in self.blocks:
+            terms += b.terms(self)
+            part = b.remainder(self)
+            if part is not None:
+                parts.append(part)
+        remainder = RemainderSum(parts).as_remainder() if parts else None
         return SplitOperator(terms, self.dofs, remainder=remainder, symmetric=True)
 
-    def _link_matrix(self) -> sp.csr_matrix:
-        """The springs between plates (and from a plate to the base) of :attr:`links` on
-        the free DOFs, N/m."""
-        n = self.dofs.n
-        rows, cols, vals = [], [], []
-        for i, di, k, dk, stiffness in self.links:
-            a = self._free_index(i, di)
-            b = None if k is None else self._free_index(k, dk)
-            pairs = [(a, a, 1.0)] if b is None else [(a, a, 1.0), (b, b, 1.0), (a, b, -1.0),
-                                                      (b, a, -1.0)]
-            for r, c, sgn in pairs:
-                rows.append(r)
-                cols.append(c)
-                vals.append(sgn * stiffness)
-        return sp.csr_matrix((vals, (rows, cols)), shape=(n, n))
-
-    def _free_index(self, i: int, dof: int) -> int:
+    def free_index(self, i: int, dof: int) -> int:
         """The unknown of plate i's DOF ``dof`` (a free DOF)."""
         pos = np.searchsorted(self.free[i], dof)
         if pos >= len(self.free[i]) or self.free[i][pos] != dof:
@@ -435,7 +424,7 @@ class CoupledPanel(SharedCopy):
             other = copy.copy(self)
             other.gaps = gaps
             other.gap_blocks = [b.with_gap(g) for b, g in zip(self.gap_blocks, gaps,
-                                                              strict=True)]
+                                                              strict=True)]  # same matrices
             coefficients = {}
             for j, b in enumerate(other.gap_blocks):
                 sfx = "" if n_gaps == 1 else f" {j}"
@@ -448,7 +437,7 @@ class CoupledPanel(SharedCopy):
             warnings.simplefilter("ignore", MeshWarning)
             setup = other._setup  # noqa: SLF001 (a copy of this very class)
             setup(self.plates, self.fixed, gaps, self.gap_plates, self.sides, self.links,
-                  self.loss_factor, self.radiation_specs)
+                  self.loss_factor, self.radiation_specs, self.user_blocks)
         return other
 
     def check_plates_unchanged(self) -> None:

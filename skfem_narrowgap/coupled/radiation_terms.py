@@ -51,8 +51,10 @@ from ..fe.radiation import BaffledRadiation, PowerCoefficient
 from ..fe.radiation_unbaffled import FreePlate
 from ..fe.vacuum import free_vacuum_modes
 from ..physics.gas import PAPER_AIR, Gas
+from ..solvers.operator import Field, Term
+from .blocks import BlockBase
 
-__all__ = ["OuterRadiation", "RadiationBlock"]
+__all__ = ["OuterRadiation", "RadiationBlock", "RadiationReduction"]
 
 
 @dataclass(frozen=True)
@@ -100,10 +102,10 @@ class OuterRadiation:
                             f"{type(self.free_face).__name__}")
 
 
-class RadiationBlock:
-    r"""The matrices of one radiating face on its plate's free DOFs: ``L = M_f Psi``
-    (free DOFs x m, kg) and ``E_n`` (m x m, kg), with the coefficients ``e_n`` (module
-    docstring)."""
+class RadiationBlock(BlockBase):
+    r"""One radiating face as a block of the coupled system: the matrices on its plate's free
+    DOFs, ``L = M_f Psi`` (free DOFs x m, kg) and ``E_n`` (m x m, kg), with the coefficients
+    ``e_n`` (module docstring); its field ``"radiation i"`` holds the auxiliary unknowns."""
 
     def __init__(self, spec: OuterRadiation, plate, rigid: np.ndarray, Kf: sp.spmatrix,
                  Mf: sp.spmatrix, free: np.ndarray) -> None:
@@ -141,7 +143,39 @@ class RadiationBlock:
         self.coupling = [PowerCoefficient(e.a, e.n + 1) for e in self.e]  # omega e_n
         self.plate, self.m = spec.plate, m
 
-    def terms(self, start: int, aux: int, n: int) -> list[tuple[str, sp.csr_matrix, object]]:
+    @property
+    def field(self) -> str:
+        """The name of the auxiliary unknowns' field."""
+        return f"radiation {self.plate}"
+
+    # ------------------------------------------------------------------ the block contract
+    def fields(self, system) -> list[Field]:
+        return [Field(self.field, self.m, np.arange(self.m))]
+
+    def terms(self, system) -> list[Term]:
+        """The terms ``"Rc i n"`` (coefficient ``omega e_n``) and ``"Ry i n"`` (``e_n``)."""
+        start = int(system.dofs.block(f"plate {self.plate}").start)
+        aux = int(system.dofs.block(self.field).start)
+        return [Term(name, A, c) for name, A, c in self.matrices(start, aux, system.n)]
+
+    def base_vectors(self, system) -> list[tuple[np.ndarray, object]]:
+        """Under a unit base motion the face moves absolutely: the auxiliary rows'
+        :meth:`aux_vectors` and the plate rows' :meth:`edge_vectors`."""
+        i = self.plate
+        out = []
+        for rows, parts in ((system.dofs.block(self.field),
+                             self.aux_vectors(system.rigid_modes[i][system.free[i]])),
+                            (system.dofs.block(f"plate {i}"), self.edge_vectors())):
+            for vec, coefficient in parts:
+                v = np.zeros(system.n, dtype=complex)
+                v[rows] = vec
+                out.append((v, coefficient))
+        return out
+
+    def reduction(self, red) -> RadiationReduction:
+        return RadiationReduction(self, red)
+
+    def matrices(self, start: int, aux: int, n: int) -> list[tuple[str, sp.csr_matrix, object]]:
         """``(name, matrix (n, n), coefficient)`` of the terms: the plate's free DOFs at
         ``start``, the auxiliary unknowns at ``aux``."""
         out = []
@@ -166,7 +200,7 @@ class RadiationBlock:
         ``Phi^T L Psi^T D Psi L^T Phi = -omega^2 LPhi^T E LPhi``."""
         return -omega * omega * (LPhi.T @ (self.matrix(omega) @ LPhi))
 
-    def base_vectors(self, rigid_free: np.ndarray) -> list[tuple[np.ndarray, object]]:
+    def aux_vectors(self, rigid_free: np.ndarray) -> list[tuple[np.ndarray, object]]:
         """The right-hand side of the auxiliary rows for a unit base motion:
         ``omega e_n(omega) E_n L^T r`` (m, per term), ``rigid_free`` the plate's rigid
         translation on its free DOFs."""
@@ -179,3 +213,23 @@ class RadiationBlock:
         free-space face: ``omega^2 (M_f)_fc r_c``)."""
         return [(v, PowerCoefficient(e.a, e.n + 2)) for v, e in
                 zip(self.edge, self.e, strict=True)]
+
+
+class RadiationReduction:
+    """The face's elimination onto the vacuum modes ``Phi`` of a reduction: its load on T_r,
+    ``Phi^T D Phi = -omega^2 (L^T Phi)^T E (L^T Phi)``, and its unknowns ``y = omega L^T Phi v``
+    of a start vector."""
+
+    def __init__(self, block: RadiationBlock, red) -> None:
+        rows = red.system.dofs.block(f"plate {block.plate}")
+        self.block, self.LPhi = block, block.L.T @ red.phi[rows]
+
+    def load(self, omega: complex) -> np.ndarray:
+        """What T_r loses: ``-Phi^T D Phi`` (m x m, N/m per unit modal amplitude)."""
+        return -self.block.reduced_load(omega, self.LPhi)
+
+    def batch(self, oms: np.ndarray) -> np.ndarray:
+        return np.array([self.load(om) for om in oms])
+
+    def start(self, omega: complex, v: np.ndarray) -> np.ndarray:
+        return omega * (self.LPhi @ v)

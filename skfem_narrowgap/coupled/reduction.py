@@ -1,11 +1,16 @@
 r"""The vacuum-mode reduction of a coupled panel: :math:`T_r(\omega) = \Lambda - \omega^2 I -
 Z(\omega)`, exact in the gap (a large one: converged to :data:`KRYLOV_TOL` where evaluated).
 
-The plates' vacuum modes :math:`\Phi` (:func:`~skfem_narrowgap.fe.vacuum.free_vacuum_modes`,
-mass-normalised, :math:`\Lambda = \mathrm{diag}(\omega_{vac}^2)`) and the modal air load
-:math:`Z = Q^T G(\omega)^{-1} Q`, :math:`Q = \hat C \Phi`. For a uniform gap Z comes from the
-gap's acoustic modes or a Krylov reduction of the gap
-(:class:`FastAirLoad`); otherwise from one sparse LU of G per omega.
+The structures' vacuum modes :math:`\Phi` (:func:`~skfem_narrowgap.fe.vacuum.free_vacuum_modes`,
+mass-normalised, :math:`\Lambda = \mathrm{diag}(\omega_{vac}^2)`, from the K and M terms),
+the other terms on the structures' rows projected (:math:`f_k(\omega) \Phi^T A_k \Phi`: a
+loss factor), and each block's unknowns eliminated exactly by the block's own reduction
+(:meth:`~skfem_narrowgap.coupled.blocks.Block.reduction`): a gap's modal air load
+:math:`Z = Q^T G(\omega)^{-1} Q`, :math:`Q = \hat C \Phi` (:class:`GapReduction`: for a
+uniform gap from its acoustic modes or a Krylov reduction, :class:`FastAirLoad`; otherwise
+one sparse LU of G per omega), a radiating face's projected load. A block without a
+reduction of its own makes the search eliminate all the blocks' unknowns together by one
+sparse LU per omega (:class:`JointElimination`), exact as well.
 Time dependence ``exp(i omega t)``, omega in rad/s; Z in N/m per unit modal amplitude.
 """
 
@@ -17,9 +22,11 @@ from scipy.linalg import eigh
 
 from ..fe.vacuum import free_vacuum_modes
 from ..solvers.linalg import ScaledLU
-from .panel import CoupledPanel, GapBlock
+from .gap_block import GapBlock
+from .panel import CoupledPanel
 
-__all__ = ["VacuumReduction", "FastAirLoad", "DENSE_GAP_LIMIT", "KRYLOV_TOL"]
+__all__ = ["VacuumReduction", "GapReduction", "JointElimination", "FastAirLoad",
+           "DENSE_GAP_LIMIT", "KRYLOV_TOL"]
 
 #: Free pressure DOFs up to which the fast air load uses all acoustic modes of the gap.
 DENSE_GAP_LIMIT = 300
@@ -143,22 +150,107 @@ class FastAirLoad:
         return self.batch(np.array([gK]), np.array([gM]))[0]
 
 
-class VacuumReduction:
-    """The reduction of ``system`` onto ``n_vacuum`` vacuum modes per plate (module docstring).
+#: Free DOFs up to which a structure's vacuum modes are all its modes (dense; a rigid body)
+DENSE_STRUCTURE_LIMIT = 8
 
-    Lambda, Phi and Q depend on the plates and the coupling only, not on h0, the gas or the
-    model: they are kept in ``system.reduction_cache``, which the copies made by
-    :meth:`CoupledPanel.with_gap_parameters` share, so that a sweep over gap widths or models
-    computes them once per reduction size.
+
+def _lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int) -> tuple[np.ndarray, np.ndarray]:
+    """The ``k`` lowest vacuum modes (at most one fewer than the free DOFs: shift-invert
+    Lanczos), or all of a structure with few DOFs (dense)."""
+    n = K.shape[0]
+    if n <= DENSE_STRUCTURE_LIMIT:
+        return eigh(K.toarray(), M.toarray())
+    return free_vacuum_modes(K, M, min(k, n - 1))
+
+
+class GapReduction:
+    """A gap's exact elimination onto the vacuum modes of a reduction ``red``: the modal air
+    load ``Z = Q^T G^-1 Q`` (what T_r loses) and the pressure ``G^-1 Q v`` of a start vector;
+    ``Q`` and the :class:`FastAirLoad` are kept in ``red.shared`` (per reduction size)."""
+
+    def __init__(self, block: GapBlock, red: VacuumReduction) -> None:
+        self.block, self.red = block, red
+        key = f"Q {block.field}"
+        if key not in red.shared:
+            red.shared[key] = np.asarray(block.coupling @ red.phi)
+        self.Q = red.shared[key]
+        self._last: tuple[complex, np.ndarray] | None = None
+
+    def fast(self) -> FastAirLoad:
+        key = f"fast {self.block.field}"
+        if key not in self.red.shared:
+            cache = self.red.cache.setdefault(f"gap {self.block.field}", {})
+            self.red.shared[key] = FastAirLoad(self.block, self.Q, cache)
+        return self.red.shared[key]
+
+    def pressure_response(self, om: complex) -> np.ndarray:
+        """``G(omega)^-1 Q`` by one sparse LU (kept for the next call at the same omega)."""
+        if self._last is None or self._last[0] != om:
+            self._last = (om, ScaledLU(self.block.matrix(om)).solve(self.Q.astype(complex)))
+        return self._last[1]
+
+    def load(self, om: complex) -> np.ndarray:
+        if self.block.uniform:
+            return self.fast()(*self.block.scalars(om))
+        return self.Q.T @ self.pressure_response(om)
+
+    def batch(self, oms: np.ndarray) -> np.ndarray:
+        if self.block.uniform:  # a uniform gap takes arrays
+            return self.fast().batch(self.block.g_K(oms), self.block.g_M(oms))
+        return np.array([self.load(om) for om in oms])
+
+    def start(self, om: complex, v: np.ndarray) -> np.ndarray:
+        if self.block.uniform:
+            return self.fast().pressure(*self.block.scalars(om), v)
+        return self.pressure_response(om) @ v
+
+
+class JointElimination:
+    r"""All the blocks' unknowns b eliminated together by one sparse LU per omega, for
+    blocks without a reduction of their own: with the full operator split into the
+    structures' rows s and the rest,
+    :math:`T_r = \Phi^T T_{ss} \Phi - (T_{bs} \Phi)^T T_{bb}^{-1} (T_{bs} \Phi)` and the start
+    vector's :math:`x_b = -T_{bb}^{-1} T_{bs} \Phi v` (T complex symmetric)."""
+
+    def __init__(self, system: CoupledPanel, phi: np.ndarray) -> None:
+        self.system, self.phi, self.ns = system, phi, system.n_plate
+        self._last: tuple | None = None
+
+    def _solve(self, om: complex):
+        if self._last is None or self._last[0] != om:
+            T = self.system.operator.matrix(om).tocsr()
+            ns = self.ns
+            TbsPhi = np.asarray(T[ns:, :ns] @ self.phi)
+            Y = ScaledLU(T[ns:, ns:].tocsc()).solve(TbsPhi.astype(complex))
+            Tr = self.phi.T @ (T[:ns, :ns] @ self.phi) - TbsPhi.T @ Y
+            self._last = (om, Tr, Y)
+        return self._last[1], self._last[2]
+
+    def __call__(self, om: complex) -> np.ndarray:
+        return self._solve(om)[0]
+
+    def start(self, om: complex, v: np.ndarray) -> np.ndarray:
+        return -(self._solve(om)[1] @ v)
+
+
+class VacuumReduction:
+    """The reduction of ``system`` onto ``n_vacuum`` vacuum modes per structure (module
+    docstring).
+
+    Lambda, Phi and each gap's Q depend on the structures and the coupling only, not on h0,
+    the gas or the model: they are kept in ``system.reduction_cache``, which the copies made
+    by :meth:`CoupledPanel.with_gap_parameters` share, so that a sweep over gap widths or
+    models computes them once per reduction size.
 
     Attributes
     ----------
     lam : ndarray
         Vacuum eigenvalues omega_vac^2, (rad/s)^2, ascending.
     phi : ndarray
-        Shape (free plate DOFs, m): the vacuum modes, ``Phi^T M Phi = I``.
-    Q : ndarray
-        ``C_hat Phi``, shape (free pressure DOFs, m).
+        Shape (free structure DOFs, m): the vacuum modes, ``Phi^T M Phi = I``.
+    parts : list
+        Per block with unknowns, its reduction (``load``, ``batch``, ``start``); empty when
+        they are eliminated together (``joint``, a :class:`JointElimination`).
     """
 
     def __init__(self, system: CoupledPanel, n_vacuum: int) -> None:
@@ -166,103 +258,89 @@ class VacuumReduction:
         if n_vacuum not in cache:
             cache[n_vacuum] = self._vacuum(system, n_vacuum)
         self.shared = cache[n_vacuum]
-        self.cache = cache
+        self.cache, self.system = cache, system
         self.lam, self.phi = self.shared["lam"], self.shared["phi"]
-        # the stiffness of T_r: Lambda, times (1 + i eta) for a structural loss factor eta
-        self.stiffness = self.lam * complex(1.0, system.loss_factor)
-        self.Qs = self.shared["Qs"]  # per gap: C_hat_j Phi
-        self.blocks = system.gap_blocks
-        # outer-face radiation (coupled.radiation_terms): its block and L^T Phi per face
-        self.radiation = [(b, b.L.T @ self.phi[system.offsets[b.plate]:
-                                              system.offsets[b.plate + 1]])
-                          for b in system.radiation]
-        self._last: tuple[complex, list[np.ndarray]] | None = None
+        self.projected = self._projected(system)
+        parts = [b.reduction(self) for b in system.blocks if b.fields(system)]
+        self.joint = JointElimination(system, self.phi) if None in parts else None
+        self.parts = [] if self.joint is not None else parts
 
     @property
     def Q(self) -> np.ndarray:
         """``C_hat Phi``: the free pressure DOFs of all gaps x m."""
-        return np.vstack(self.Qs) if self.Qs else np.zeros((0, self.m))
+        Qs = [p.Q for p in self.parts if isinstance(p, GapReduction)]
+        return np.vstack(Qs) if Qs else np.zeros((0, self.m))
+
+    def _projected(self, system: CoupledPanel) -> list:
+        """``(term, Phi^T A Phi)`` of the terms other than K and M with entries on the
+        structures' rows and columns (kept per reduction size)."""
+        if "projected" not in self.shared:
+            ns, out = system.n_plate, []
+            for t in system.operator.terms:
+                if t.name in ("K", "M"):
+                    continue
+                A = sp.csr_matrix(t.matrix)[:ns, :ns]
+                if A.nnz:
+                    out.append((t.name, self.phi.T @ (A @ self.phi)))
+            self.shared["projected"] = out
+        return [(system.operator.term(name), P) for name, P in self.shared["projected"]]
 
     @staticmethod
     def _vacuum(system: CoupledPanel, n_vacuum: int) -> dict:
-        if system.links:  # hold-down springs join the plates: their vacuum modes together
-            k = min(n_vacuum * len(system.plates), system.n_plate - 1)
-            lam, phi = free_vacuum_modes(system.plate_block("K", None),
-                                         system.plate_block("M", None), k)  # ascending
+        if system.joined:  # springs join the structures: their vacuum modes together
+            lam, phi = _lowest_modes(system.plate_block("K", None),
+                                     system.plate_block("M", None), n_vacuum * len(system.plates))
             lam = np.clip(lam, 0.0, None)
         else:
             phis, lams = [], []
             for i in range(len(system.plates)):
-                k = min(n_vacuum, len(system.free[i]) - 1)
-                # the panel's own blocks of K and M (springs and point masses included)
-                lam, modes = free_vacuum_modes(system.plate_block("K", i),
-                                               system.plate_block("M", i), k)
-                block = np.zeros((system.n_plate, k))
+                # the structure's own blocks of K and M (springs and point masses included)
+                lam, modes = _lowest_modes(system.plate_block("K", i),
+                                           system.plate_block("M", i), n_vacuum)
+                block = np.zeros((system.n_plate, lam.size))
                 block[system.offsets[i]:system.offsets[i + 1]] = modes
                 phis.append(block)
                 lams.append(np.clip(lam, 0.0, None))
             lam = np.concatenate(lams)
             order = np.argsort(lam, kind="stable")
             lam, phi = lam[order], np.hstack(phis)[:, order]  # Phi^T M Phi = I
-        return {"lam": lam, "phi": phi,
-                "Qs": [np.asarray(C @ phi) for C in system.couplings]}
+        return {"lam": lam, "phi": phi}
 
     @property
     def m(self) -> int:
         """Size of the reduction."""
         return len(self.lam)
 
-    def pressure_response(self, om: complex) -> list[np.ndarray]:
-        """``Y_j = G_j(omega)^-1 Q_j`` per gap: the free pressure DOFs of each vacuum mode
-        (one sparse LU per gap, kept for the next call at the same omega)."""
-        if self._last is None or self._last[0] != om:
-            self._last = (om, [ScaledLU(b.matrix(om)).solve(Q.astype(complex))
-                               for b, Q in zip(self.blocks, self.Qs, strict=True)])
-        return self._last[1]
-
     def start_vector(self, om: complex, v: np.ndarray) -> np.ndarray:
-        """The full-problem vector of the reduced eigenvector v at om: plate part ``Phi v``,
-        pressure ``G(om)^-1 Q v`` (from the gaps' modes for a uniform gap, no LU)."""
-        P = []
-        for j, b in enumerate(self.blocks):
-            if b.uniform:
-                P.append(self._fast(j).pressure(*b.scalars(om), v))
-            else:
-                P.append(self.pressure_response(om)[j] @ v)
-        y = [om * (LPhi @ v) for _, LPhi in self.radiation]  # y = omega L^T u
-        x = np.concatenate([self.phi @ v, *P, *y])
+        """The full-problem vector of the reduced eigenvector v at om: structure part
+        ``Phi v``, each block's unknowns from its reduction (a gap's pressure ``G(om)^-1 Q v``
+        from its modes for a uniform gap, no LU)."""
+        if self.joint is not None:
+            rest = [self.joint.start(om, v)]
+        else:
+            rest = [p.start(om, v) for p in self.parts]
+        x = np.concatenate([self.phi @ v, *rest])
         return x / np.linalg.norm(x)
-
-    def air_load(self, om: complex) -> np.ndarray:
-        """``Z(omega) = sum_j Q_j^T G_j(omega)^-1 Q_j`` (m x m), less the outer faces'
-        projected radiation load ``Phi^T D Phi``."""
-        Z = np.zeros((self.m, self.m), dtype=complex)
-        for j, b in enumerate(self.blocks):
-            if b.uniform:
-                Z += self._fast(j)(*b.scalars(om))
-            else:
-                Z += self.Qs[j].T @ self.pressure_response(om)[j]
-        for b, LPhi in self.radiation:  # T_r gains Phi^T D Phi: Z loses it
-            Z -= b.reduced_load(om, LPhi)
-        return Z
-
-    def _fast(self, j: int) -> FastAirLoad:
-        key = "fast" if j == 0 else f"fast {j}"
-        if key not in self.shared:
-            cache = self.cache if j == 0 else self.cache.setdefault(f"gap {j}", {})
-            self.shared[key] = FastAirLoad(self.blocks[j], self.Qs[j], cache)
-        return self.shared[key]
 
     def batch(self, oms: np.ndarray) -> np.ndarray:
         """``T_r`` at every omega of the 1-D array ``oms``: (n, m, m)."""
-        if not all(b.uniform for b in self.blocks) or self.radiation:
+        if self.joint is not None:
             return np.array([self(om) for om in oms])
         T = np.zeros((len(oms), self.m, self.m), dtype=complex)
-        for j, b in enumerate(self.blocks):
-            T -= self._fast(j).batch(b.g_K(oms), b.g_M(oms))  # a uniform gap takes arrays
-        T[:, np.arange(self.m), np.arange(self.m)] += self.stiffness[None, :] - oms[:, None] ** 2
+        for p in self.parts:
+            T -= p.batch(oms)
+        for t, P in self.projected:
+            T += np.array([t.coefficient(om) for om in oms])[:, None, None] * P[None]
+        T[:, np.arange(self.m), np.arange(self.m)] += self.lam[None, :] - oms[:, None] ** 2
         return T
 
     def __call__(self, om: complex) -> np.ndarray:
-        """``T_r(omega) = Lambda - omega^2 I - Z(omega)``."""
-        return np.diag(self.stiffness - om**2) - self.air_load(om)
+        """``T_r(omega) = Lambda - omega^2 I + sum_k f_k Phi^T A_k Phi - sum_b Z_b(omega)``."""
+        if self.joint is not None:
+            return self.joint(om)
+        T = np.diag(self.lam - om**2).astype(complex)
+        for t, P in self.projected:
+            T += t.coefficient(om) * P
+        for p in self.parts:
+            T -= p.load(om)
+        return T

@@ -78,26 +78,16 @@ def _plate_loads(panel: CoupledPanel, loads: list) -> np.ndarray:
 
 
 def split_rhs(panel: CoupledPanel, loads: list) -> SplitVector:
-    """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion; the
-    outer air of a radiating face then adds ``omega e_n(omega)`` times fixed vectors on its
-    auxiliary rows, :mod:`~skfem_narrowgap.coupled.radiation_terms`)."""
+    """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion), plus
+    the blocks' right-hand sides of a base motion (a radiating face sees the absolute motion:
+    ``omega e_n(omega)`` times fixed vectors, :mod:`~skfem_narrowgap.coupled.radiation_terms`)."""
     b = _plate_loads(panel, loads)
     if not isinstance(loads[0], BaseMotion):
         return SplitVector.fixed(b)
     vectors, coefficients = [b], [omega_squared]
-    for blk in panel.radiation:
-        i, aux = blk.plate, panel.dofs.block(f"radiation {blk.plate}")
-        r = panel.rigid_modes[i][panel.free[i]]
-        for vec, coefficient in blk.base_vectors(r):
-            v = np.zeros(panel.n, dtype=complex)
-            v[aux] = loads[0].amplitude * vec
-            vectors.append(v)
-            coefficients.append(coefficient)
-        rows = panel.dofs.block(f"plate {i}")
-        for vec, coefficient in blk.edge_vectors():
-            v = np.zeros(panel.n, dtype=complex)
-            v[rows] = loads[0].amplitude * vec
-            vectors.append(v)
+    for blk in panel.blocks:
+        for vec, coefficient in blk.base_vectors(panel):
+            vectors.append(loads[0].amplitude * vec)
             coefficients.append(coefficient)
     return SplitVector(tuple(vectors), tuple(coefficients))
 

@@ -156,7 +156,7 @@ class PanelStack(CoupledPanel):
 
     def __init__(self, plates: Sequence[Structure], supports, gaps: Sequence[GapFE], *,
                  hold_downs: HoldDowns | None = None, wall: bool = True,
-                 loss_factor: float = 0.0, outer_air=None) -> None:
+                 loss_factor: float = 0.0, outer_air=None, blocks: Sequence = ()) -> None:
         plates = _plate_list(plates)
         n = len(plates)
         if not isinstance(wall, bool):
@@ -203,7 +203,7 @@ class PanelStack(CoupledPanel):
                       ((j + below, 1), (j + below - 1, -1)) for j in range(len(gaps))]
         self.wall = wall
         self._setup(plates, fixed, gaps, gap_plates, [1] * n, links, loss_factor,
-                    outer_air_list(outer_air))
+                    outer_air_list(outer_air), blocks)
 
     def _springs(self, k: np.ndarray) -> tuple:
         """The hold-down springs as links ``(i, dof_i, i - 1 or None, dof, stiffness)``."""
@@ -276,11 +276,11 @@ class PanelStack(CoupledPanel):
                 rows, cols, vals = [], [], []
                 for p in range(len(self.hold_downs.xy)):
                     rows.append(p)
-                    cols.append(self._free_index(i, int(self.hold_down_dofs[i][p])))
+                    cols.append(self.free_index(i, int(self.hold_down_dofs[i][p])))
                     vals.append(ki)
                     if i:
                         rows.append(p)
-                        cols.append(self._free_index(i - 1,
+                        cols.append(self.free_index(i - 1,
                                                      int(self.hold_down_dofs[i - 1][p])))
                         vals.append(-ki)
                 A = sp.csr_matrix((vals, (rows, cols)), shape=(len(self.hold_downs.xy), n))

@@ -59,7 +59,7 @@ def quadrature_values(basis: skfem.CellBasis) -> QuadratureValues:
         raise ValueError(f"the face basis must live on a 2-D mesh of the gap plane, got a "
                          f"{basis.mesh.dim()}-D {type(basis.mesh).__name__}")
     first = basis.basis[0]
-    if len(first) != 1 or np.ndim(first[0].value) != 2:
+    if len(first) != 1 or np.ndim(np.asarray(first[0])) != 2:
         raise ValueError(f"the face basis must be scalar (w is one number at each point), got "
                          f"{type(basis.elem).__name__}: give the scalar basis of w "
                          "(basis.split_bases()) and its trace")
