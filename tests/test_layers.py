@@ -58,3 +58,20 @@ def test_layer_imports_only_what_it_may(layer):
             if top in ALLOWED and top not in ALLOWED[layer]:
                 bad.append(f"{path.name} imports {mod}")
     assert not bad, f"{layer} may import only {sorted(ALLOWED[layer])}: {bad}"
+
+
+def _readme_layers() -> dict[str, set[str]]:
+    """The README's Layout table: ``{layer: the package layers it may import}``."""
+    readme = PACKAGE.parent / "README.md"
+    out = {}
+    for line in readme.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 3 and cells[0].startswith("`skfem_narrowgap/") and \
+                cells[0].endswith("/`"):
+            layer = cells[0].strip("`").split("/")[1]
+            out[layer] = {c.strip() for c in cells[2].split(",")} & set(ALLOWED)
+    return out
+
+
+def test_readme_layout_agrees_with_the_layers():
+    assert _readme_layers() == ALLOWED
