@@ -70,9 +70,9 @@ from ..solvers.nep import (
     refine_eigenpair,
 )
 from ..solvers.progress import Progress, ProgressLike
-from .panel import CoupledPanel
 from .reduction import VacuumReduction
 from .results import CoupledModes, OverdampedModeError  # noqa: F401 (the 0.1 import path)
+from .system import CoupledSystem
 
 __all__ = ["coupled_modes", "LOWERING_BOUND"]
 
@@ -101,8 +101,9 @@ class _Root:
 
 def _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter) -> int:
     """Validate the arguments of :func:`coupled_modes`; the number of vacuum modes to use."""
-    if not isinstance(system, CoupledPanel):
-        raise TypeError(f"system must be a CoupledPanel, got {type(system).__name__}")
+    if not isinstance(system, CoupledSystem):
+        raise TypeError(f"system must be a CoupledPanel or PanelStack (a CoupledSystem), got "
+                        f"{type(system).__name__}")
     if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or n_modes < 1:
         raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
     if isinstance(tol, bool) or not (isinstance(tol, float | int) and 0 < tol <= 1e-3):
@@ -122,7 +123,7 @@ def _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter) -> int:
     return int(n_vacuum)
 
 
-def _check_target(system: CoupledPanel, target_hz: float) -> None:
+def _check_target(system: CoupledSystem, target_hz: float) -> None:
     """Refuse a target above every frequency the discretization has: the highest vacuum
     frequency of the plates (the air only lowers the plate modes) and the highest acoustic
     frequency of the gap mesh at the adiabatic speed of sound ``c0`` (``c_eff <= c0``)."""
@@ -157,7 +158,7 @@ def _enclosed(found: list, n_modes: int, target_hz: float | None, r: float) -> b
     return len(found) >= n_modes and abs(abs(found[n_modes - 1][0]) - wt) <= r - wt
 
 
-def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float | None,
+def _search(system: CoupledSystem, n_vacuum: int, n_modes: int, target_hz: float | None,
             report: Progress) -> tuple[VacuumReduction, list[tuple[complex, np.ndarray]]]:
     """Starting values of the requested roots from the reduced problem (module docstring).
 
@@ -212,7 +213,7 @@ def _search(system: CoupledPanel, n_vacuum: int, n_modes: int, target_hz: float 
         n_vacuum *= 2
 
 
-def _remap(system: CoupledPanel, old: VacuumReduction, new: VacuumReduction,
+def _remap(system: CoupledSystem, old: VacuumReduction, new: VacuumReduction,
            v: np.ndarray) -> np.ndarray:
     """A reduced vector of ``old`` in the (M-orthonormal) vacuum modes of ``new``, which
     hold those of ``old``: ``Phi_new^T M Phi_old v``."""
@@ -220,7 +221,7 @@ def _remap(system: CoupledPanel, old: VacuumReduction, new: VacuumReduction,
     return w / np.linalg.norm(w)
 
 
-def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.ndarray,
+def _converge(system: CoupledSystem, red: VacuumReduction, om_r: complex, v: np.ndarray,
               tol: float, maxiter: int, done: list[_Root]):
     """The full-problem eigenpair from the reduced root ``(om_r, v)``; a further vector of
     the eigenspace when ``done`` holds this eigenvalue already (a multiple root)."""
@@ -234,7 +235,7 @@ def _converge(system: CoupledPanel, red: VacuumReduction, om_r: complex, v: np.n
     return om, x, its, change
 
 
-def _converge_together(system: CoupledPanel, red: VacuumReduction, candidates: list,
+def _converge_together(system: CoupledSystem, red: VacuumReduction, candidates: list,
                        tol: float, report: Progress) -> list:
     """All requested eigenpairs from one factorization (nonlinear Arnoldi,
     :func:`~skfem_narrowgap.solvers.arnoldi.subspace_eigenpairs`), for a uniform gap; for a
@@ -260,7 +261,7 @@ class _Normaliser:
     """Unit mean-square w over the plate area, largest w real positive (module docstring),
     and the vacuum mode with the largest share of a coupled mode's plate motion."""
 
-    def __init__(self, system: CoupledPanel, red: VacuumReduction) -> None:
+    def __init__(self, system: CoupledSystem, red: VacuumReduction) -> None:
         self.system, self.red = system, red
         self.area_forms = [pl.face.area_matrix() for pl in system.plates]
         self.area = sum(float(r @ (A @ r)) for r, A in
@@ -303,7 +304,7 @@ def _check_distinct(roots: list[_Root]) -> None:
                     "n_vacuum")
 
 
-def _collect(system: CoupledPanel, roots: list[_Root], tol: float) -> CoupledModes:
+def _collect(system: CoupledSystem, roots: list[_Root], tol: float) -> CoupledModes:
     """The roots, sorted by |omega|, as :class:`CoupledModes`."""
     roots = sorted(roots, key=lambda r: abs(r.omega))
     oms = np.array([r.omega for r in roots])
@@ -330,7 +331,7 @@ def _collect(system: CoupledPanel, roots: list[_Root], tol: float) -> CoupledMod
     )
 
 
-def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | None = None,
+def coupled_modes(system: CoupledSystem, n_modes: int = 1, *, target_hz: float | None = None,
                   n_vacuum: int | None = None, tol: float = 1e-10, maxiter: int = 20,
                   progress: ProgressLike = None) -> CoupledModes:
     """Complex eigenmodes of plates coupled to a narrow gap (module docstring).
@@ -339,7 +340,7 @@ def coupled_modes(system: CoupledPanel, n_modes: int = 1, *, target_hz: float | 
 
     Parameters
     ----------
-    system : CoupledPanel
+    system : CoupledSystem
         The coupled plate(s) and gap.
     n_modes : int
         Number of modes: the ``n_modes`` oscillatory roots of lowest ``|omega|``, or nearest

@@ -23,7 +23,7 @@ from scipy.linalg import eigh
 from ..fe.vacuum import free_vacuum_modes
 from ..solvers.linalg import ScaledLU
 from .gap_block import GapBlock
-from .panel import CoupledPanel
+from .system import CoupledSystem
 
 __all__ = ["VacuumReduction", "GapReduction", "JointElimination", "FastAirLoad",
            "DENSE_GAP_LIMIT", "KRYLOV_TOL"]
@@ -212,7 +212,7 @@ class JointElimination:
     :math:`T_r = \Phi^T T_{ss} \Phi - (T_{bs} \Phi)^T T_{bb}^{-1} (T_{bs} \Phi)` and the start
     vector's :math:`x_b = -T_{bb}^{-1} T_{bs} \Phi v` (T complex symmetric)."""
 
-    def __init__(self, system: CoupledPanel, phi: np.ndarray) -> None:
+    def __init__(self, system: CoupledSystem, phi: np.ndarray) -> None:
         self.system, self.phi, self.ns = system, phi, system.n_plate
         self._last: tuple | None = None
 
@@ -253,7 +253,7 @@ class VacuumReduction:
         they are eliminated together (``joint``, a :class:`JointElimination`).
     """
 
-    def __init__(self, system: CoupledPanel, n_vacuum: int) -> None:
+    def __init__(self, system: CoupledSystem, n_vacuum: int) -> None:
         cache = system.reduction_cache
         if n_vacuum not in cache:
             cache[n_vacuum] = self._vacuum(system, n_vacuum)
@@ -271,7 +271,7 @@ class VacuumReduction:
         Qs = [p.Q for p in self.parts if isinstance(p, GapReduction)]
         return np.vstack(Qs) if Qs else np.zeros((0, self.m))
 
-    def _projected(self, system: CoupledPanel) -> list:
+    def _projected(self, system: CoupledSystem) -> list:
         """``(term, Phi^T A Phi)`` of the terms other than K and M with entries on the
         structures' rows and columns (kept per reduction size)."""
         if "projected" not in self.shared:
@@ -286,7 +286,7 @@ class VacuumReduction:
         return [(system.operator.term(name), P) for name, P in self.shared["projected"]]
 
     @staticmethod
-    def _vacuum(system: CoupledPanel, n_vacuum: int) -> dict:
+    def _vacuum(system: CoupledSystem, n_vacuum: int) -> dict:
         if system.joined:  # springs join the structures: their vacuum modes together
             lam, phi = _lowest_modes(system.plate_block("K", None),
                                      system.plate_block("M", None), n_vacuum * len(system.plates))

@@ -191,7 +191,7 @@ def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=N
     outputs, rigid_w = probe_outputs(panel, plate_points, pressure_points)
     forces, rigid_supports = {}, False
     if hold_down_forces:
-        if not hasattr(panel, "hold_down_outputs"):
+        if panel.hold_downs is None:
             raise ValueError(f"hold_down_forces=True needs a PanelStack with hold_downs, got "
                              f"a {type(panel).__name__}")
         forces, rigid_supports = panel.hold_down_outputs()

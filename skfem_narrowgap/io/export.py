@@ -38,8 +38,9 @@ import skfem
 from meshio.xdmf import TimeSeriesWriter
 
 from ..coupled.modes import CoupledModes
-from ..coupled.panel import CoupledPanel, HarmonicResponse
+from ..coupled.results import HarmonicResponse
 from ..coupled.stack import PanelStack
+from ..coupled.system import CoupledSystem
 from ..fe.gap import GapFE
 from ..fe.plate import Plate
 
@@ -215,7 +216,7 @@ def write_pressure(path: str | PathLike, gap: GapFE, fields: Mapping[str, np.nda
     return write_fields(p, gap.mesh, data)
 
 
-def _names(system: CoupledPanel) -> tuple[list[str], list[str]]:
+def _names(system: CoupledSystem) -> tuple[list[str], list[str]]:
     """The file names of the plates and the gaps: ``plate`` / ``upper``, ``lower`` and
     ``gap`` for a :class:`CoupledPanel`; ``plate_0``, ... (from the wall outwards) and
     ``gap_0``, ... for a :class:`~skfem_narrowgap.coupled.stack.PanelStack` (none in vacuum)."""
@@ -225,7 +226,7 @@ def _names(system: CoupledPanel) -> tuple[list[str], list[str]]:
     return (["plate"] if len(system.plates) == 1 else ["upper", "lower"]), ["gap"]
 
 
-def _outputs(prefix, system: CoupledPanel, fmt: str,
+def _outputs(prefix, system: CoupledSystem, fmt: str,
              what: str = "fmt") -> tuple[list[Path], list[Path]]:
     """The plate files and the gap files of ``prefix`` (the rule of the module docstring)."""
     if fmt not in ("vtu", "xdmf"):
@@ -247,12 +248,13 @@ def _outputs(prefix, system: CoupledPanel, fmt: str,
             [p.with_name(f"{p.name}_{g}.{fmt}") for g in gaps])
 
 
-def _check_fingerprint(system: CoupledPanel, result, what: str) -> None:
+def _check_fingerprint(system: CoupledSystem, result, what: str) -> None:
     """Raise unless ``result`` (modes or a response) was computed on a panel whose meshes,
     elements and DOF maps are those of ``system`` (its ``panel_fingerprint``; None: not
     known, not checked)."""
-    if not isinstance(system, CoupledPanel):
-        raise TypeError(f"system must be a CoupledPanel, got {type(system).__name__}")
+    if not isinstance(system, CoupledSystem):
+        raise TypeError(f"system must be a CoupledPanel or PanelStack (a CoupledSystem), got "
+                        f"{type(system).__name__}")
     fp = result.panel_fingerprint
     if fp is not None and fp != system.fingerprint:
         these = "these modes were" if what == "modes" else f"this {what} was"
@@ -263,7 +265,7 @@ def _check_fingerprint(system: CoupledPanel, result, what: str) -> None:
             "would be written on the wrong vertices: pass that panel as system")
 
 
-def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledModes,
+def write_modes(prefix: str | PathLike, system: CoupledSystem, modes: CoupledModes,
                 fmt: str = "vtu") -> list[Path]:
     """Complex mode shapes: ``<prefix>_plate.<fmt>`` (``_upper``/``_lower`` for two plates,
     ``_plate_i``/``_gap_j`` for a :class:`~skfem_narrowgap.coupled.stack.PanelStack`)
@@ -304,7 +306,7 @@ def write_modes(prefix: str | PathLike, system: CoupledPanel, modes: CoupledMode
     return written
 
 
-def write_response(prefix: str | PathLike, system: CoupledPanel, response: HarmonicResponse,
+def write_response(prefix: str | PathLike, system: CoupledSystem, response: HarmonicResponse,
                    indices: Sequence[int] | None = None) -> list[Path]:
     """A harmonic response as XDMF series over frequency ("time" = f in Hz):
     ``<prefix>_plate.xdmf`` (``w``, m; ``_upper``/``_lower`` for two plates, ``_plate_i`` for

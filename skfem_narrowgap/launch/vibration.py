@@ -24,7 +24,6 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..coupled.loads import BaseMotion
-from ..coupled.stack import PanelStack
 from ..fe.points import as_points
 from ..solvers.progress import ProgressLike
 from .random_response import random_response
@@ -107,7 +106,7 @@ def base_transfer(panel, plate_points, pressure_points=None, *, springs: bool = 
         spring.append((0 if pts is None else pts.shape[1], stiff))
         both = xy if pts is None else np.hstack([pts, xy])
         probe_sets.append(both if both.shape[1] else None)
-    held = isinstance(panel, PanelStack) and panel.hold_downs is not None
+    held = panel.hold_downs is not None
     loss = panel.loss_factor  # a stack's springs carry (1 + i eta) k
     units = {f"w {i}": "m" for i, p in enumerate(plate_points) if p is not None}
     first = next((p for p in plate_points if p is not None), None)
