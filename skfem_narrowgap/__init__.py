@@ -67,6 +67,7 @@ _EXPORTS = {
     "Face": "fe.face",
     "SkfemStructure": "structures.custom",
     "RigidBody": "structures.rigid",
+    "SolidFace": "structures.solid",
     # the solvers' contract and sweeps (matrices only)
     "SplitOperator": "solvers.operator",
     "Term": "solvers.operator",
@@ -167,6 +168,7 @@ if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/te
     from .structures.contract import Structure
     from .structures.custom import SkfemStructure
     from .structures.rigid import RigidBody
+    from .structures.solid import SolidFace
     from .study.files import read_study
     from .study.points import grid
     from .study.run import Study, run_study

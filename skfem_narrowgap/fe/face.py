@@ -23,6 +23,7 @@ from it, on the structure's DOFs:
 from __future__ import annotations
 
 import numbers
+import warnings
 
 import numpy as np
 import scipy.sparse as sp
@@ -30,7 +31,7 @@ import skfem
 from skfem import Basis
 
 from .assembly import QuadratureValues
-from .points import probe_matrix
+from .points import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
 
 __all__ = ["Face", "quadrature_values", "hash_layout"]
 
@@ -241,6 +242,29 @@ class Face:
             raise ValueError(f"w at face vertex {vertex} is not one DOF of the structure (it "
                              f"combines {row.nnz} of them): a point support cannot fix it")
         return int(row.indices[0])
+
+    def point_dof(self, xy, name: str, where: str, stacklevel: int = 2) -> int:
+        """The structure DOF that is ``w`` at the face vertex nearest the point ``xy`` (m): a
+        point support or a hold-down acts on it. A point off the face raises ValueError
+        (naming ``name`` and ``where``); one farther than
+        :data:`~skfem_narrowgap.fe.points.SNAP_WARNING_FRACTION` of the local cell size (the
+        mean length of the edges at the vertex) from it warns
+        (:class:`~skfem_narrowgap.fe.points.PointSnapWarning`, at ``stacklevel``)."""
+        xy = np.asarray(xy, dtype=float)
+        mesh = self.mesh
+        locate_points(mesh, xy[:, None], name, where)
+        d2 = np.sum((mesh.p - xy[:, None]) ** 2, axis=0)
+        vertex = int(np.argmin(d2))
+        at = np.any(mesh.facets == vertex, axis=0)
+        h = float(np.mean(np.linalg.norm(mesh.p[:, mesh.facets[1, at]]
+                                         - mesh.p[:, mesh.facets[0, at]], axis=0)))
+        if np.sqrt(d2[vertex]) > SNAP_WARNING_FRACTION * h:
+            warnings.warn(f"{name} = ({xy[0]:.6g}, {xy[1]:.6g}) m is {np.sqrt(d2[vertex]):.3g} "
+                          f"m from the nearest vertex {vertex} of {where}, more than "
+                          f"{SNAP_WARNING_FRACTION:g} x the local cell size ({h:.3g} m): it "
+                          "is applied at that vertex", PointSnapWarning,
+                          stacklevel=stacklevel + 1)
+        return self.vertex_structure_dof(vertex)
 
     def hash_layout(self, h, tag: str) -> None:
         """Feed what the structure's DOFs mean on this face to the hash ``h`` (mesh, element,

@@ -67,10 +67,11 @@ def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
 
     Parameters
     ----------
-    plate : Plate
-        The plate (its point masses and springs included).
+    plate : Plate or Structure
+        The plate (its point masses and springs included), or any structure of the contract
+        (:class:`~skfem_narrowgap.structures.contract.Structure`).
     bcs : dict or array_like of int or None
-        Boundary conditions for :meth:`Plate.dofs_for`, or DOF indices to eliminate.
+        Supports for its ``dofs_for``, or DOF indices to eliminate.
     n_modes : int
         Number of lowest modes.
     sigma : float, optional
@@ -91,7 +92,7 @@ def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
         raise ValueError(f"sigma must be < 0 (rad/s)^2, got {sigma!r}")
     fixed = plate.dofs_for(bcs) if isinstance(bcs, dict) else np.asarray(
         [] if bcs is None else bcs, dtype=int)
-    free = plate.dof_basis.complement_dofs(fixed)
+    free = np.setdiff1d(np.arange(plate.ndofs), fixed)
     if n_modes >= len(free):
         raise ValueError(f"n_modes must be < the number of free DOFs ({len(free)}), "
                          f"got {n_modes}")

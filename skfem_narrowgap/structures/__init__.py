@@ -6,5 +6,6 @@ from ..fe.face import Face
 from .contract import Structure, check_structure
 from .custom import SkfemStructure
 from .rigid import RigidBody
+from .solid import SolidFace
 
-__all__ = ["Face", "RigidBody", "SkfemStructure", "Structure", "check_structure"]
+__all__ = ["Face", "RigidBody", "SkfemStructure", "SolidFace", "Structure", "check_structure"]

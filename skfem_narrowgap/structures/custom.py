@@ -9,22 +9,21 @@ kg per unit DOF, ``w`` (m) along +z of the gap plane.
 from __future__ import annotations
 
 import numbers
-import warnings
 
 import numpy as np
 import scipy.sparse as sp
 import skfem
 
 from ..fe.face import Face
-from ..fe.points import SNAP_WARNING_FRACTION, PointSnapWarning, as_points, locate_points
+from ..fe.points import as_points
 
-__all__ = ["SkfemStructure", "CONDITIONS"]
+__all__ = ["SkfemStructure", "CONDITIONS", "structure_matrix"]
 
-#: The edge conditions of :meth:`SkfemStructure.dofs_for`.
-CONDITIONS = ("clamped", "w", "free")
+#: The edge conditions of :meth:`SkfemStructure.dofs_for` (``"simply_supported"`` is ``"w"``).
+CONDITIONS = ("clamped", "w", "simply_supported", "free")
 
 
-def _matrix(name: str, A, basis: skfem.CellBasis) -> sp.csr_matrix:
+def structure_matrix(name: str, A, basis: skfem.CellBasis) -> sp.csr_matrix:
     """``A`` (a sparse or dense matrix, or a scikit-fem BilinearForm assembled on ``basis``)
     as a checked, real, symmetric CSR matrix on the basis's DOFs."""
     if isinstance(A, skfem.BilinearForm):
@@ -88,8 +87,8 @@ class SkfemStructure:
         if not isinstance(name, str) or not name:
             raise TypeError(f"name must be a non-empty str, got {name!r}")
         self.basis, self.name = basis, name
-        self._K = _matrix("stiffness", stiffness, basis)
-        self._M = _matrix("mass", mass, basis)
+        self._K = structure_matrix("stiffness", stiffness, basis)
+        self._M = structure_matrix("mass", mass, basis)
         if component is None:
             self.w_basis, trace = basis, None
             self.w_indices = np.arange(basis.N)
@@ -151,7 +150,9 @@ class SkfemStructure:
         return self._rigid
 
     def dofs_for(self, conditions: dict, point_supports=()) -> np.ndarray:
-        """The DOFs to eliminate: ``{boundary name: "clamped" | "w" | "free"}`` (class
+        """The DOFs to eliminate: ``{boundary name: "clamped" | "w" | "simply_supported" |
+        "free"}`` (``"simply_supported"``: ``"w"``, as for a Kirchhoff plate of a scalar
+        element) (class
         Notes) and ``w = 0`` at the face vertex nearest each point (m) of
         ``point_supports`` (a point off the mesh raises; one farther than half the local
         cell size from the vertex warns, :class:`~skfem_narrowgap.fe.points.PointSnapWarning`).
@@ -172,30 +173,17 @@ class SkfemStructure:
             facets = mesh.boundaries[boundary]
             if condition == "clamped":
                 out.append(self.basis.get_dofs(facets).all())
-            elif condition == "w":
+            elif condition in ("w", "simply_supported"):
                 local = self.w_basis.get_dofs(facets)
                 w = local.all("u") if "u" in local.nodal or "u" in local.facet else \
                     local.all()
                 out.append(self.w_indices[w])
-        for j, xy in enumerate(as_points("point_supports", list(point_supports))
-                               .T if len(point_supports) else []):
-            out.append(np.array([self._point_dof(xy, f"point_supports[{j}]")]))
+        points = as_points("point_supports", list(point_supports)) if len(point_supports) \
+            else np.zeros((2, 0))
+        where = f"the mesh of {self.name}"
+        out += [np.array([self.face.point_dof(xy, f"point_supports[{j}]", where, stacklevel=2)])
+                for j, xy in enumerate(points.T)]
         return np.unique(np.concatenate(out)).astype(int)
-
-    def _point_dof(self, xy: np.ndarray, name: str) -> int:
-        """The DOF of ``w`` at the face vertex nearest ``xy``."""
-        mesh = self.face.mesh
-        locate_points(mesh, xy[:, None], name, f"the mesh of {self.name}")
-        d2 = np.sum((mesh.p - xy[:, None]) ** 2, axis=0)
-        vertex = int(np.argmin(d2))
-        at = np.any(mesh.facets == vertex, axis=0)
-        h = float(np.mean(np.linalg.norm(mesh.p[:, mesh.facets[1, at]]
-                                         - mesh.p[:, mesh.facets[0, at]], axis=0)))
-        if np.sqrt(d2[vertex]) > SNAP_WARNING_FRACTION * h:
-            warnings.warn(f"{name} = ({xy[0]:.6g}, {xy[1]:.6g}) m is {np.sqrt(d2[vertex]):.3g} "
-                          f"m from the nearest vertex {vertex}: the support is applied there",
-                          PointSnapWarning, stacklevel=4)
-        return self.face.vertex_structure_dof(vertex)
 
     def __repr__(self) -> str:
         comp = "" if self.component is None else f", w = component {self.component}"

@@ -1,0 +1,462 @@
+r"""The face of a 3-D linear elastic solid as a structure: a thick plate, a proof mass, a
+housing wall -- any solid one of whose planar faces bounds the gap.
+
+SI units, time dependence ``exp(i omega t)``. The solid's displacement :math:`u` (m) is a
+vector Lagrange field on a hexahedral or tetrahedral mesh (m),
+
+.. math:: K = \int \sigma(u) : \varepsilon(v) \, dV, \qquad M = \int \rho\, u \cdot v \, dV,
+
+with the isotropic stress :math:`\sigma = \lambda\, \mathrm{tr}\,\varepsilon\, I + 2 \mu
+\varepsilon` (the form of :func:`skfem.models.elasticity.linear_elasticity`; Lame
+parameters from E and nu). The face that bounds the gap is a named boundary lying in a plane
+``z = const``; the gap sees its displacement along +z, ``w(x, y) = u_z(x, y, z_face)``: for
+a solid above the gap (the face its bottom), ``+u_z`` opens the gap.
+
+The face's 2-D mesh is made of the boundary's facets (coordinates x, y); its scalar element is
+the trace of the solid's element (hexahedra: Hex1 -> Quad1, Hex2 -> Quad2, HexS2 -> QuadS2;
+tetrahedra: TetP1 -> TriP1, TetP2 -> TriP2). These are Lagrange elements whose DOFs are values
+at points -- vertices, edge midpoints, facet centres -- and the trace of the solid's element on
+a facet is the face element on the same points, so the trace matrix simply picks the ``u_z``
+DOF of the solid at each face DOF's point: exact, one entry 1 per row.
+"""
+
+from __future__ import annotations
+
+import numbers
+
+import numpy as np
+import scipy.sparse as sp
+import skfem
+from scipy.spatial import cKDTree
+from skfem import (
+    Basis,
+    BilinearForm,
+    ElementHex1,
+    ElementHex2,
+    ElementHexS2,
+    ElementQuad1,
+    ElementQuad2,
+    ElementQuadS2,
+    ElementTetP1,
+    ElementTetP2,
+    ElementTriP1,
+    ElementTriP2,
+    ElementVector,
+    MeshHex1,
+    MeshQuad1,
+    MeshTet1,
+    MeshTri1,
+)
+from skfem.helpers import ddot, dot, sym_grad, trace
+from skfem.models.elasticity import lame_parameters
+from skfem.quadrature import get_quadrature
+
+from .._checks import check_positive
+from ..fe.face import Face
+from ..fe.points import as_points
+from .custom import structure_matrix
+
+__all__ = ["SolidFace", "CONDITIONS", "FACE_ELEMENTS"]
+
+#: The boundary conditions of :meth:`SolidFace.dofs_for`.
+CONDITIONS = ("clamped", "simply_supported", "w", "free")
+
+#: The face element (the trace) of each solid element.
+FACE_ELEMENTS = {ElementHex1: ElementQuad1, ElementHex2: ElementQuad2,
+                 ElementHexS2: ElementQuadS2, ElementTetP1: ElementTriP1,
+                 ElementTetP2: ElementTriP2}
+
+#: The quadrature order per element: twice its degree (per direction for hexahedra), exact
+#: for M and K on straight-sided tetrahedra and parallelepipeds (scikit-fem's default, twice
+#: the total degree, takes 343 points per cell for ElementHex2).
+ORDERS = {ElementHex1: 2, ElementHex2: 4, ElementHexS2: 4, ElementTetP1: 2, ElementTetP2: 4}
+
+#: Solid mesh types: the face mesh of each (straight-sided cells).
+FACE_MESHES = {MeshHex1: MeshQuad1, MeshTet1: MeshTri1}
+
+#: The default element per mesh: quadratic, which does not lock in bending of thin solids.
+DEFAULT_ELEMENTS = {MeshHex1: ElementHex2, MeshTet1: ElementTetP2}
+
+#: A face is planar when its vertices' z spread is below this fraction of its size.
+PLANAR_TOLERANCE = 1e-9
+
+#: Numbers (basis values and gradients at the quadrature points) per assembly chunk: 40 MB.
+CHUNK_VALUES = 5_000_000
+
+
+def isotropic_elasticity(lam: float, mu: float) -> BilinearForm:
+    """``sigma(u) : eps(v) = lam div u div v + 2 mu eps(u) : eps(v)`` (N/m per unit DOF);
+    :func:`skfem.models.elasticity.linear_elasticity`, without building the identity per
+    pair of functions (three times faster)."""
+
+    @BilinearForm
+    def stiffness(u, v, _):
+        eu, ev = sym_grad(u), sym_grad(v)
+        return lam * trace(eu) * trace(ev) + 2.0 * mu * ddot(eu, ev)
+
+    return stiffness
+
+
+def solid_mass(density: float) -> BilinearForm:
+    """``rho u . v`` (kg per unit DOF)."""
+
+    @BilinearForm
+    def mass(u, v, _):
+        return density * dot(u, v)
+
+    return mass
+
+
+def _vector_element(element, mesh: skfem.Mesh) -> ElementVector:
+    """The solid's vector element: ``element`` (a supported scalar Lagrange element, its
+    class, or its ElementVector), default :data:`DEFAULT_ELEMENTS` of the mesh."""
+    if element is None:
+        element = DEFAULT_ELEMENTS[type(mesh)]
+    if isinstance(element, type):
+        element = element()
+    scalar = element.elem if isinstance(element, ElementVector) else element
+    if type(scalar) not in FACE_ELEMENTS:
+        raise ValueError(f"element must be one of {', '.join(e.__name__ for e in FACE_ELEMENTS)} "
+                         f"(or ElementVector of one), got {type(scalar).__name__}")
+    if scalar.refdom is not mesh.elem.refdom:
+        raise ValueError(f"element {type(scalar).__name__} is for {scalar.refdom.__name__} "
+                         f"cells, the mesh {type(mesh).__name__} has "
+                         f"{mesh.elem.refdom.__name__} cells")
+    if isinstance(element, ElementVector) and element.dim != 3:
+        raise ValueError(f"element must be a 3-component ElementVector, got dim {element.dim}")
+    return ElementVector(scalar, 3)
+
+
+def _check_mesh(mesh) -> None:
+    if not isinstance(mesh, skfem.Mesh):
+        raise TypeError(f"mesh must be a scikit-fem Mesh (MeshHex1 or MeshTet1), got "
+                        f"{type(mesh).__name__}")
+    if mesh.dim() != 3:
+        raise ValueError(f"mesh must be 3-D (MeshHex1 or MeshTet1, m), got a {mesh.dim()}-D "
+                         f"{type(mesh).__name__} (for a 2-D structure use Plate or "
+                         "SkfemStructure)")
+    if type(mesh) not in FACE_MESHES:
+        raise TypeError(f"mesh must be a straight-sided MeshHex1 or MeshTet1, got "
+                        f"{type(mesh).__name__}")
+
+
+def _face_mesh(mesh: skfem.Mesh, face: str) -> tuple[skfem.Mesh, np.ndarray, float]:
+    """The 2-D mesh (x, y) of boundary ``face``, the solid's vertex of each of its vertices
+    and the face's z (m); a ValueError unless the face lies in a plane z = const."""
+    names = sorted(mesh.boundaries or {})
+    if not isinstance(face, str) or face not in names:
+        raise ValueError(f"face must name a boundary of the mesh (the face on the gap); got "
+                         f"{face!r}, the mesh has boundaries {names}")
+    facets = mesh.facets[:, mesh.boundaries[face]]
+    if facets.shape[1] == 0:
+        raise ValueError(f"boundary {face!r} has no facets")
+    nodes = np.unique(facets)
+    p = mesh.p[:, nodes]
+    size = float(np.linalg.norm(p.max(axis=1) - p.min(axis=1)))
+    spread = float(np.ptp(p[2]))
+    if spread > PLANAR_TOLERANCE * size:
+        q = p - p.mean(axis=1, keepdims=True)
+        _, s, vt = np.linalg.svd(q.T, full_matrices=False)
+        normal, off = vt[2], float(np.max(np.abs(q.T @ vt[2])))
+        if off <= PLANAR_TOLERANCE * size:
+            raise ValueError(
+                f"boundary {face!r} is planar but not normal to z: its normal is "
+                f"({normal[0]:.3g}, {normal[1]:.3g}, {normal[2]:.3g}); the gap plane is "
+                "z = const (rotate the mesh so that the face on the gap is horizontal)")
+        raise ValueError(
+            f"boundary {face!r} must be a plane z = const (the gap plane): its vertices lie "
+            f"up to {off:.3g} m off their best-fitting plane and their z spans "
+            f"[{p[2].min():.6g}, {p[2].max():.6g}] m over a face {size:.3g} m across "
+            f"(tolerance {PLANAR_TOLERANCE:g} of the size)")
+    index = np.full(mesh.nvertices, -1)
+    index[nodes] = np.arange(nodes.size)
+    t = index[facets]
+    xy = p[:2]
+    centre = xy[:, t].mean(axis=1)  # (2, cells)
+    angle = np.arctan2(xy[1, t] - centre[1], xy[0, t] - centre[0])
+    t = np.take_along_axis(t, np.argsort(angle, axis=0), axis=0)  # counter-clockwise
+    face_mesh = FACE_MESHES[type(mesh)](np.ascontiguousarray(xy), t)
+    return _with_edges(face_mesh, mesh, nodes, face), nodes, float(p[2].mean())
+
+
+def _with_edges(face_mesh: skfem.Mesh, mesh: skfem.Mesh, nodes: np.ndarray,
+                face: str) -> skfem.Mesh:
+    """``face_mesh`` with its boundary ``"perimeter"`` and, for every other boundary of the
+    solid, the face's edges that lie on it under that name (a gap's open edges)."""
+    edges = face_mesh.boundary_facets()
+    pairs = np.sort(nodes[face_mesh.facets[:, edges]], axis=0)
+    bounds = {"perimeter": edges}
+    for name, facets in (mesh.boundaries or {}).items():
+        if name == face:
+            continue
+        verts = mesh.facets[:, facets]
+        k = verts.shape[0]
+        held = {tuple(sorted((int(a), int(b))))
+                for i in range(k) for a, b in zip(verts[i], verts[(i + 1) % k], strict=True)}
+        on = np.array([(int(a), int(b)) in held for a, b in pairs.T], dtype=bool)
+        if on.any():
+            bounds[name] = edges[on]
+    return face_mesh.with_boundaries(bounds)
+
+
+class SolidFace:
+    r"""A 3-D linear elastic solid whose planar face ``z = const`` bounds the gap (module
+    docstring); ``w = u_z`` on that face.
+
+    Parameters
+    ----------
+    mesh : skfem.MeshHex1 or skfem.MeshTet1
+        The solid (coordinates in m) with named boundaries (``mesh.boundaries``), one of them
+        the face on the gap.
+    E : float
+        Young's modulus, Pa (> 0).
+    nu : float
+        Poisson's ratio, in (-1, 0.5).
+    density : float
+        Mass density, kg/m^3 (> 0).
+    face : str
+        The boundary that bounds the gap: it must lie in a plane ``z = const``.
+    element : skfem.Element, optional
+        The scalar Lagrange element of each displacement component (``ElementHex1``,
+        ``ElementHex2``, ``ElementHexS2``, ``ElementTetP1``, ``ElementTetP2``; or its
+        ``ElementVector``). Default quadratic (``ElementHex2``, ``ElementTetP2``): linear
+        elements lock in bending, far too stiff for a thin plate.
+    name : str
+        What it is, for messages.
+    intorder : int, optional
+        Quadrature order of the assembly (default :data:`ORDERS`: twice the element's degree).
+
+    Attributes
+    ----------
+    mesh : skfem.Mesh
+        The solid's mesh.
+    element : skfem.ElementVector
+        The displacement element.
+    E, nu, density : float
+        The material (Pa, -, kg/m^3).
+    uz_dofs : ndarray of int
+        The DOFs of ``u_z``, in the order of the scalar element's DOFs on the mesh.
+    z_face : float
+        The z of the face on the gap, m.
+    above : bool
+        True when the solid lies above its face (in +z of it: the face is the solid's
+        bottom and ``+w`` opens the gap below it).
+    face : Face
+        ``w = u_z`` on the face's 2-D mesh, which has the boundary ``"perimeter"`` and, under
+        their names, the edges it shares with the solid's other boundaries (a gap on
+        ``face.mesh`` can open there).
+
+    Notes
+    -----
+    Supports (:meth:`dofs_for`), each on a named boundary of the solid:
+
+    * ``"clamped"``: ``u = 0`` (all three components) on the boundary's facets;
+    * ``"simply_supported"``: on a side face normal to x (or y), ``u_z = 0`` and the
+      displacement along the edge, ``u_y`` (or ``u_x``), is 0; the normal displacement is
+      free, so the face rotates about the edge. This is the 3-D counterpart of a Kirchhoff
+      simply supported edge: ``w = 0`` along the edge makes ``w_{,y} = 0`` there, hence
+      Kirchhoff's ``u_y = -z w_{,y} = 0`` through the thickness (an edge on a diaphragm),
+      and for it the 3-D solution of a rectangular plate is a Navier series (Srinivas and
+      Rao 1970); it converges to the Kirchhoff plate as thickness / span ->
+      0, the difference that of the Mindlin plate with the same (hard) support, relatively
+      ``-(k h)^2 (1 + 2 / (kappa (1 - nu))) / 24`` for the mode of wavenumber k, thickness
+      h, kappa = pi^2 / 12. Held on the whole side face, not on its mid-plane line as in
+      Kirchhoff's model: a line support of a 3-D continuum is singular (its displacement
+      grows like log(1 / mesh size)). Side faces of the boundary must be normal to x or y.
+    * ``"w"``: ``u_z = 0`` only on the boundary's facets (any boundary; the "soft" simple
+      support, whose twist is free): a boundary layer of width ~h at the edge makes a thin
+      plate softer than Kirchhoff's by a relative O(h / a) (about -0.5 % in frequency at
+      a / h = 60), and leaves the in-plane rigid motions free when nothing else holds them.
+    * ``"free"``: nothing.
+
+    K and M are assembled once, in chunks of cells (the basis of a chunk is dropped after
+    use); kept are K, M, the face, and the DOFs of each boundary.
+    """
+
+    def __init__(self, mesh: skfem.Mesh, E: float, nu: float, density: float,
+                 face: str = "bottom", *, element=None, name: str = "solid",
+                 intorder: int | None = None) -> None:
+        _check_mesh(mesh)
+        check_positive("E", E, "Pa")
+        check_positive("density", density, "kg/m^3")
+        if isinstance(nu, bool) or not isinstance(nu, numbers.Real) \
+                or not -1.0 < float(nu) < 0.5:
+            raise ValueError(f"nu must be a Poisson's ratio in (-1, 0.5), got {nu!r}")
+        vector = _vector_element(element, mesh)
+        self.E, self.nu, self.density = float(E), float(nu), float(density)
+        lam, mu = lame_parameters(self.E, self.nu)
+        K, M = _assemble(mesh, vector, [isotropic_elasticity(lam, mu), solid_mass(self.density)],
+                         intorder)
+        self._setup(mesh, vector, face, name, K, M)
+
+    @classmethod
+    def from_matrices(cls, basis: skfem.CellBasis, stiffness, mass, face: str = "bottom", *,
+                      name: str = "solid") -> SolidFace:
+        """A solid of a user's own forms (anisotropic, layered, pre-stressed ...) on
+        ``basis``, a 3-component vector Lagrange basis on a MeshHex1 or MeshTet1;
+        ``stiffness`` and ``mass`` (N/m and kg per unit DOF) scikit-fem BilinearForms
+        assembled on it or matrices of shape (basis.N, basis.N), real and symmetric.
+        ``E``, ``nu`` and ``density`` are None."""
+        if not isinstance(basis, skfem.CellBasis):
+            raise TypeError(f"basis must be a scikit-fem CellBasis, got {type(basis).__name__}")
+        _check_mesh(basis.mesh)
+        if not isinstance(basis.elem, ElementVector):
+            raise ValueError(f"basis must have an ElementVector element (u_x, u_y, u_z), got "
+                             f"{type(basis.elem).__name__}")
+        vector = _vector_element(basis.elem, basis.mesh)
+        self = cls.__new__(cls)
+        self.E = self.nu = self.density = None
+        self._setup(basis.mesh, vector, face, name, structure_matrix("stiffness", stiffness, basis),
+                    structure_matrix("mass", mass, basis))
+        return self
+
+    def _setup(self, mesh, vector, face, name, K, M) -> None:
+        if not isinstance(name, str) or not name:
+            raise TypeError(f"name must be a non-empty str, got {name!r}")
+        face_mesh, nodes, self.z_face = _face_mesh(mesh, face)
+        self.mesh, self.element, self.name, self.face_name = mesh, vector, name, face
+        self._K, self._M = K.tocsr(), M.tocsr()
+        light = Basis(mesh, vector, intorder=1)  # DOF numbering only
+        uz = light.split_bases()[2]
+        self.uz_dofs = np.asarray(light.split_indices()[2])
+        self._boundary_dofs = {b: _support_dofs(light, f, b)
+                               for b, f in (mesh.boundaries or {}).items()}
+        self.above = bool(mesh.p[2].mean() > self.z_face)
+        face_basis = Basis(face_mesh, FACE_ELEMENTS[type(vector.elem)](),
+                           intorder=ORDERS[type(vector.elem)])
+        on_face = uz.get_dofs(mesh.boundaries[face]).all()
+        self.face = Face(face_basis, _trace(face_basis, uz.doflocs[:, on_face],
+                                            self.uz_dofs[on_face], self.ndofs, face))
+
+    # ------------------------------------------------------------------ the contract
+    @property
+    def ndofs(self) -> int:
+        """Number of DOFs (3 per displacement node)."""
+        return self._K.shape[0]
+
+    @property
+    def revision(self) -> int:
+        """The matrices never change after construction: 0."""
+        return 0
+
+    def stiffness(self) -> sp.csr_matrix:
+        """K (N/m per unit DOF)."""
+        return self._K
+
+    def mass(self) -> sp.csr_matrix:
+        """M (kg per unit DOF)."""
+        return self._M
+
+    def normal_displacement(self, points, *, name: str = "points") -> sp.csr_matrix:
+        """Matrix (k, ndofs): ``w = u_z`` (m) at ``points`` (m, (x, y) on the face)."""
+        return self.face.probes(points, name, f"the face {self.face_name!r} of {self.name}")
+
+    def rigid_translation(self) -> np.ndarray:
+        """``u_z = 1`` m everywhere, ``u_x = u_y = 0``."""
+        r = np.zeros(self.ndofs)
+        r[self.uz_dofs] = 1.0
+        return r
+
+    def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
+        """No springs to the base at points: ``(zeros((2, 0)), zeros(0))``."""
+        return np.zeros((2, 0)), np.zeros(0)
+
+    def dofs_for(self, conditions: dict, point_supports=()) -> np.ndarray:
+        """The DOFs to eliminate: ``{boundary name: "clamped" | "simply_supported" | "w" |
+        "free"}`` (class Notes) and ``u_z = 0`` at the face vertex nearest each point (m)
+        of ``point_supports`` (a point off the face raises; one farther than half the local
+        cell size from the vertex warns, :class:`~skfem_narrowgap.fe.points.PointSnapWarning`).
+        """
+        if not isinstance(conditions, dict):
+            raise TypeError(f"conditions must be a dict {{boundary name: condition}}, got "
+                            f"{conditions!r}")
+        names = sorted(self._boundary_dofs)
+        out = [np.zeros(0, dtype=int)]
+        for boundary, condition in conditions.items():
+            if boundary not in self._boundary_dofs:
+                raise ValueError(f"unknown boundary {boundary!r}; the mesh has boundaries "
+                                 f"{names}")
+            if condition not in CONDITIONS:
+                raise ValueError(f"condition for {boundary!r} must be one of {CONDITIONS}, got "
+                                 f"{condition!r}")
+            every, w, simple = self._boundary_dofs[boundary]
+            if condition == "clamped":
+                out.append(every)
+            elif condition == "w":
+                out.append(w)
+            elif condition == "simply_supported":
+                if isinstance(simple, str):
+                    raise ValueError(f"{boundary!r} cannot be simply supported: {simple} "
+                                     "(hold u_z only with 'w')")
+                out.append(simple)
+        points = as_points("point_supports", list(point_supports)) if len(point_supports) \
+            else np.zeros((2, 0))
+        where = f"the face {self.face_name!r} of {self.name}"
+        out += [np.array([self.face.point_dof(xy, f"point_supports[{j}]", where, stacklevel=2)])
+                for j, xy in enumerate(points.T)]
+        return np.unique(np.concatenate(out)).astype(int)
+
+    def __repr__(self) -> str:
+        return (f"SolidFace({self.name!r}, {type(self.element.elem).__name__} on "
+                f"{type(self.mesh).__name__} of {self.mesh.nelements} cells, {self.ndofs} "
+                f"DOFs, face {self.face_name!r} at z = {self.z_face:.6g} m)")
+
+
+def _assemble(mesh: skfem.Mesh, element: skfem.Element, forms, intorder: int | None
+              ) -> list[sp.csr_matrix]:
+    """The matrices of ``forms`` on ``element``, summed over chunks of cells (one basis per
+    chunk, dropped after use)."""
+    order = intorder if intorder is not None else ORDERS[type(element.elem)]
+    npoints = get_quadrature(mesh.elem.refdom, order)[0].shape[1]
+    per_cell = 12 * npoints * 3 * len(element.elem.doflocs)  # values and gradients
+    cells = np.arange(mesh.nelements)
+    chunks = np.array_split(cells, max(1, -(-cells.size * per_cell // CHUNK_VALUES)))
+    out = None
+    for chunk in chunks:
+        basis = Basis(mesh, element, elements=chunk, intorder=order)
+        mats = [f.assemble(basis) for f in forms]
+        out = mats if out is None else [a + b for a, b in zip(out, mats, strict=True)]
+    return [A.tocsr() for A in out]
+
+
+def _support_dofs(light: skfem.CellBasis, facets: np.ndarray, boundary: str
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray | str]:
+    """The DOFs of boundary ``boundary`` (facet indices ``facets``) that ``"clamped"``,
+    ``"w"`` and ``"simply_supported"`` fix (class Notes), the last a message when the
+    boundary has facets that are not side faces normal to x or y."""
+    mesh = light.mesh
+    subs, index = light.split_bases(), light.split_indices()
+
+    def component(c: int, cells: np.ndarray) -> np.ndarray:
+        return np.asarray(index[c])[subs[c].get_dofs(cells).all()]
+
+    every, w = light.get_dofs(facets).all(), component(2, facets)
+    p = mesh.p[:, mesh.facets[:3, facets]]  # (coordinates, 3 vertices, facets)
+    n = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0], axis=0)
+    n = np.abs(n / np.linalg.norm(n, axis=0))
+    normal_x, normal_y = n[0] > 1 - 1e-9, n[1] > 1 - 1e-9
+    if not np.all(normal_x | normal_y):
+        bad = int(np.flatnonzero(~(normal_x | normal_y))[0])
+        simple = (f"its facet {int(facets[bad])} has the normal ({n[0, bad]:.3g}, "
+                  f"{n[1, bad]:.3g}, {n[2, bad]:.3g}) (up to sign), and a simple support "
+                  "holds side faces normal to x or y")
+    else:
+        simple = np.unique(np.concatenate([w, component(1, facets[normal_x]),
+                                           component(0, facets[normal_y])]))
+    return every, w, simple
+
+
+def _trace(face_basis: skfem.CellBasis, locations: np.ndarray, dofs: np.ndarray, ndofs: int,
+           face: str) -> sp.csr_matrix:
+    """The trace (face DOFs x solid DOFs): the solid's ``u_z`` DOF (``dofs``, at points
+    ``locations``, (3, n), m) at each face DOF's point."""
+    where = face_basis.doflocs
+    size = float(np.linalg.norm(np.ptp(where, axis=1)))
+    dist, k = cKDTree(locations[:2].T).query(where.T)
+    if where.shape[1] != dofs.size or dist.max() > 1e-9 * size \
+            or np.unique(k).size != k.size:
+        raise RuntimeError(f"the DOFs of the face {face!r} do not match the solid's u_z DOFs "
+                           f"on it ({where.shape[1]} against {dofs.size}, largest distance "
+                           f"{dist.max():.3g} m)")
+    n = where.shape[1]
+    return sp.csr_matrix((np.ones(n), (np.arange(n), dofs[k])), shape=(n, ndofs))
