@@ -1,12 +1,15 @@
-r"""Complex eigenmodes of plates coupled to a narrow gap: the roots omega of det T(omega) = 0.
+r"""Complex eigenmodes of structures coupled to narrow gaps (any
+:class:`~skfem_narrowgap.coupled.system.CoupledSystem`: plates, membranes, solids, rigid
+bodies, with any blocks): the roots omega of det T(omega) = 0.
 
 Time dependence ``exp(i omega t)``; a free vibration ``exp(i omega t)`` decays for
 ``Im omega > 0``. :math:`T(\omega)` is the complex-symmetric coupled operator of
 :mod:`skfem_narrowgap.coupled.panel`; it depends on omega nonlinearly through :math:`\omega^2` and
 the gap functions B(s) and n(s sigma). The solver:
 
-1. **Starting values** from a reduction onto the plates' vacuum modes :math:`\Phi`
-   (:func:`~skfem_narrowgap.fe.vacuum.vacuum_modes`, mass-normalised), exact in the gap:
+1. **Starting values** from a reduction onto the structures' vacuum modes :math:`\Phi`
+   (:func:`~skfem_narrowgap.fe.vacuum.vacuum_modes`, mass-normalised), exact in the gap
+   (and in every block with a reduction of its own, :mod:`~skfem_narrowgap.coupled.blocks`):
    :math:`T_r(\omega) = \Lambda - \omega^2 I - Z(\omega)` with the modal air load
    :math:`Z = (\hat C \Phi)^T G(\omega)^{-1} \hat C \Phi`, evaluated for a uniform gap from
    the gap's acoustic modes (:mod:`skfem_narrowgap.coupled.reduction`: exact for up to

@@ -66,24 +66,30 @@ __all__ = ["CoupledPanel", "outer_air_list"]
 
 
 class CoupledPanel(CoupledSystem):
-    r"""One or two Kirchhoff plates coupled to a narrow gap: the operator T(omega) and the
-    harmonic response (module docstring for the equations; ``exp(i omega t)``, SI units).
-    A stack of N plates and N gaps is the subclass
+    r"""One or two structures coupled to a narrow gap -- Kirchhoff plates, or any structure
+    of the contract (:class:`~skfem_narrowgap.structures.contract.Structure`: a membrane, a
+    user's own scikit-fem forms, the face of a 3-D solid, a rigid body): the operator
+    T(omega) and the harmonic response (module docstring for the equations; ``exp(i omega
+    t)``, SI units). A stack of N structures and N gaps is the subclass
     :class:`~skfem_narrowgap.coupled.stack.PanelStack`: the same system with one pressure
-    field per gap.
+    field per gap. The names say "plate" for any structure (``plate_bcs``,
+    ``plate_points``, the fields ``"plate i"``).
 
     Parameters
     ----------
-    plate : Plate
-        The plate above the gap (its +w, in m, opens the gap), e.g. a panel over a fixed wall.
+    plate : Structure
+        The structure above the gap (its +w, in m, opens the gap), e.g. a panel over a fixed
+        wall: a :class:`~skfem_narrowgap.fe.plate.Plate` or any structure of the contract.
     plate_bcs : dict or array_like of int or None
-        Its supports: ``{boundary name: "clamped" | "simply_supported" | "free"}`` (see
-        :meth:`Plate.dofs_for`) or DOF indices to fix, or None (free plate: give it springs).
+        Its supports: ``{boundary name: condition}`` in the structure's own conditions (a
+        Plate: ``"clamped" | "simply_supported" | "free"``, see :meth:`Plate.dofs_for
+        <skfem_narrowgap.fe.plate.Plate.dofs_for>`) or DOF indices to fix, or None (free:
+        give it springs).
     gap : GapFE
         The gap model (mesh, pressure element, h0 in m, gas, model option, open edges). Its
-        mesh must lie within the plate(s); it may differ from the plate mesh.
-    lower : Plate, optional
-        A second plate below the gap (a stack of panels): the gap opening is ``w_upper -
+        mesh must lie within the structures' faces; it may differ from their meshes.
+    lower : Structure, optional
+        A second structure below the gap (a stack of panels): the gap opening is ``w_upper -
         w_lower`` (both w in +z, m), and the pressure pushes the lower plate in -z.
     lower_bcs : dict or array_like of int or None
         Supports of ``lower``.
@@ -244,6 +250,8 @@ class CoupledPanel(CoupledSystem):
             air = f"{len(self.gaps)} gaps" if self.gaps else "in vacuum"
             return (f"{type(self).__name__}({len(self.plates)} plates, {air}, "
                     f"n = {self.n}, nnz = {self.nnz})")
-        kind = "plate over a wall" if len(self.plates) == 1 else "two plates"
+        names = [pl.name for pl in self.plates]
+        kind = (f"{names[0]} over a wall" if len(names) == 1 else
+                "two plates" if names == ["plate", "plate"] else f"{names[0]} over {names[1]}")
         return f"CoupledPanel({kind}, n = {self.n}, nnz = {self.nnz}, {self.gap!r})"
 

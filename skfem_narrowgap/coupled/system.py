@@ -51,7 +51,7 @@ class CoupledSystem(SharedCopy):
 
     Attributes
     ----------
-    plates : list of Plate
+    plates : list of Structure
         ``[plate]`` or ``[plate, lower]``.
     sides : tuple of int
         sigma_i: +1 (above the gap) or -1 (below).
