@@ -18,7 +18,10 @@ import pytest
 import scipy.sparse as sp
 
 from skfem_narrowgap import CoupledPanel, GapFE, Plate, PlateMaterial, PointForce, rectangle_mesh
-from skfem_narrowgap.coupled.blocks import BlockBase, check_block
+import pickle
+
+from skfem_narrowgap import PanelStack
+from skfem_narrowgap.coupled.blocks import BlockBase, LossFactor, check_block
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.reduction import JointElimination, VacuumReduction
 from skfem_narrowgap.solvers.operator import Field, Term, constant, minus_omega_squared
@@ -54,6 +57,9 @@ class SpringPiston(BlockBase):
         return [Term("piston C", C, constant(1.0)), Term("piston K", one(self.stiffness),
                                                           constant(1.0)),
                 Term("piston M", one(self.mass), minus_omega_squared)]
+
+    def lowest_frequency(self, system):
+        return np.sqrt(self.stiffness / self.mass)  # the piston on its spring, rad/s
 
 
 @pytest.fixture(scope="module")
@@ -110,3 +116,65 @@ def test_joint_elimination_equals_the_gap_reduction(systems):
         x = red.start_vector(om, v)
         y = np.concatenate([red.phi @ v, joint.start(om, v)])
         np.testing.assert_allclose(x, y / np.linalg.norm(y), rtol=0, atol=1e-9)
+
+
+def test_a_block_resonance_below_the_structures_is_found(systems):
+    """A piston tuned far below the plate (0.5 Hz): it says so (``lowest_frequency``), and the
+    search finds its mode as the second structure's does."""
+    with_block, two = systems
+    plate, gap = with_block.plates[0], with_block.gap
+    soft = CoupledPanel(plate, SUPPORTS, gap, blocks=[SpringPiston(gap, M_P, 8.0)])
+    ref = CoupledPanel(plate, SUPPORTS, gap, lower=RigidBody(gap.mesh, M_P, 8.0))
+    a, b = coupled_modes(soft, 2), coupled_modes(ref, 2)
+    assert abs(a.omega[0]) < 2 * np.pi * 1.0  # the piston's mode, below 1 Hz
+    np.testing.assert_allclose(a.omega, b.omega, rtol=1e-10)
+
+
+def test_loss_factor_block_is_the_loss_factor(systems):
+    """``blocks=[LossFactor(eta)]`` is a stack's ``loss_factor=eta``: the same operator and
+    the same ``loss_factor`` for the force outputs; two of them are refused."""
+    with_block, _ = systems
+    plate, gap = with_block.plates[0], with_block.gap
+    a = CoupledPanel(plate, SUPPORTS, gap, blocks=[LossFactor(0.1)])
+    b = PanelStack([plate], SUPPORTS, [gap], loss_factor=0.1)
+    assert a.loss_factor == b.loss_factor == 0.1
+    om = 2 * np.pi * 20.0
+    assert abs(a.matrix(om) - b.matrix(om)).max() <= 1e-14 * abs(b.matrix(om)).max()
+    K = a.operator.term("K").matrix
+    assert abs(a.matrix(om) - CoupledPanel(plate, SUPPORTS, gap).matrix(om) - 0.1j * K).max() \
+        <= 1e-12 * abs(K).max()
+    with pytest.raises(ValueError, match="one structural loss factor"):
+        PanelStack([plate], SUPPORTS, [gap], loss_factor=0.1, blocks=[LossFactor(0.2)])
+    with pytest.raises(ValueError, match=r"LossFactor.eta must be a number in \[0, 1\)"):
+        LossFactor(1.5)
+
+
+class Unsymmetric(BlockBase):
+    def terms(self, system):
+        A = sp.csr_matrix(([1.0], ([0], [1])), shape=(system.n, system.n))
+        return [Term("bad", A, constant(1.0))]
+
+
+def test_an_unsymmetric_block_term_is_refused(systems):
+    with_block, _ = systems
+    with pytest.raises(ValueError, match="term 'bad' of Unsymmetric is not symmetric"):
+        CoupledPanel(with_block.plates[0], SUPPORTS, with_block.gap, blocks=[Unsymmetric()])
+
+
+def test_a_system_with_a_block_pickles_and_changes_gap(systems):
+    """A system with a user's block travels to a worker (pickle) and takes another gap width
+    (rebuilt: the block may depend on the gap), as a fresh build does."""
+    with_block, _ = systems
+    f, load, pts = [12.0, 31.0], PointForce((0.1, 0.05)), [(0.1, 0.05)]
+    ref = with_block.harmonic_response(f, load, plate_points=pts, method="direct").transfer()
+    copy = pickle.loads(pickle.dumps(with_block))
+    got = copy.harmonic_response(f, load, plate_points=pts, method="direct").transfer()
+    np.testing.assert_array_equal(got, ref)
+    wider = with_block.with_gap_parameters(h0=6e-3)
+    gap6 = with_block.gap.with_parameters(h0=6e-3)
+    fresh = CoupledPanel(with_block.plates[0], SUPPORTS, gap6,
+                         blocks=[SpringPiston(gap6, M_P, K_P)])
+    np.testing.assert_allclose(
+        wider.harmonic_response(f, load, plate_points=pts, method="direct").transfer(),
+        fresh.harmonic_response(f, load, plate_points=pts, method="direct").transfer(),
+        rtol=1e-12)

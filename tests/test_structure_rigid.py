@@ -77,3 +77,16 @@ def test_bad_input():
         RigidBody("mesh", MASS, K)
     with pytest.raises(ValueError, match="no boundaries or points to support"):
         RigidBody(mesh, MASS, K).dofs_for({"left": "clamped"})
+
+
+def test_target_and_vacuum_modes_of_a_one_dof_body(gap):
+    """A body of one DOF: its vacuum mode (dense: every mode) and a mode near a target."""
+    from skfem_narrowgap import vacuum_modes
+
+    body = RigidBody(gap.mesh, MASS, K)
+    f, phi = vacuum_modes(body, None, 1)
+    assert f[0] == pytest.approx(np.sqrt(K / MASS) / (2 * np.pi), rel=1e-12)
+    assert phi[0, 0] ** 2 * MASS == pytest.approx(1.0, rel=1e-12)
+    ref = RigidPanel(MASS, K, RigidGapFE(gap).heave_load).response()
+    near = coupled_modes(CoupledPanel(body, None, gap), 1, target_hz=abs(ref.omega_eig) / 6.0)
+    assert near.omega[0] == pytest.approx(ref.omega_eig, rel=1e-9)

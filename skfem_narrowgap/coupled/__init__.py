@@ -1,12 +1,15 @@
 """Structures coupled to narrow gaps: the coupled panel and the stack, their loads, the outer
 air as operator terms, harmonic response and complex modes. SI units, ``exp(i omega t)``."""
 
+from .blocks import Block, BlockBase, LossFactor, SpringLinks
 from .loads import BaseMotion, OuterPressure, PointForce
 from .modes import coupled_modes
 from .panel import CoupledPanel
 from .radiation_terms import OuterRadiation
 from .results import CoupledModes, HarmonicResponse
 from .stack import HoldDowns, PanelStack
+from .system import CoupledSystem
 
-__all__ = ["BaseMotion", "CoupledModes", "CoupledPanel", "HarmonicResponse", "HoldDowns",
-           "OuterPressure", "OuterRadiation", "PanelStack", "PointForce", "coupled_modes"]
+__all__ = ["BaseMotion", "Block", "BlockBase", "CoupledModes", "CoupledPanel", "CoupledSystem",
+           "HarmonicResponse", "HoldDowns", "LossFactor", "OuterPressure", "OuterRadiation",
+           "PanelStack", "PointForce", "SpringLinks", "coupled_modes"]

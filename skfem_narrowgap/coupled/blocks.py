@@ -16,7 +16,11 @@ blocks. Each block may bring
   absolute motion);
 * an exact reduction onto the structures' vacuum modes for the eigen search
   (``reduction``; without it the search eliminates the block's unknowns by one sparse LU
-  per frequency, exact too, only slower).
+  per frequency, exact too, only slower);
+* a lower bound of the natural frequencies of its own unknowns (``lowest_frequency``: a
+  lumped resonator tuned below the structures' first vacuum mode), below which the eigen
+  search starts; a block with a resonance of its own must give it, or modes below the
+  structures' lowest vacuum frequency / 16 may be missed.
 
 :class:`Block` states the methods; every block implements them all (an empty list or None
 where it brings nothing), so that the system never asks what kind of block it holds. A new
@@ -56,6 +60,10 @@ class Block(Protocol):
     def base_vectors(self, system) -> list[tuple[np.ndarray, Scalar]]:
         """Right-hand sides ``(vector (n,), coefficient(omega))`` of a unit base motion (m)."""
 
+    def lowest_frequency(self, system) -> float | None:
+        """A lower bound (rad/s) of the natural frequencies of its own unknowns (a lumped
+        resonator's ``sqrt(k / m)``), or None: the eigen search starts below it."""
+
     def reduction(self, red):
         """Its exact elimination onto the vacuum modes of ``red`` (an object with
         ``load(omega) -> (m, m)`` to subtract from T_r and ``start(omega, v)`` -> its
@@ -81,12 +89,16 @@ class BlockBase:
     def base_vectors(self, system) -> list[tuple[np.ndarray, Scalar]]:
         return []
 
+    def lowest_frequency(self, system) -> float | None:
+        return None
+
     def reduction(self, red):
         return None
 
 
 #: the methods of :class:`Block` (:func:`check_block`)
-METHODS = ("fields", "terms", "remainder", "structure_stiffness", "base_vectors", "reduction")
+METHODS = ("fields", "terms", "remainder", "structure_stiffness", "base_vectors",
+           "lowest_frequency", "reduction")
 
 
 def check_block(obj, name: str = "block"):
@@ -147,6 +159,10 @@ class LossFactor(BlockBase):
     springs and links), so that the stiffness is ``(1 + i eta) K``; eta in [0, 1)."""
 
     def __init__(self, eta: float) -> None:
+        if isinstance(eta, bool) or not isinstance(eta, int | float | np.floating) or \
+                not 0 <= eta < 1:
+            raise ValueError(f"LossFactor.eta must be a number in [0, 1) (structural damping, "
+                             f"K -> (1 + i eta) K), got {eta!r}")
         self.eta = float(eta)
 
     def terms(self, system) -> list[Term]:

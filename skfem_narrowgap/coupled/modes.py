@@ -62,6 +62,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.linalg import eigh
 from scipy.sparse.linalg import eigsh
 
 from ..solvers.arnoldi import subspace_eigenpairs
@@ -73,7 +74,7 @@ from ..solvers.nep import (
     refine_eigenpair,
 )
 from ..solvers.progress import Progress, ProgressLike
-from .reduction import VacuumReduction
+from .reduction import DENSE_STRUCTURE_LIMIT, VacuumReduction
 from .results import CoupledModes, OverdampedModeError  # noqa: F401 (the 0.1 import path)
 from .system import CoupledSystem
 
@@ -126,6 +127,15 @@ def _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter) -> int:
     return int(n_vacuum)
 
 
+def _largest_eigenvalue(K, M) -> float:
+    """The largest eigenvalue of ``K x = lam M x`` (to 1e-3; dense for a few DOFs: a rigid
+    body)."""
+    if K.shape[0] <= DENSE_STRUCTURE_LIMIT:
+        return float(eigh(K.toarray(), M.toarray(), eigvals_only=True)[-1])
+    return float(eigsh(K.tocsc(), k=1, M=M.tocsc(), which="LA", return_eigenvectors=False,
+                       tol=1e-3)[0])
+
+
 def _check_target(system: CoupledSystem, target_hz: float) -> None:
     """Refuse a target above every frequency the discretization has: the highest vacuum
     frequency of the plates (the air only lowers the plate modes) and the highest acoustic
@@ -134,13 +144,10 @@ def _check_target(system: CoupledSystem, target_hz: float) -> None:
     # per plate; all plates together when hold-down springs join them
     for i in (range(len(system.plates)) if not system.joined else [None]):
         K, M = system.plate_block("K", i), system.plate_block("M", i)
-        lam = eigsh(K.tocsc(), k=1, M=M.tocsc(), which="LA", return_eigenvectors=False,
-                    tol=1e-3)
-        top = max(top, float(np.sqrt(max(lam[0], 0.0))) / (2 * np.pi))
+        top = max(top, float(np.sqrt(max(_largest_eigenvalue(K, M), 0.0))) / (2 * np.pi))
     for gap, block in zip(system.gaps, system.gap_blocks, strict=True):
         if block.uniform and block.S.shape[0] > 1:
-            mu = eigsh(block.S.tocsc(), k=1, M=block.Ma.tocsc(), which="LA",
-                       return_eigenvectors=False, tol=1e-3)[0]
+            mu = _largest_eigenvalue(block.S, block.Ma)
             top = max(top,
                       gap.gas.speed_of_sound * float(np.sqrt(max(mu, 0.0))) / (2 * np.pi))
     if target_hz > top:
@@ -196,8 +203,11 @@ def _search(system: CoupledSystem, n_vacuum: int, n_modes: int, target_hz: float
         w_top = math.sqrt(red.lam.max())
         complete = red.m >= n_free_total - 2
         if r is None:
-            # no mode lies below its vacuum frequency / LOWERING_BOUND: a factor 2 to spare
-            r = math.sqrt(lam_pos.min()) / (2 * LOWERING_BOUND)
+            # no mode lies below its vacuum frequency / LOWERING_BOUND (the structures', or a
+            # block's own resonance): a factor 2 to spare
+            lowest = [w for b in system.blocks
+                      if (w := b.lowest_frequency(system)) is not None and w > 0]
+            r = min([math.sqrt(lam_pos.min()), *lowest]) / (2 * LOWERING_BOUND)
         while complete or 2 * r * LOWERING_BOUND <= w_top:
             report.note(f"contour search {r / (2 * np.pi):.4g}-{r / np.pi:.4g} Hz, "
                         f"{len(found)} roots so far")

@@ -158,8 +158,11 @@ class CoupledPanel(CoupledSystem):
         for j in which:
             gaps[j] = self.gaps[j].with_parameters(h0=h0, gas=gas, model=model, stacklevel=2,
                                                    rarefaction=rarefaction)
-        shared = all(g.uniform and g.K is o.K and g.M is o.M and g.R is o.R
-                     for g, o in zip(gaps, self.gaps, strict=True))
+        # the same gap matrices: only the complex scalars change (a user's block may depend
+        # on the gap: then everything is rebuilt)
+        shared = not self.user_blocks and all(
+            g.uniform and g.K is o.K and g.M is o.M and g.R is o.R
+            for g, o in zip(gaps, self.gaps, strict=True))
         if shared:
             other = copy.copy(self)
             other.gaps = gaps
@@ -177,7 +180,7 @@ class CoupledPanel(CoupledSystem):
             warnings.simplefilter("ignore", MeshWarning)
             setup = other._setup  # noqa: SLF001 (a copy of this very class)
             setup(self.plates, self.fixed, gaps, self.gap_plates, self.sides, self.links,
-                  self.loss_factor, self.radiation_specs, self.user_blocks)
+                  self.loss_argument, self.radiation_specs, self.user_blocks)
         return other
 
     # ---------------------------------------------------------------- harmonic response

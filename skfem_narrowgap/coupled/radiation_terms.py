@@ -122,19 +122,29 @@ class RadiationBlock(BlockBase):
         # their rows of the kernel load the free DOFs (not projected: a load vector)
         fixed = np.setdiff1d(np.arange(plate.ndofs), free)
         r_fixed = rigid[fixed]
-        face = plate.face  # the matrices on the face's DOFs, lifted to the structure's
+        face = plate.face
+        if face.trace is None:  # the face's DOFs are the structure's
+
+            def project(A):
+                return full.T @ (A @ full), A[np.ix_(free, fixed)] @ r_fixed
+        else:  # through the trace T: the modes and the supports' motion on the face's DOFs
+            T = face.trace
+            on_face, fixed_motion = np.asarray(T @ full), T[:, fixed] @ r_fixed
+
+            def project(A):
+                return on_face.T @ (A @ on_face), T[:, free].T @ (A @ fixed_motion)
+
         if spec.free_face is not None:  # one face in free space: its added mass only
-            Mface = face.lift(spec.free_face.face_mass_matrix(face.values))
-            self.E = [full.T @ (Mface @ full)]
-            self.edge = [Mface[np.ix_(free, fixed)] @ r_fixed]
+            E, edge = project(spec.free_face.face_mass_matrix(face.values))
+            self.E, self.edge = [E], [edge]
         else:
             rad = BaffledRadiation(face.values, spec.gas)
             rho = spec.gas.density
             self.E, self.edge = [], []
             for A in rad.series_matrices(spec.n_terms):
-                A = face.lift(A)
-                self.E.append(rho / (2 * np.pi) * (full.T @ (A @ full)))
-                self.edge.append(rho / (2 * np.pi) * (A[np.ix_(free, fixed)] @ r_fixed))
+                E, edge = project(A)
+                self.E.append(rho / (2 * np.pi) * E)
+                self.edge.append(rho / (2 * np.pi) * edge)
         self.E = [0.5 * (E + E.T) for E in self.E]
         self.L = np.asarray(Mf @ psi)
         c = spec.gas.speed_of_sound

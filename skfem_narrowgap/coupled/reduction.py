@@ -20,7 +20,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import eigh
 
-from ..fe.vacuum import free_vacuum_modes
+from ..fe.vacuum import DENSE_LIMIT, free_vacuum_modes
 from ..solvers.linalg import ScaledLU
 from .gap_block import GapBlock
 from .system import CoupledSystem
@@ -151,7 +151,7 @@ class FastAirLoad:
 
 
 #: Free DOFs up to which a structure's vacuum modes are all its modes (dense; a rigid body)
-DENSE_STRUCTURE_LIMIT = 8
+DENSE_STRUCTURE_LIMIT = DENSE_LIMIT
 
 
 def _lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int) -> tuple[np.ndarray, np.ndarray]:
@@ -261,7 +261,9 @@ class VacuumReduction:
         self.cache, self.system = cache, system
         self.lam, self.phi = self.shared["lam"], self.shared["phi"]
         self.projected = self._projected(system)
-        parts = [b.reduction(self) for b in system.blocks if b.fields(system)]
+        # every block with unknowns or a remainder of its own is eliminated by its reduction
+        parts = [b.reduction(self) for b in system.blocks
+                 if b.fields(system) or b.remainder(system) is not None]
         self.joint = JointElimination(system, self.phi) if None in parts else None
         self.parts = [] if self.joint is not None else parts
 

@@ -44,6 +44,22 @@ def outer_air_list(outer_air) -> tuple:
     return (outer_air,) if isinstance(outer_air, OuterRadiation) else tuple(outer_air)
 
 
+def _check_term(t: Term, block: str, n: int) -> None:
+    """A block's term must be (n, n) and symmetric (the operator is complex symmetric: the
+    eigen solvers take left eigenvectors equal to right ones)."""
+    if not isinstance(t, Term):
+        raise TypeError(f"{block}.terms must return Term objects, got {type(t).__name__}")
+    A = sp.csr_matrix(t.matrix)
+    if A.shape != (n, n):
+        raise ValueError(f"term {t.name!r} of {block} has shape {A.shape}, the system's "
+                         f"unknowns ({n}, {n})")
+    scale = abs(A).max() if A.nnz else 0.0
+    if scale and abs(A - A.T).max() > 1e-12 * scale:
+        raise ValueError(f"term {t.name!r} of {block} is not symmetric (|A - A^T| = "
+                         f"{abs(A - A.T).max():.3g}, max |A| = {scale:.3g}): add each coupling "
+                         "and its transpose")
+
+
 class CoupledSystem(SharedCopy):
     r"""Structures and blocks as one operator T(omega) on their free DOFs (module docstring;
     built by :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` and
@@ -128,7 +144,6 @@ class CoupledSystem(SharedCopy):
         self.__dict__.pop("_hold_down_outputs", None)  # a stack's, for the old layout
         self.plates, self.gaps = plates, list(gaps)
         self.gap_plates, self.sides, self.links = tuple(gap_plates), tuple(sides), links
-        self.loss_factor = float(loss_factor)
         self.fixed = fixed
         self.free = [np.setdiff1d(np.arange(pl.ndofs), f) for pl, f in zip(plates, self.fixed,
                                                                            strict=True)]
@@ -139,14 +154,25 @@ class CoupledSystem(SharedCopy):
         sfx = ["" if len(self.gaps) == 1 else f" {j}" for j in range(len(self.gaps))]
         self.gap_blocks = [GapBlock(g, touching, s) for g, touching, s in
                            zip(self.gaps, self.gap_plates, sfx, strict=True)]
+        self.loss_argument = float(loss_factor)  # the loss_factor= of the constructor
         self.radiation_specs = tuple(radiation)
         self.radiation = [self._radiation_block(spec) for spec in self.radiation_specs]
         self.user_blocks = tuple(check_block(b, f"blocks[{k}]") for k, b in enumerate(blocks))
         self.other_blocks = [*self.radiation, *([SpringLinks(links)] if links else []),
                              *([LossFactor(loss_factor)] if loss_factor else []),
                              *self.user_blocks]
+        if sum(isinstance(b, LossFactor) for b in self.other_blocks) > 1:
+            raise ValueError("give one structural loss factor (loss_factor= or one LossFactor "
+                             "block), not two")
         self._assemble()
         self.reduction_cache: dict = {}
+
+    @property
+    def loss_factor(self) -> float:
+        """The structural loss factor eta of the stiffness, ``(1 + i eta) K`` (its
+        :class:`~skfem_narrowgap.coupled.blocks.LossFactor` block; 0 without one): the
+        spring and hold-down forces carry it too."""
+        return sum(b.eta for b in self.other_blocks if isinstance(b, LossFactor))
 
     @property
     def blocks(self) -> list:
@@ -241,7 +267,9 @@ class CoupledSystem(SharedCopy):
                  Term("M", embed(plates(self.mass_matrices), 0, n), minus_omega_squared)]
         parts = []
         for b in self.blocks:
-            terms += b.terms(self)
+            for t in b.terms(self):
+                _check_term(t, type(b).__name__, n)
+                terms.append(t)
             part = b.remainder(self)
             if part is not None:
                 parts.append(part)

@@ -33,7 +33,7 @@ from skfem import Basis
 from .assembly import QuadratureValues
 from .points import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
 
-__all__ = ["Face", "quadrature_values", "hash_layout"]
+__all__ = ["Face", "quadrature_values", "hash_layout", "portable_element", "rebuilt_element"]
 
 
 def hash_layout(h, tag: str, mesh, element, basis) -> None:
@@ -49,6 +49,18 @@ def hash_layout(h, tag: str, mesh, element, basis) -> None:
         a = np.ascontiguousarray(a, dtype="<f8" if a.dtype.kind == "f" else "<i8")
         h.update(f"{a.shape};".encode())
         h.update(a.tobytes())
+
+
+def portable_element(element: skfem.Element):
+    """What of ``element`` pickles: scikit-fem's global elements (Morley, Argyris, BFS, ...)
+    hold lambdas, so they travel as their class and are made anew (:func:`rebuilt_element`);
+    the others as they are."""
+    return type(element) if isinstance(element, skfem.element.ElementGlobal) else element
+
+
+def rebuilt_element(portable) -> skfem.Element:
+    """The element of :func:`portable_element`."""
+    return portable() if isinstance(portable, type) else portable
 
 
 def quadrature_values(basis: skfem.CellBasis) -> QuadratureValues:
@@ -98,6 +110,20 @@ class Face:
                                  f"shape {trace.shape}")
         self.values, self.trace = values, trace
         self._vertex_dofs: np.ndarray | None = None
+
+    def __getstate__(self) -> dict:
+        """The state to pickle: the values' arrays and the element as
+        :func:`portable_element` (the DOF basis is made anew on unpickling)."""
+        qv = self.values
+        return {"trace": self.trace, "mesh": qv.mesh, "element": portable_element(qv.element),
+                "quadrature": qv.quadrature, "arrays": (qv.values, qv.dx, qv.x)}
+
+    def __setstate__(self, state: dict) -> None:
+        element = rebuilt_element(state["element"])
+        mesh = state["mesh"]
+        self.values = QuadratureValues(mesh, element, state["quadrature"],
+                                       Basis(mesh, element, intorder=1), *state["arrays"])
+        self.trace, self._vertex_dofs = state["trace"], None
 
     # ------------------------------------------------------------------ layout
     @property

@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 import scipy.sparse as sp
+from scipy.linalg import eigh
 from scipy.sparse.linalg import LinearOperator, eigsh
 
 from ..solvers.linalg import ScaledLU
@@ -16,7 +17,10 @@ from ..solvers.linalg import ScaledLU
 if TYPE_CHECKING:
     from .plate import Plate
 
-__all__ = ["vacuum_modes", "free_vacuum_modes"]
+__all__ = ["vacuum_modes", "free_vacuum_modes", "DENSE_LIMIT"]
+
+#: Free DOFs up to which :func:`vacuum_modes` solves densely (a rigid body: all its modes)
+DENSE_LIMIT = 8
 
 
 def _shift_invert(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> LinearOperator:
@@ -93,11 +97,18 @@ def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
     fixed = plate.dofs_for(bcs) if isinstance(bcs, dict) else np.asarray(
         [] if bcs is None else bcs, dtype=int)
     free = np.setdiff1d(np.arange(plate.ndofs), fixed)
-    if n_modes >= len(free):
+    K, M = plate.stiffness(), plate.mass()
+    Kf, Mf = K[free][:, free], M[free][:, free]
+    if len(free) <= DENSE_LIMIT:  # a structure of a few DOFs (a rigid body): all its modes
+        if n_modes > len(free):
+            raise ValueError(f"n_modes must be <= the number of free DOFs ({len(free)}), "
+                             f"got {n_modes}")
+        lam, vec = eigh(Kf.toarray(), Mf.toarray(), subset_by_index=[0, n_modes - 1])
+    elif n_modes >= len(free):
         raise ValueError(f"n_modes must be < the number of free DOFs ({len(free)}), "
                          f"got {n_modes}")
-    K, M = plate.stiffness(), plate.mass()
-    lam, vec = free_vacuum_modes(K[free][:, free], M[free][:, free], n_modes, sigma)
+    else:
+        lam, vec = free_vacuum_modes(Kf, Mf, n_modes, sigma)
     modes = np.zeros((plate.ndofs, n_modes))
     modes[free] = vec
     return np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi), modes

@@ -42,7 +42,7 @@ from ..coupled.results import HarmonicResponse
 from ..coupled.stack import PanelStack
 from ..coupled.system import CoupledSystem
 from ..fe.gap import GapFE
-from ..fe.plate import Plate
+from ..structures.contract import Structure, check_structure
 
 __all__ = [
     "vertex_values",
@@ -183,21 +183,31 @@ def write_series(path: str | PathLike, mesh: skfem.Mesh,
     return p
 
 
-def write_plate(path: str | PathLike, plate: Plate, fields: Mapping[str, np.ndarray] |
+def write_plate(path: str | PathLike, plate: Structure, fields: Mapping[str, np.ndarray] |
                 np.ndarray, name: str = "w") -> Path:
-    """Plate displacement DOF vector(s) (m) as vertex fields: a mapping name -> DOF vector,
-    or one DOF vector written as ``name``.
+    """A structure's displacement DOF vector(s) (a Plate's, or any structure's of the
+    contract) as the vertex fields of ``w`` (m) on its face mesh: a mapping name -> DOF
+    vector, or one DOF vector written as ``name``.
 
     ``path``: a ``.vtu`` or ``.xdmf`` file, or an existing directory (then
     ``<path>/plate.vtu``). Returns the file written.
     """
-    if not isinstance(plate, Plate):
-        raise TypeError(f"plate must be a Plate, got {type(plate).__name__}")
+    try:
+        check_structure(plate, "plate")
+    except TypeError:
+        raise TypeError(f"plate must be a Plate or another structure, got "
+                        f"{type(plate).__name__}") from None
     p = _path(path, (".vtu", ".xdmf"), "plate")
     if not isinstance(fields, Mapping):
         fields = {name: fields}
-    data = {k: vertex_values(plate.dof_basis, np.asarray(v)) for k, v in fields.items()}
-    return write_fields(p, plate.mesh, data, vector=True)
+    data = {}
+    for k, v in fields.items():
+        v = np.asarray(v)
+        if v.shape[0] != plate.ndofs:
+            raise ValueError(f"dofs must have {plate.ndofs} rows (the basis DOFs), got "
+                             f"{v.shape}")
+        data[k] = plate.face.vertex_values(v)
+    return write_fields(p, plate.face.mesh, data, vector=True)
 
 
 def write_pressure(path: str | PathLike, gap: GapFE, fields: Mapping[str, np.ndarray] |

@@ -13,8 +13,9 @@ import numbers
 import numpy as np
 import scipy.sparse as sp
 import skfem
+from skfem import Basis
 
-from ..fe.face import Face
+from ..fe.face import Face, portable_element, rebuilt_element
 from ..fe.points import as_points
 
 __all__ = ["SkfemStructure", "CONDITIONS", "structure_matrix"]
@@ -107,6 +108,24 @@ class SkfemStructure:
         self.face = Face(self.w_basis, trace)
         self._rigid = None if rigid is None else self._check_rigid(rigid)
 
+    def __getstate__(self) -> dict:
+        """The state to pickle: the bases as their mesh, element
+        (:func:`~skfem_narrowgap.fe.face.portable_element`: a global element as its class)
+        and quadrature, made anew on unpickling."""
+        state = self.__dict__.copy()
+        basis = state.pop("basis")
+        del state["w_basis"]
+        state["basis_parts"] = (basis.mesh, portable_element(basis.elem), (basis.X, basis.W))
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        state = dict(state)
+        mesh, element, quadrature = state.pop("basis_parts")
+        self.__dict__.update(state)
+        self.basis = Basis(mesh, rebuilt_element(element), quadrature=quadrature)
+        self.w_basis = self.basis if self.component is None else \
+            self.basis.split_bases()[self.component]
+
     def _check_rigid(self, rigid) -> np.ndarray:
         r = np.asarray(rigid, dtype=float)
         if r.shape != (self.ndofs,) or not np.all(np.isfinite(r)):
@@ -175,6 +194,13 @@ class SkfemStructure:
                 out.append(self.basis.get_dofs(facets).all())
             elif condition in ("w", "simply_supported"):
                 local = self.w_basis.get_dofs(facets)
+                tangential = sorted(set(local.nodal) - {"u"})
+                if tangential:  # C1 elements (BFS, Argyris): w on the edge needs them too
+                    raise ValueError(
+                        f"condition {condition!r} on {boundary!r}: w along an edge of "
+                        f"{type(self.w_basis.elem).__name__} also depends on its nodal "
+                        f"derivative DOFs {tangential}; fix the tangential ones by DOF index "
+                        "(basis.get_dofs(...).all([...])), or use Plate, which does")
                 w = local.all("u") if "u" in local.nodal or "u" in local.facet else \
                     local.all()
                 out.append(self.w_indices[w])

@@ -271,6 +271,11 @@ class SolidFace:
 
     K and M are assembled once, in chunks of cells (the basis of a chunk is dropped after
     use); kept are K, M, the face, and the DOFs of each boundary.
+
+    The face is the one that bounds the gap; the coupled system's "outer face" loads
+    (:class:`~skfem_narrowgap.coupled.loads.OuterPressure`, acoustic loads, the outer air)
+    act on it too: exact for a plate or membrane, the thin-solid approximation here (a thick
+    solid's other face would need a second face in the contract).
     """
 
     def __init__(self, mesh: skfem.Mesh, E: float, nu: float, density: float,
