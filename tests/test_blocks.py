@@ -13,14 +13,21 @@ two independent codings of one physics.
 
 from __future__ import annotations
 
+import pickle
+
 import numpy as np
 import pytest
 import scipy.sparse as sp
 
-from skfem_narrowgap import CoupledPanel, GapFE, Plate, PlateMaterial, PointForce, rectangle_mesh
-import pickle
-
-from skfem_narrowgap import PanelStack
+from skfem_narrowgap import (
+    CoupledPanel,
+    GapFE,
+    PanelStack,
+    Plate,
+    PlateMaterial,
+    PointForce,
+    rectangle_mesh,
+)
 from skfem_narrowgap.coupled.blocks import BlockBase, LossFactor, check_block
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.reduction import JointElimination, VacuumReduction
