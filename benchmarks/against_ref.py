@@ -56,8 +56,16 @@ def child(workload: str, n: int) -> None:
     """Run one workload in this process and print one JSON line of times (s)."""
     import numpy as np
 
-    from skfem_narrowgap import BaseMotion, GapFE, HoldDowns, PanelStack, Plate, PointForce
-    from skfem_narrowgap import coupled_modes, rectangle_mesh
+    from skfem_narrowgap import (
+        BaseMotion,
+        GapFE,
+        HoldDowns,
+        PanelStack,
+        Plate,
+        PointForce,
+        coupled_modes,
+        rectangle_mesh,
+    )
     from skfem_narrowgap.paper.flexible_panel import panel_material, panel_system
 
     out = {}
