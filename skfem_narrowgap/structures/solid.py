@@ -27,7 +27,6 @@ import numbers
 import numpy as np
 import scipy.sparse as sp
 import skfem
-from scipy.spatial import cKDTree
 from skfem import (
     Basis,
     BilinearForm,
@@ -43,15 +42,14 @@ from skfem import (
     ElementTriP2,
     ElementVector,
     MeshHex1,
-    MeshQuad1,
     MeshTet1,
-    MeshTri1,
 )
 from skfem.helpers import ddot, dot, sym_grad, trace
 from skfem.models.elasticity import lame_parameters
 from skfem.quadrature import get_quadrature
 
 from .._checks import check_positive
+from ..fe.boundary_face import FACE_MESH_TYPES, planar_face_mesh, trace_by_location
 from ..fe.face import Face
 from ..fe.points import as_points
 from .custom import structure_matrix
@@ -71,14 +69,10 @@ FACE_ELEMENTS = {ElementHex1: ElementQuad1, ElementHex2: ElementQuad2,
 #: the total degree, takes 343 points per cell for ElementHex2).
 ORDERS = {ElementHex1: 2, ElementHex2: 4, ElementHexS2: 4, ElementTetP1: 2, ElementTetP2: 4}
 
-#: Solid mesh types: the face mesh of each (straight-sided cells).
-FACE_MESHES = {MeshHex1: MeshQuad1, MeshTet1: MeshTri1}
 
 #: The default element per mesh: quadratic, which does not lock in bending of thin solids.
 DEFAULT_ELEMENTS = {MeshHex1: ElementHex2, MeshTet1: ElementTetP2}
 
-#: A face is planar when its vertices' z spread is below this fraction of its size.
-PLANAR_TOLERANCE = 1e-9
 
 #: Numbers (basis values and gradients at the quadrature points) per assembly chunk: 40 MB.
 CHUNK_VALUES = 5_000_000
@@ -135,68 +129,9 @@ def _check_mesh(mesh) -> None:
         raise ValueError(f"mesh must be 3-D (MeshHex1 or MeshTet1, m), got a {mesh.dim()}-D "
                          f"{type(mesh).__name__} (for a 2-D structure use Plate or "
                          "SkfemStructure)")
-    if type(mesh) not in FACE_MESHES:
+    if type(mesh) not in FACE_MESH_TYPES:
         raise TypeError(f"mesh must be a straight-sided MeshHex1 or MeshTet1, got "
                         f"{type(mesh).__name__}")
-
-
-def _face_mesh(mesh: skfem.Mesh, face: str) -> tuple[skfem.Mesh, np.ndarray, float]:
-    """The 2-D mesh (x, y) of boundary ``face``, the solid's vertex of each of its vertices
-    and the face's z (m); a ValueError unless the face lies in a plane z = const."""
-    names = sorted(mesh.boundaries or {})
-    if not isinstance(face, str) or face not in names:
-        raise ValueError(f"face must name a boundary of the mesh (the face on the gap); got "
-                         f"{face!r}, the mesh has boundaries {names}")
-    facets = mesh.facets[:, mesh.boundaries[face]]
-    if facets.shape[1] == 0:
-        raise ValueError(f"boundary {face!r} has no facets")
-    nodes = np.unique(facets)
-    p = mesh.p[:, nodes]
-    size = float(np.linalg.norm(p.max(axis=1) - p.min(axis=1)))
-    spread = float(np.ptp(p[2]))
-    if spread > PLANAR_TOLERANCE * size:
-        q = p - p.mean(axis=1, keepdims=True)
-        _, s, vt = np.linalg.svd(q.T, full_matrices=False)
-        normal, off = vt[2], float(np.max(np.abs(q.T @ vt[2])))
-        if off <= PLANAR_TOLERANCE * size:
-            raise ValueError(
-                f"boundary {face!r} is planar but not normal to z: its normal is "
-                f"({normal[0]:.3g}, {normal[1]:.3g}, {normal[2]:.3g}); the gap plane is "
-                "z = const (rotate the mesh so that the face on the gap is horizontal)")
-        raise ValueError(
-            f"boundary {face!r} must be a plane z = const (the gap plane): its vertices lie "
-            f"up to {off:.3g} m off their best-fitting plane and their z spans "
-            f"[{p[2].min():.6g}, {p[2].max():.6g}] m over a face {size:.3g} m across "
-            f"(tolerance {PLANAR_TOLERANCE:g} of the size)")
-    index = np.full(mesh.nvertices, -1)
-    index[nodes] = np.arange(nodes.size)
-    t = index[facets]
-    xy = p[:2]
-    centre = xy[:, t].mean(axis=1)  # (2, cells)
-    angle = np.arctan2(xy[1, t] - centre[1], xy[0, t] - centre[0])
-    t = np.take_along_axis(t, np.argsort(angle, axis=0), axis=0)  # counter-clockwise
-    face_mesh = FACE_MESHES[type(mesh)](np.ascontiguousarray(xy), t)
-    return _with_edges(face_mesh, mesh, nodes, face), nodes, float(p[2].mean())
-
-
-def _with_edges(face_mesh: skfem.Mesh, mesh: skfem.Mesh, nodes: np.ndarray,
-                face: str) -> skfem.Mesh:
-    """``face_mesh`` with its boundary ``"perimeter"`` and, for every other boundary of the
-    solid, the face's edges that lie on it under that name (a gap's open edges)."""
-    edges = face_mesh.boundary_facets()
-    pairs = np.sort(nodes[face_mesh.facets[:, edges]], axis=0)
-    bounds = {"perimeter": edges}
-    for name, facets in (mesh.boundaries or {}).items():
-        if name == face:
-            continue
-        verts = mesh.facets[:, facets]
-        k = verts.shape[0]
-        held = {tuple(sorted((int(a), int(b))))
-                for i in range(k) for a, b in zip(verts[i], verts[(i + 1) % k], strict=True)}
-        on = np.array([(int(a), int(b)) in held for a, b in pairs.T], dtype=bool)
-        if on.any():
-            bounds[name] = edges[on]
-    return face_mesh.with_boundaries(bounds)
 
 
 class SolidFace:
@@ -318,7 +253,7 @@ class SolidFace:
     def _setup(self, mesh, vector, face, name, K, M) -> None:
         if not isinstance(name, str) or not name:
             raise TypeError(f"name must be a non-empty str, got {name!r}")
-        face_mesh, nodes, self.z_face = _face_mesh(mesh, face)
+        face_mesh, nodes, self.z_face = planar_face_mesh(mesh, face)
         self.mesh, self.element, self.name, self.face_name = mesh, vector, name, face
         self._K, self._M = K.tocsr(), M.tocsr()
         light = Basis(mesh, vector, intorder=1)  # DOF numbering only
@@ -330,7 +265,7 @@ class SolidFace:
         face_basis = Basis(face_mesh, FACE_ELEMENTS[type(vector.elem)](),
                            intorder=ORDERS[type(vector.elem)])
         on_face = uz.get_dofs(mesh.boundaries[face]).all()
-        self.face = Face(face_basis, _trace(face_basis, uz.doflocs[:, on_face],
+        self.face = Face(face_basis, trace_by_location(face_basis, uz.doflocs[:, on_face],
                                             self.uz_dofs[on_face], self.ndofs, face))
 
     # ------------------------------------------------------------------ the contract
@@ -449,19 +384,3 @@ def _support_dofs(light: skfem.CellBasis, facets: np.ndarray, boundary: str
         simple = np.unique(np.concatenate([w, component(1, facets[normal_x]),
                                            component(0, facets[normal_y])]))
     return every, w, simple
-
-
-def _trace(face_basis: skfem.CellBasis, locations: np.ndarray, dofs: np.ndarray, ndofs: int,
-           face: str) -> sp.csr_matrix:
-    """The trace (face DOFs x solid DOFs): the solid's ``u_z`` DOF (``dofs``, at points
-    ``locations``, (3, n), m) at each face DOF's point."""
-    where = face_basis.doflocs
-    size = float(np.linalg.norm(np.ptp(where, axis=1)))
-    dist, k = cKDTree(locations[:2].T).query(where.T)
-    if where.shape[1] != dofs.size or dist.max() > 1e-9 * size \
-            or np.unique(k).size != k.size:
-        raise RuntimeError(f"the DOFs of the face {face!r} do not match the solid's u_z DOFs "
-                           f"on it ({where.shape[1]} against {dofs.size}, largest distance "
-                           f"{dist.max():.3g} m)")
-    n = where.shape[1]
-    return sp.csr_matrix((np.ones(n), (np.arange(n), dofs[k])), shape=(n, ndofs))
