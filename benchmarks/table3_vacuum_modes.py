@@ -22,7 +22,7 @@ os.environ["OMP_NUM_THREADS"] = "1"
 os.environ["OPENBLAS_NUM_THREADS"] = "1"
 os.environ["MKL_NUM_THREADS"] = "1"
 
-from skfem_narrowgap.fe.plate import table3
+from skfem_narrowgap.paper.table3 import table3
 
 
 def _percent(value: float, reference: float) -> str:

@@ -12,8 +12,6 @@ from __future__ import annotations
 import importlib
 from typing import TYPE_CHECKING
 
-from . import _aliases
-
 __version__ = "0.1.0"
 
 _EXPORTS = {
@@ -189,5 +187,3 @@ def __getattr__(name: str):
 def __dir__() -> list[str]:
     return __all__
 
-
-_aliases.install(__name__)

@@ -110,7 +110,8 @@ def _parameters(args: argparse.Namespace) -> int:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .paper.reproduce import OutputDirectoryError, run
+    from .paper.outputs import OutputDirectoryError
+    from .paper.reproduce import run
 
     if args.n_sweep < 2:
         raise UsageError(f"--n-sweep must be an integer >= 2 (gap widths in the model curves "

@@ -25,12 +25,15 @@ import pytest
 from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, Functional, asm
 
 from skfem_narrowgap.coupled.loads import PointForce
-from skfem_narrowgap.coupled.modes import CoupledModes, coupled_modes
+from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.panel import CoupledPanel
+from skfem_narrowgap.coupled.results import CoupledModes
 from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.material import PlateMaterial
 from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate, PlateMaterial, vacuum_modes
+from skfem_narrowgap.fe.plate import Plate
 from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.fe.vacuum import vacuum_modes
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_mass, panel_material
 from skfem_narrowgap.reference.analytical import translating_panel_force

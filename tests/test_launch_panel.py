@@ -23,8 +23,9 @@ from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.coupled.response import probe_outputs
 from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.material import PlateMaterial
 from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate, PlateMaterial
+from skfem_narrowgap.fe.plate import Plate
 from skfem_narrowgap.launch.acoustic import (
     acoustic_transfer,
     diffuse_directions,

@@ -23,7 +23,8 @@ from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.paper import figures, reproduce
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, ROTATING_PANEL, TRANSLATING_PANEL
 from skfem_narrowgap.paper.flexible_panel import panel_mass, panel_system
-from skfem_narrowgap.paper.reproduce import MANIFEST, OutputDirectoryError, run
+from skfem_narrowgap.paper.outputs import MANIFEST, OutputDirectoryError
+from skfem_narrowgap.paper.reproduce import run
 from skfem_narrowgap.physics.gas import air
 
 DATA_FILES = {"results.json", "report.md", "table1.csv", "table2.csv", "table3.csv",
@@ -313,9 +314,9 @@ def test_report_says_which_differences_are_expected(reproduction):
 
 def test_report_has_a_caption_under_every_figure(reproduction):
     report = (reproduction / "report.md").read_text()
-    figures = re.findall(r"!\[(.+?)\]\((.+?)\)\n\n\*(.+?)\*\n", report)
-    assert [f[0] for f in figures] == list(reproduce.FIGURE_FILES)
-    captions = {name: caption for name, _, caption in figures}
+    shown = re.findall(r"!\[(.+?)\]\((.+?)\)\n\n\*(.+?)\*\n", report)
+    assert [f[0] for f in shown] == list(figures.FIGURE_FILES)
+    captions = {name: caption for name, _, caption in shown}
     assert "overdamped" in captions["fig9_rotating_damping.png"]
     assert "100 %" in captions["fig9_rotating_damping.png"]
     assert "not drawn separately" in captions["fig5_translating_frequency.png"]
@@ -462,17 +463,18 @@ def test_a_previous_reproduction_is_replaced_as_a_whole(reproduction, tmp_path, 
     assert leftovers(tmp_path) == []
 
 
-def test_a_reproduction_without_manifest_is_recognised(reproduction, tmp_path, replay,
-                                                       no_figures):
-    """Outputs of a version before the manifest: only our file names and our results.json."""
+def test_a_directory_without_manifest_is_not_overwritten(reproduction, tmp_path, replay,
+                                                          no_figures):
+    """Files of a reproduction without its manifest are not known to be ours: refused; with
+    ``overwrite=True`` the new outputs are written beside them (and none of them deleted)."""
     out = previous_run(reproduction, tmp_path)
     (out / MANIFEST).unlink()
-    run(out, progress=False)
-    assert {p.name for p in out.iterdir()} == DATA_FILES | {MANIFEST}
-    (out / MANIFEST).unlink()
-    (out / "results.json").write_text('{"not": "ours"}')
+    before = {p.name for p in out.iterdir()}
     with pytest.raises(OutputDirectoryError):
         run(out, progress=False)
+    assert {p.name for p in out.iterdir()} == before
+    run(out, progress=False, overwrite=True)
+    assert {p.name for p in out.iterdir()} == before | {MANIFEST}
 
 
 def nan_in_results(r):

@@ -31,7 +31,8 @@ from skfem_narrowgap import (
 from skfem_narrowgap.cli import EXIT_POINTS_FAILED, main
 from skfem_narrowgap.fe.mesh import load_mesh
 from skfem_narrowgap.paper.flexible_panel import panel_system
-from skfem_narrowgap.study.files import StudyFileError, read_study
+from skfem_narrowgap.study.file_keys import StudyFileError
+from skfem_narrowgap.study.files import read_study
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "docs" / "examples"

@@ -62,7 +62,8 @@ from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import load_mesh
-from skfem_narrowgap.fe.plate import Plate, vacuum_modes
+from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.vacuum import vacuum_modes
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material
 from skfem_narrowgap.physics.gas import PAPER_AIR
 

@@ -86,8 +86,8 @@ from pathlib import Path
 
 import numpy as np
 
-from skfem_narrowgap.coupled.modes import OverdampedModeError
-from skfem_narrowgap.fe.plate import vacuum_modes
+from skfem_narrowgap.coupled.results import OverdampedModeError
+from skfem_narrowgap.fe.vacuum import vacuum_modes
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, first_mode, panel_system
 from skfem_narrowgap.physics.gas import air
 from skfem_narrowgap.physics.parameters import KNUDSEN_LIMIT, check_validity

@@ -75,7 +75,7 @@ from ..solvers.nep import (
 )
 from ..solvers.progress import Progress, ProgressLike
 from .reduction import DENSE_STRUCTURE_LIMIT, VacuumReduction
-from .results import CoupledModes, OverdampedModeError  # noqa: F401 (the 0.1 import path)
+from .results import CoupledModes
 from .system import CoupledSystem
 
 __all__ = ["coupled_modes", "LOWERING_BOUND"]

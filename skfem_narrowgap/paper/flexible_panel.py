@@ -23,11 +23,14 @@ from collections.abc import Callable, Iterable
 
 import numpy as np
 
-from ..coupled.modes import OverdampedModeError, coupled_modes
+from ..coupled.modes import coupled_modes
 from ..coupled.panel import CoupledPanel
+from ..coupled.results import OverdampedModeError
 from ..fe.gap import GapFE
+from ..fe.material import PlateMaterial
 from ..fe.mesh import rectangle_mesh
-from ..fe.plate import Plate, PlateMaterial, vacuum_modes
+from ..fe.plate import Plate
+from ..fe.vacuum import vacuum_modes
 from ..physics.gas import PAPER_AIR, Gas, air
 from ..physics.narrow_gap import Model
 from .data import FLEXIBLE_PANEL, QUOTED

@@ -111,8 +111,9 @@ class RigidRadiation:
 
     def __init__(self, kind: str, n_elements: int = RADIATION_ELEMENTS,
                  n_terms: int = SERIES_TERMS, gas: Gas = PAPER_AIR) -> None:
+        from ..fe.material import PlateMaterial
         from ..fe.mesh import rectangle_mesh
-        from ..fe.plate import Plate, PlateMaterial
+        from ..fe.plate import Plate
         from ..fe.radiation import BaffledRadiation
 
         e = _experiment(kind)

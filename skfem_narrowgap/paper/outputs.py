@@ -24,7 +24,6 @@ from collections.abc import Callable
 from pathlib import Path
 
 from .. import __version__
-from .figures import FIGURE_FILES
 
 __all__ = ["OutputDirectoryError", "MANIFEST", "DATA_FILES", "target_path", "previous_outputs",
            "make_tmp", "manifest_text", "install"]
@@ -93,18 +92,6 @@ def _read_manifest(d: Path) -> set[str] | None:
     return {f for f in data["files"] if isinstance(f, str) and "/" not in f}
 
 
-def _legacy_reproduction(d: Path, entries: set[str]) -> bool:
-    """A reproduction written before the manifest existed: only its file names, and a
-    results.json of ours."""
-    if "results.json" not in entries or not entries <= set(DATA_FILES + FIGURE_FILES):
-        return False
-    try:
-        meta = json.loads((d / "results.json").read_text()).get("meta", {})
-    except (OSError, ValueError, AttributeError):
-        return False
-    return isinstance(meta, dict) and "version" in meta and "time_convention" in meta
-
-
 def previous_outputs(d: Path, overwrite: bool) -> set[str]:
     """Names of a previous reproduction's files in ``d`` (to be replaced as a whole).
 
@@ -113,9 +100,7 @@ def previous_outputs(d: Path, overwrite: bool) -> set[str]:
     if not d.is_dir():
         return set()
     entries = {e.name for e in d.iterdir() if not e.name.startswith(_TMP_INSIDE)}
-    listed = _read_manifest(d)
-    if listed is None:
-        listed = entries if _legacy_reproduction(d, entries) else set()
+    listed = _read_manifest(d) or set()
     foreign = entries - listed - {MANIFEST}
     if foreign and not overwrite:
         raise OutputDirectoryError(d, sorted(foreign))

@@ -10,12 +10,7 @@ holding files that no reproduction wrote is refused unless ``overwrite=True``.
 This module runs the parts in turn, each in a module of its own: the computation
 (:mod:`skfem_narrowgap.paper.computation`), the Markdown report
 (:mod:`skfem_narrowgap.paper.report`), the figures (:mod:`skfem_narrowgap.paper.figures`)
-and the output directory (:mod:`skfem_narrowgap.paper.outputs`). The names this module held
-before the split stay importable from here: :func:`run`,
-:func:`~skfem_narrowgap.paper.computation.compute`,
-:class:`~skfem_narrowgap.paper.outputs.OutputDirectoryError`,
-:data:`~skfem_narrowgap.paper.outputs.MANIFEST`,
-:data:`~skfem_narrowgap.paper.computation.STAGES` and the other constants.
+and the output directory (:mod:`skfem_narrowgap.paper.outputs`).
 """
 
 from __future__ import annotations
@@ -31,21 +26,17 @@ from pathlib import Path
 
 import numpy as np
 
-# the names this module held before the split, importable from here as before (``X as X``:
-# re-exported, each documented in the module that defines it)
-from .computation import FE_GAP as FE_GAP
-from .computation import FE_KEYS as FE_KEYS
-from .computation import FLEXIBLE_REFINEMENT as FLEXIBLE_REFINEMENT
-from .computation import STAGES as STAGES
-from .computation import Stages, check_n_sweep
-from .computation import compute as compute
-from .computation import figure3_data as figure3_data
-from .figures import FIGURE_FILES as FIGURE_FILES
+from .computation import STAGES, Stages, check_n_sweep, compute
 from .figures import write_figures
-from .outputs import DATA_FILES as DATA_FILES
-from .outputs import MANIFEST as MANIFEST
-from .outputs import OutputDirectoryError as OutputDirectoryError
-from .outputs import install, make_tmp, manifest_text, previous_outputs, target_path
+from .outputs import (
+    DATA_FILES,
+    MANIFEST,
+    install,
+    make_tmp,
+    manifest_text,
+    previous_outputs,
+    target_path,
+)
 from .report import report_markdown
 
 # compute, OutputDirectoryError, MANIFEST and STAGES: in the __all__ of the modules defining them

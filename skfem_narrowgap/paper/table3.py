@@ -7,8 +7,10 @@ values. Frequencies in Hz.
 
 from __future__ import annotations
 
+from ..fe.material import PlateMaterial
 from ..fe.mesh import rectangle_mesh
-from ..fe.plate import Plate, PlateMaterial, vacuum_modes
+from ..fe.plate import Plate
+from ..fe.vacuum import vacuum_modes
 from ..reference.levy import levy_ss_free_frequencies
 from .data import FLEXIBLE_PANEL, TABLE_III
 

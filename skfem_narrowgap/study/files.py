@@ -28,14 +28,12 @@ from .file_keys import (
     DEFAULT_TEMPERATURE_K,
     SECTIONS,
     SUPPORTS,
-    SWEEPABLE,  # noqa: F401 (importable from here)
     KeyChecker,
     StudyFileError,
 )
 from .points import grid, zipped
 from .run import Study
 
-# StudyFileError, SECTIONS and SWEEPABLE (from file_keys) are importable from here as well
 __all__ = ["StudyFile", "read_study"]
 
 #: The edges of a ``rectangle_m`` mesh (:func:`~skfem_narrowgap.fe.mesh.rectangle_mesh`).

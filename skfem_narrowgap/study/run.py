@@ -33,11 +33,10 @@ from os import PathLike
 
 from ..solvers.progress import Progress, ProgressLike
 from .points import check_point, describe, point_key
-from .result import StudyError, StudyResult  # noqa: F401 (StudyError: importable from here)
+from .result import StudyResult
 from .store import ResultStore
 from .tasks import run_point
 
-# StudyResult and StudyError (study.result) are importable from here as well
 __all__ = ["Study", "SchedulerError", "run_study",
            "RESERVED_NAMES"]
 
