@@ -15,7 +15,8 @@ from scipy.sparse.linalg import splu
 from skfem import Basis, ElementQuad1, ElementQuadBFS, ElementTriMorley, MeshTri, asm
 
 from skfem_narrowgap import CoupledPanel, GapFE, Plate, PlateMaterial, rectangle_mesh
-from skfem_narrowgap.coupled.reduction import DENSE_GAP_LIMIT, KRYLOV_TOL, VacuumReduction
+from skfem_narrowgap.coupled.gap_reduction import DENSE_GAP_LIMIT, KRYLOV_TOL
+from skfem_narrowgap.coupled.reduction import VacuumReduction
 from skfem_narrowgap.fe import forms
 from skfem_narrowgap.fe.assembly import assemble_bilinear, assemble_with_values
 from skfem_narrowgap.fe.forms import plate_bending, plate_mass, wall_load

@@ -12,7 +12,7 @@ import pytest
 
 PACKAGE = Path(__file__).resolve().parents[1] / "skfem_narrowgap"
 
-#: layer -> the layers it may import (besides itself, ``_checks`` and ``io.tables``)
+#: layer -> the layers it may import (besides itself and the shared leaves ``_checks``, ``tables``)
 ALLOWED = {
     "physics": set(),
     "reference": {"physics"},
@@ -25,7 +25,7 @@ ALLOWED = {
     "study": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io"},
     "launch": {"physics", "solvers", "fe", "structures", "coupled", "io"},
 }
-SHARED = {"_checks", "io.tables"}
+SHARED = {"_checks", "tables"}
 
 
 def _imports(path: Path) -> set[str]:
@@ -75,3 +75,60 @@ def _readme_layers() -> dict[str, set[str]]:
 
 def test_readme_layout_agrees_with_the_layers():
     assert _readme_layers() == ALLOWED
+
+
+def _graph() -> dict[str, set[str]]:
+    """The package's import graph, module -> the package modules it imports at run time
+    (function-level imports included, ``if TYPE_CHECKING:`` blocks left out)."""
+    root = PACKAGE.parent
+    mods = {}
+    for p in PACKAGE.rglob("*.py"):
+        parts = list(p.relative_to(root).with_suffix("").parts)
+        mods[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = p
+    graph = {}
+    for name, p in mods.items():
+        tree = ast.parse(p.read_text())
+        typing_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+                       and getattr(node.test, "id", None) == "TYPE_CHECKING"
+                       for n in ast.walk(node)}
+        here = name.split(".") if p.name == "__init__.py" else name.split(".")[:-1]
+        out = set()
+        for node in ast.walk(tree):
+            if id(node) in typing_only or not isinstance(node, ast.ImportFrom):
+                continue
+            base = here[:len(here) - node.level + 1] if node.level else []
+            mod = ".".join(base + ([node.module] if node.module else []))
+            for a in node.names:
+                full = f"{mod}.{a.name}"
+                target = full if full in mods else mod
+                if target in mods and target != name:
+                    out.add(target)
+        graph[name] = out
+    return graph
+
+
+def test_no_import_circles():
+    """No module imports, directly or through others, a module that imports it (package
+    __init__ files, which gather their modules' names, aside)."""
+    graph = _graph()
+    inits = {m for m in graph if (PACKAGE.parent / m.replace(".", "/") / "__init__.py").exists()}
+    circles = []
+    for start in graph:
+        if start in inits:
+            continue
+        stack, seen = [(start, [start])], set()
+        while stack:
+            node, path = stack.pop()
+            for nxt in graph[node] - inits:
+                if nxt == start:
+                    circles.append(" -> ".join(path + [start]))
+                elif nxt not in seen:
+                    seen.add(nxt)
+                    stack.append((nxt, path + [nxt]))
+    assert not circles, circles[:5]
+
+
+def test_shared_leaves_import_nothing_of_the_package():
+    graph = _graph()
+    for leaf in ("skfem_narrowgap.tables", "skfem_narrowgap._checks"):
+        assert graph[leaf] == set(), (leaf, graph[leaf])

@@ -21,7 +21,7 @@ from skfem_narrowgap import (
     RigidPanelResponse,
     translating_panel_force,
 )
-from skfem_narrowgap.io.tables import complex_columns, format_table, jsonable, write_csv
+from skfem_narrowgap.tables import complex_columns, format_table, jsonable, write_csv
 
 # ------------------------------------------------------------------ known inputs
 F_HZ = np.array([10.0, 25.5, 40.0])

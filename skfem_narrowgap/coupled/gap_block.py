@@ -12,7 +12,7 @@ sigma = +1 for a structure above the gap, -1 below); the block's terms are
 
 (``"C"``, ``"S"``, ``"Ma"``, with the suffix `` j`` of gap j in a stack), or for a gap whose
 width varies, :math:`G(\omega)` as the remainder. Its exact reduction onto vacuum modes is
-:class:`~skfem_narrowgap.coupled.reduction.GapReduction`.
+:class:`~skfem_narrowgap.coupled.gap_reduction.GapReduction`.
 """
 
 from __future__ import annotations
@@ -25,6 +25,7 @@ import scipy.sparse as sp
 from ..fe.gap import GapFE
 from ..solvers.operator import Field, Term, constant
 from .blocks import BlockBase
+from .gap_reduction import GapReduction
 from .layout import embed
 
 __all__ = ["GapBlock", "EmbeddedBlock"]
@@ -116,9 +117,7 @@ class GapBlock(BlockBase):
             return None
         return EmbeddedBlock(self, int(system.dofs.block(self.field).start), system.n)
 
-    def reduction(self, red):
-        from .reduction import GapReduction
-
+    def reduction(self, red) -> GapReduction:
         return GapReduction(self, red)
 
     # ------------------------------------------------------------------ G(omega)

@@ -12,7 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.tables import complex_columns, format_table, jsonable, write_csv
+from ..tables import complex_columns, format_table, jsonable, write_csv
 
 __all__ = ["HarmonicResponse", "CoupledModes", "OverdampedModeError"]
 
@@ -203,7 +203,7 @@ class HarmonicResponse:
         w in m (absolute, ``exp(i omega t)``; divide by ``load_amplitude`` for the transfer
         function); for gap pressure point ``k`` ``pressure_p<k>_re_pa`` and
         ``pressure_p<k>_im_pa`` (Pa). The fields are not written. NaN is written ``nan``
-        (:func:`~skfem_narrowgap.io.tables.write_csv`); read back with
+        (:func:`~skfem_narrowgap.tables.write_csv`); read back with
         ``numpy.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)``.
         """
         return write_csv(path, self._columns())

@@ -13,7 +13,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.tables import format_table, jsonable, write_csv
+from ..tables import format_table, jsonable, write_csv
 
 __all__ = ["RandomResponse"]
 

@@ -47,7 +47,7 @@ import numpy as np
 from scipy.optimize import brentq, minimize_scalar
 
 from .._checks import check_positive
-from ..io.tables import complex_columns, format_table, format_value, jsonable, write_csv
+from ..tables import complex_columns, format_table, format_value, jsonable, write_csv
 
 __all__ = ["RigidPanel", "RigidPanelResponse", "CriticalDampingError"]
 

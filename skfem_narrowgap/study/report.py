@@ -20,7 +20,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from ..io.tables import format_value
+from ..tables import format_value
 from .result import StudyResult
 from .table import StudyTable
 

@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..io.tables import jsonable
+from ..tables import jsonable
 
 __all__ = ["ResultStore"]
 

@@ -56,7 +56,7 @@ def complex_columns(quantity: str, values, unit: str = "") -> dict[str, np.ndarr
 
     Examples
     --------
-    >>> from skfem_narrowgap.io.tables import complex_columns
+    >>> from skfem_narrowgap.tables import complex_columns
     >>> complex_columns("omega", [1 + 2j], "rad_s")
     {'omega_re_rad_s': array([1.]), 'omega_im_rad_s': array([2.])}
     """
@@ -78,7 +78,7 @@ def jsonable(value):
     Examples
     --------
     >>> import numpy as np
-    >>> from skfem_narrowgap.io.tables import jsonable
+    >>> from skfem_narrowgap.tables import jsonable
     >>> jsonable({"f_hz": np.array([1.5, np.nan]), "n": np.int64(3)})
     {'f_hz': [1.5, None], 'n': 3}
     """
@@ -138,7 +138,7 @@ def format_table(header: Sequence[str], rows: Sequence[Sequence],
 
     Examples
     --------
-    >>> from skfem_narrowgap.io.tables import format_table
+    >>> from skfem_narrowgap.tables import format_table
     >>> print(format_table(["f (Hz)", "xi (%)"], [[1.0, 12.345], [20.5, float("nan")]],
     ...                    [".4g", ".2f"]))
       f (Hz)  xi (%)
