@@ -1,4 +1,4 @@
-"""The goals of the fast solvers (issue 9): reduced sweeps and modes on one factorization,
+"""The goals of the fast solvers: reduced sweeps and modes on one factorization,
 measured in LU units against their goals.
 
 "LU units": the time of a call divided by the time of one ``panel.operator.factorize(omega)``

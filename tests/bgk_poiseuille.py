@@ -1,7 +1,7 @@
 """Plane Poiseuille flow of a rarefied gas: the linearized BGK equation, solved here.
 
 An independent reference for the transition-regime flow factor of
-:mod:`skfem_narrowgap.physics.rarefaction` (issue 12): nothing here imports the package.
+:mod:`skfem_narrowgap.physics.rarefaction`: nothing here imports the package.
 
 **The problem.** Gas between plates at y' = 0 and y' = h, diffusely reflecting, at rest, driven
 by a small pressure gradient along x, ``xi = (h/p) dp/dx``. With the most probable speed

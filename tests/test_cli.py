@@ -1,4 +1,4 @@
-"""The ``narrowgap`` command line: options, messages and exit codes (issue 10, item 4).
+"""The ``narrowgap`` command line: options, messages and exit codes.
 
 Reference values for air at other temperatures are not the package's: the density from the
 ideal-gas law rho = p / (R T), R = 287.05 J/(kg K); the viscosity from tables (Incropera et
@@ -106,7 +106,7 @@ def test_bad_numbers_name_the_option_and_its_unit(capsys, option, value, unit):
     assert main(argv) == 2
     err = one_line_error(capsys, f"{option} must be a finite number > 0 {unit} ",
                          f"got {value}")
-    # not the internal parameter in metres (was "h0 must be > 0 m ..., got -0.001")
+    # not the internal parameter in metres ("h0 must be > 0 m ..., got -0.001")
     assert "h0 must be" not in err and "-0.001" not in err
 
 

@@ -1,5 +1,5 @@
 """Where export.py writes: a directory gets fixed file names inside it, a prefix loses the
-format's suffix (issue 10, item 3).
+format's suffix.
 
 The values read back are compared with the arrays given to the writer (vertex fields) or with
 the mesh itself, never with another output of export.py.
@@ -51,7 +51,7 @@ def test_write_modes_into_a_directory(tmp_path):
     paths = write_modes(out, system(), modes())
     assert paths == [out / "plate.vtu", out / "gap.vtu"]
     assert listing(out) == ["gap.vtu", "plate.vtu"]
-    assert listing(tmp_path) == ["exp"]  # nothing beside the directory (was exp_plate.vtu)
+    assert listing(tmp_path) == ["exp"]  # nothing beside the directory (no exp_plate.vtu)
     plate = meshio.read(out / "plate.vtu")
     np.testing.assert_array_equal(plate.points[:, :2], system().plates[0].mesh.p.T)
     assert "mode_1_re" in plate.point_data

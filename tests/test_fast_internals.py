@@ -1,4 +1,4 @@
-"""The memory- and time-saving parts of the fast solvers (issue 9), against plain references.
+"""The memory- and time-saving parts of the fast solvers, against plain references.
 
 References: scikit-fem's own assembly on one full basis (for the chunked assembly and the
 quadrature values of a plate); a sparse LU solve of the gap matrix at every omega (for the

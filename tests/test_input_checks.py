@@ -1,4 +1,4 @@
-"""One clear error per bad input (issue 10): strings and bools are no numbers; complex shear
+"""One clear error per bad input: strings and bools are no numbers; complex shear
 wave numbers are continued analytically."""
 
 import mpmath as mp

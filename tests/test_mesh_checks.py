@@ -1,4 +1,4 @@
-"""Meshes that would give a wrong answer: merged, rejected or warned about (issue 10).
+"""Meshes that would give a wrong answer: merged, rejected or warned about.
 
 Every mesh here is built by hand, with a known area, boundary length or number of nodes; the
 force on a cracked panel is compared with the analytical series solution.

@@ -1,4 +1,4 @@
-"""Tables I and II with the air outside the gap (issue 14, skfem_narrowgap.paper.outer_air).
+"""Tables I and II with the air outside the gap (skfem_narrowgap.paper.outer_air).
 
 The radiation reduced to the rigid modes against independent values: the rigid square
 piston's low-frequency radiation mass ``0.473201 rho s^3`` and its exact impedance at small
@@ -114,7 +114,7 @@ def test_rows_beside_the_measurements(study):
             for m in MODELS:
                 assert r[f"f_{m}_diff_pct"] == pytest.approx(
                     100 * (r[f"f_{m}_hz"] / r["f_measured_hz"] - 1))
-    # the paper's model at 50 mm: 8.50 Hz against the measured 7.57 Hz (issue 14's numbers)
+    # the paper's model at 50 mm: 8.50 Hz against the measured 7.57 Hz
     t1 = {r["h0_mm"]: r for r in study["table1"]}
     assert t1[50.0]["f_paper_diff_pct"] == pytest.approx(100 * (8.497 / 7.574 - 1), abs=0.05)
     # what the report's sentence says: the outer air closes the difference where the gap is

@@ -1,4 +1,4 @@
-"""Pickling of the model objects (issue 10): every object unpickles to an equal one.
+"""Pickling of the model objects: every object unpickles to an equal one.
 
 "Equal" is checked numerically: the assembled matrices of the copy are exactly those of the
 original (``np.array_equal``), and its results (gap force, operator matrix, coupled modes,

@@ -1,4 +1,4 @@
-"""Rarefied gas (issue 12): first-order slip in B(s) and n(s sigma), the transition model of the
+"""Rarefied gas: first-order slip in B(s) and n(s sigma), the transition model of the
 Reynolds equation, the one ``rarefaction`` argument, and the Knudsen validity warning.
 
 Each test compares with something the code under test does not compute: a numerical solution

@@ -1,4 +1,4 @@
-"""Issue 12: Veijola's transition-regime flow factor against the linearized BGK equation.
+"""Veijola's transition-regime flow factor against the linearized BGK equation.
 
 The reference is the plane Poiseuille flow rate of the linearized BGK equation between
 diffusely reflecting walls, solved in ``tests/bgk_poiseuille.py`` (an integral equation solved

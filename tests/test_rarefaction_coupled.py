@@ -1,4 +1,4 @@
-"""Rarefaction through the coupled panel and the command line (issue 12), against
+"""Rarefaction through the coupled panel and the command line, against
 independent routes: a panel built on a slip gap from scratch; the Reynolds slip factor
 ``1 + 6 Kn`` computed from the printed s and Kn. SI units, exp(i omega t).
 """

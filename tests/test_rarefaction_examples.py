@@ -1,4 +1,4 @@
-"""The MEMS example's rarefaction sweep (docs/examples/mems_squeeze_film.py, issue 12)."""
+"""The MEMS example's rarefaction sweep (docs/examples/mems_squeeze_film.py)."""
 
 from __future__ import annotations
 

@@ -1,4 +1,4 @@
-"""Issue 12: a published squeeze-film damping model with rarefaction, reproduced.
+"""A published squeeze-film damping model with rarefaction, reproduced.
 
 Reference: M. A. Gallis and J. R. Torczynski, "An improved Reynolds-equation model for gas
 damping of microbeam motion", J. Microelectromech. Syst. 13 (2004) 653-659: the damping per

@@ -1,5 +1,5 @@
 """`narrowgap reproduce` end to end (small sweeps): the outputs, the report, and that no result
-is ever lost or mixed (issue 10).
+is ever lost or mixed.
 
 One real reproduction runs per module (fixture ``computed``); the tests of the output
 directory replay its results through :func:`run` with :func:`compute` replaced

@@ -1,4 +1,4 @@
-"""Readable results: repr tables, to_csv, to_dict and HarmonicResponse.plot (issue 8).
+"""Readable results: repr tables, to_csv, to_dict and HarmonicResponse.plot.
 
 The results are built from small known arrays (the expected numbers are what went in), plus
 one real harmonic sweep and one real mode set on a coarse panel.

@@ -1,4 +1,4 @@
-"""Parameter studies (issue 11): the same table serially, on a spawned process pool and on a
+"""Parameter studies: the same table serially, on a spawned process pool and on a
 Dask cluster; each point equal to a direct computation; failures, lost workers and re-runs.
 
 The reference of every point is the direct call on the same parameters

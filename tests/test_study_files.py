@@ -1,4 +1,4 @@
-"""Study files and ``narrowgap study`` (issue 11): both example files run through the command
+"""Study files and ``narrowgap study``: both example files run through the command
 line, their points equal direct computations, re-runs compute nothing, and bad files are
 refused with one line naming the key, its value and what is valid.
 

@@ -35,9 +35,9 @@ The class is the gap's public face; its parts live beside it: edges
 (:mod:`~skfem_narrowgap.fe.edges`), the gap width (:mod:`~skfem_narrowgap.fe.gap_width`),
 the matrices (:mod:`~skfem_narrowgap.fe.gap_matrices`), the wall motion
 (:mod:`~skfem_narrowgap.fe.wall`) and the pressure result
-(:mod:`~skfem_narrowgap.fe.gap_pressure`). What stays here (about 580 lines, over half of
-them numpydoc) is one class whose short methods all work on the same assembled matrices:
-splitting it further would scatter one object's state over several files.
+(:mod:`~skfem_narrowgap.fe.gap_pressure`). This module is the one class whose short methods
+all work on the same assembled matrices (over half of it numpydoc): splitting it further
+would scatter one object's state over several files.
 """
 
 from __future__ import annotations

@@ -2,7 +2,7 @@
 (:data:`STAGES`), as one dictionary of plain rows (:func:`compute`); writing nothing.
 
 The stages fall into two independent parts of about equal time: the rigid panels (Tables I
-and II, the same with the air outside the gap of issue 14, the model curves) and the
+and II, the same with the air outside the gap, the model curves) and the
 flexible panel (Table III, its coupled modes and their mesh convergence). With
 ``workers=2`` the flexible part runs in a second process (spawned: the same on every
 platform) while this one computes the rigid part; the results are the same numbers either
@@ -55,7 +55,7 @@ STAGES = (
     "Tables I and II: rigid panels, series solution",
     "Tables I and II: rigid panels, finite element gap "
     f"({FE_GAP['n_elements']} x {FE_GAP['n_elements']} {FE_GAP['element']}), and with the "
-    "air outside the gap (outer-face radiation, open-edge end correction; issue 14)",
+    "air outside the gap (outer-face radiation, open-edge end correction)",
     "Table III: vacuum modes of the flexible panel (16, 32, 64 elements and Levy exact)",
     "flexible panel (section 4.4): first coupled mode against gap width, and at 3 mm "
     "against the ambient pressure (launch ascent, with and without slip), 16 x 16",
@@ -258,7 +258,7 @@ def _rigid_part(results: dict, stages: Stages, n_sweep: int, flexible: Callable[
             for k in FE_KEYS:
                 row[f"{k.removesuffix('_hz').removesuffix('_pct')}_fe"
                     + ("_hz" if k.endswith("_hz") else "_pct")] = fe[k]
-    # not the paper's model (issue 14): here, while the second process is still busy
+    # not the paper's model: here, while the second process is still busy
     results["outer_air"] = outer_air_study(
         {k: results[k] for k in ("table1", "table2")}, progress=say)
     stages.end(1)

@@ -213,7 +213,7 @@ _OUTER_MODELS = (("paper", "paper's model", "o-"),
 
 
 def _outer_air(plt, study: dict) -> _Drawn:
-    """Tables I and II six ways (issue 14): frequency and damping against the gap width."""
+    """Tables I and II six ways: frequency and damping against the gap width."""
     fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
     for row, (key, label) in enumerate((("table1", "translating panel (Table I)"),
                                         ("table2", "rotating panel (Table II)"))):
@@ -234,7 +234,7 @@ def _outer_air(plt, study: dict) -> _Drawn:
             if row == 0 and col == 0:
                 ax.legend(fontsize="small")
     return (fig, FIGURE_FILES[-1],
-            "Tables I and II with the air outside the gap (issue 14, not the paper's model): "
+            "Tables I and II with the air outside the gap (not the paper's model): "
             "phase resonance (left) and damping ratio of the complex eigenvalue (right) of "
             "the translating (top) and rotating (bottom) panels at the measured gap widths, "
             "six ways: the paper's model; plus the air on the outer face, baffled (Rayleigh "

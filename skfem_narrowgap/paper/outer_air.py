@@ -1,4 +1,4 @@
-r"""Tables I and II with the air outside the gap (issue 14), six ways beside the measurements.
+r"""Tables I and II with the air outside the gap, six ways beside the measurements.
 
 Not the paper's model (the reproduction's default stays the paper's); six models of the rigid
 panels of sections 3.1 and 3.2 (:data:`MODELS`):

@@ -131,7 +131,7 @@ def _launch_md(results: dict) -> list[str]:
         return []
     h = rows[0]["h0_mm"]
     lines = [f"## Launch ascent: the flexible panel at {h:g} mm as the pressure falls", "",
-             "Not in the paper (issue 12): the panel above in dry air at 288.15 K at the "
+             "Not in the paper: the panel above in dry air at 288.15 K at the "
              "ambient pressure (the vented gap follows it), first coupled mode with the "
              "no-slip viscothermal model and with first-order wall slip (Maxwell velocity "
              "slip and Smoluchowski temperature jump, full accommodation, valid to Kn ≈ 0.1). "
@@ -232,7 +232,7 @@ _OUTER_COLS = (
 
 
 def _outer_air_md(results: dict) -> list[str]:
-    """The section of issue 14: Tables I and II with the air outside the gap, six ways."""
+    """The report's section on Tables I and II with the air outside the gap, six ways."""
     study = results.get("outer_air")
     if not study:
         return []
@@ -241,7 +241,7 @@ def _outer_air_md(results: dict) -> list[str]:
     t1, t2 = study["table1"], study["table2"]
     ft, fr = free["translating"], free["rotating"]
     lines = [
-        "## The air outside the gap: Tables I and II six ways (issue 14; not the paper's "
+        "## The air outside the gap: Tables I and II six ways (not the paper's "
         "model)", "",
         "*paper*: the model above (series, p = 0 at the open edges). *+ rad.*: plus the "
         "radiation of the panel's outer face into a baffled half space (Rayleigh integral on "
