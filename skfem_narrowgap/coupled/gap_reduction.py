@@ -8,16 +8,11 @@ reduction (:class:`FastAirLoad`), otherwise one sparse LU of G per omega. Time d
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
-
 import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import eigh
 
 from ..solvers.linalg import ScaledLU
-
-if TYPE_CHECKING:
-    from .gap_block import GapBlock
 
 __all__ = ["GapReduction", "FastAirLoad", "DENSE_GAP_LIMIT", "KRYLOV_TOL"]
 
@@ -60,7 +55,7 @@ class FastAirLoad:
     larger one: results are reproducible to the eigensolver's ``tol``, not to the last digit.
     """
 
-    def __init__(self, block: GapBlock, Q: np.ndarray, cache: dict | None = None) -> None:
+    def __init__(self, block, Q: np.ndarray, cache: dict | None = None) -> None:
         cache = {} if cache is None else cache
         self.S, self.Ma, self.Q = block.S, block.Ma, Q
         n = self.S.shape[0]
@@ -148,7 +143,7 @@ class GapReduction:
     load ``Z = Q^T G^-1 Q`` (what T_r loses) and the pressure ``G^-1 Q v`` of a start vector;
     ``Q`` and the :class:`FastAirLoad` are kept in ``red.shared`` (per reduction size)."""
 
-    def __init__(self, block: GapBlock, red) -> None:
+    def __init__(self, block, red) -> None:
         self.block, self.red = block, red
         key = f"Q {block.field}"
         if key not in red.shared:

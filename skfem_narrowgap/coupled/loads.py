@@ -15,7 +15,7 @@ import numpy as np
 from .._checks import as_number_array, check_finite
 
 if TYPE_CHECKING:
-    from .panel import CoupledPanel
+    from .system import CoupledSystem
 
 __all__ = ["PointForce", "OuterPressure", "BaseMotion", "omega_squared"]
 
@@ -67,7 +67,7 @@ class PointForce:
         check_finite("PointForce.xy", raw)
         _check_amplitude("PointForce.amplitude", self.amplitude, "N")
 
-    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
+    def vector(self, panel: CoupledSystem, i: int, omega: complex) -> np.ndarray:
         pt = np.asarray(self.xy, dtype=float)
         row = panel.plates[i].face.probes(pt[:, None], "PointForce.xy", f"the mesh of plate {i}")
         return self.amplitude * np.asarray(row.todense()).ravel()
@@ -99,7 +99,7 @@ class OuterPressure:
     def amplitude(self) -> complex:
         return self.p if isinstance(self.p, numbers.Number) else 1.0
 
-    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
+    def vector(self, panel: CoupledSystem, i: int, omega: complex) -> np.ndarray:
         f = panel.plates[i].face.pressure_load(self.p, name="OuterPressure.p")
         return -panel.sides[i] * f
 
@@ -125,5 +125,5 @@ class BaseMotion:
     def __post_init__(self) -> None:
         _check_amplitude("BaseMotion.amplitude", self.amplitude, "m")
 
-    def vector(self, panel: CoupledPanel, i: int, omega: complex) -> np.ndarray:
+    def vector(self, panel: CoupledSystem, i: int, omega: complex) -> np.ndarray:
         return omega**2 * self.amplitude * (panel.mass_matrices[i] @ panel.rigid_modes[i])

@@ -27,7 +27,7 @@ from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
 from .results import HarmonicResponse
 
 if TYPE_CHECKING:
-    from .panel import CoupledPanel
+    from .system import CoupledSystem
 
 __all__ = ["LOADS", "load_list", "load_vector", "split_rhs", "probe_outputs",
            "harmonic_response"]
@@ -63,12 +63,12 @@ def _plates_of(ld, n_plates: int) -> range:
     return range(int(i), int(i) + 1)
 
 
-def load_vector(panel: CoupledPanel, loads: list, omega: complex) -> np.ndarray:
+def load_vector(panel: CoupledSystem, loads: list, omega: complex) -> np.ndarray:
     """The free-DOF right-hand side of ``loads`` (checked by :func:`load_list`) at omega."""
     return split_rhs(panel, loads)(omega)
 
 
-def _plate_loads(panel: CoupledPanel, loads: list) -> np.ndarray:
+def _plate_loads(panel: CoupledSystem, loads: list) -> np.ndarray:
     """The loads' plate rows at omega = 1 (a base motion's inertia: times omega^2)."""
     plates = [np.zeros(pl.ndofs, dtype=complex) for pl in panel.plates]
     for ld in loads:
@@ -77,7 +77,7 @@ def _plate_loads(panel: CoupledPanel, loads: list) -> np.ndarray:
     return panel.join(plates)
 
 
-def split_rhs(panel: CoupledPanel, loads: list) -> SplitVector:
+def split_rhs(panel: CoupledSystem, loads: list) -> SplitVector:
     """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion), plus
     the blocks' right-hand sides of a base motion (a radiating face sees the absolute motion:
     ``omega e_n(omega)`` times fixed vectors, :mod:`~skfem_narrowgap.coupled.radiation_terms`)."""
@@ -104,7 +104,7 @@ def _is_point_set(points) -> bool:
         return False
 
 
-def _plate_probes(panel: CoupledPanel, plate_points) -> list:
+def _plate_probes(panel: CoupledSystem, plate_points) -> list:
     npl = len(panel.plates)
     if plate_points is None:
         return [None] * npl
@@ -122,7 +122,7 @@ def _plate_probes(panel: CoupledPanel, plate_points) -> list:
             for i, pts in enumerate(plate_points)]
 
 
-def probe_outputs(panel: CoupledPanel, plate_points, pressure_points
+def probe_outputs(panel: CoupledSystem, plate_points, pressure_points
                   ) -> tuple[dict[str, sp.csr_matrix], dict[str, np.ndarray]]:
     """Probe matrices on the unknowns, ``"w i"`` (plate i) and ``"p"`` (pressure), and the
     probes' values of each plate's rigid translation (for absolute displacements).
@@ -169,7 +169,7 @@ ROM_MIN_FREQUENCIES = 8
 METHODS = ("auto", "rom", "direct")
 
 
-def harmonic_response(panel: CoupledPanel, frequency_hz, load, *, plate_points=None,
+def harmonic_response(panel: CoupledSystem, frequency_hz, load, *, plate_points=None,
                       pressure_points=None, fields: bool = True,
                       progress: ProgressLike = None, method: str = "auto",
                       tol: float = DEFAULT_TOL, hold_down_forces: bool = False,
