@@ -25,9 +25,9 @@ from skfem_narrowgap.paper.data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSL
 from skfem_narrowgap.paper.experiments import fe_gap_load_factory, table1, table2
 from skfem_narrowgap.paper.outer_air import (
     MODELS,
-    FreeRigidRadiation,
-    RigidRadiation,
     outer_air_study,
+    panel_free_radiation,
+    panel_radiation,
 )
 from skfem_narrowgap.physics.narrow_gap import Model
 from skfem_narrowgap.reference.rigid import RigidPanel
@@ -40,12 +40,12 @@ SIDE = 2 * TRANSLATING_PANEL.lx  # the translating panel is a square, 0.98 m
 
 @pytest.fixture(scope="module")
 def heave():
-    return RigidRadiation("translating")
+    return panel_radiation("translating")
 
 
 @pytest.fixture(scope="module")
 def rotation():
-    return RigidRadiation("rotating")
+    return panel_radiation("rotating")
 
 
 @pytest.fixture(scope="module")
@@ -61,7 +61,7 @@ def test_square_piston_radiation_mass(heave):
     exact = RHO * SQUARE_STATIC / (2 * math.pi) * SIDE**3
     assert SQUARE_STATIC / (2 * math.pi) == pytest.approx(0.473201, abs=1e-6)
     assert heave.mass == pytest.approx(exact, rel=5e-4)
-    assert RigidRadiation("translating", n_elements=4).mass == pytest.approx(exact, rel=1e-4)
+    assert panel_radiation("translating", n_elements=4).mass == pytest.approx(exact, rel=1e-4)
 
 
 def test_square_piston_impedance_at_small_ka(heave):
@@ -93,7 +93,7 @@ def test_rigid_modes_and_the_rotation(heave, rotation):
                        np.asarray(A.dof_basis.global_coordinates())[0][:, 0], atol=1e-12)
     assert abs(rotation.reduced[1]) < 1e-12 * rotation.reduced[0] * e.lx**2
     assert abs(heave.reduced[1]) == pytest.approx(SIDE**4, rel=1e-12)  # (int dA)^2
-    fine = RigidRadiation("rotating", n_elements=4)
+    fine = panel_radiation("rotating", n_elements=4)
     assert rotation.mass == pytest.approx(fine.mass, rel=2.5e-3)
 
 
@@ -194,8 +194,8 @@ def test_free_rotating_panel_converges():
     cells (the default): 0.22714, from 16 and 24: 0.22700, from 24 and 32 (not run, 7 s):
     0.22692; the default within 6.1e-4 of the next pair, while the 16-cell value alone is
     1.4e-2 low."""
-    default = FreeRigidRadiation("rotating")
-    fine = FreeRigidRadiation("rotating", n_elements=(16, 24))
+    default = panel_free_radiation("rotating")
+    fine = panel_free_radiation("rotating", n_elements=(16, 24))
     assert default.free_mass == pytest.approx(fine.free_mass, rel=1e-3)
     assert fine.extrapolation_change < default.extrapolation_change < 2e-2
 
@@ -217,14 +217,14 @@ def test_free_face_damping_is_the_dipoles(study, kind):
 def test_free_face_load_polynomial():
     """omega^2 M/2 - i omega R/2 with R = omega^4 M^2 / (12 pi rho c^3) (heave): the terms
     against the formula written out, at a complex eigenfrequency too."""
-    free = FreeRigidRadiation("translating", n_elements=(6, 8))
+    free = panel_free_radiation("translating", n_elements=(6, 8))
     M = free.free_mass
     for omega in (2 * math.pi * 7.5, 2 * math.pi * 3.6 * complex(math.sqrt(0.91), 0.3)):
         expected = omega**2 * M / 2 - 1j * omega * omega**4 * M**2 / (
             12 * math.pi * RHO * C**3) / 2
         assert free.load(omega) == pytest.approx(expected, rel=1e-12)
     with pytest.raises(ValueError, match="n_elements must be two cell counts"):
-        FreeRigidRadiation("translating", n_elements=(8, 8))
+        panel_free_radiation("translating", n_elements=(8, 8))
 
 
 # ---------------------------------------------------------------------- the open edges
@@ -364,3 +364,14 @@ def test_inviscid_flanged_exit_against_the_conformal_map():
     phi = solve(*condense(A, -mean, x=phi, D=outer))
     constant = mean @ phi + length  # phi - U x in the channel
     assert constant == pytest.approx((math.log(2 / math.pi) - 1) / math.pi, rel=5e-4)
+
+
+def test_rigid_face_radiation_refuses_bad_input():
+    from skfem_narrowgap.fe.rigid_radiation import FreeRigidFaceRadiation, RigidFaceRadiation
+
+    with pytest.raises(ValueError, match="motion must be one of"):
+        RigidFaceRadiation(0.1, 0.1, "tilt")
+    with pytest.raises(ValueError, match="lx must be > 0 m"):
+        RigidFaceRadiation(-0.1, 0.1)
+    with pytest.raises(ValueError, match="ly must be > 0 m"):
+        FreeRigidFaceRadiation(0.1, 0.0)

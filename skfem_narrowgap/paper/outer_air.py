@@ -6,9 +6,9 @@ panels of sections 3.1 and 3.2 (:data:`MODELS`):
 * ``"paper"``: the paper's model, the series gap load with ``p = 0`` at the open edges;
 * ``"radiation"``: plus the radiation of the panel's outer face into a baffled half space
   (:class:`~skfem_narrowgap.fe.radiation.BaffledRadiation` on a plate mesh of the panel,
-  reduced to the rigid mode, :class:`RigidRadiation`);
+  reduced to the rigid mode, :func:`panel_radiation`);
 * ``"radiation_unbaffled"``: instead, the outer face of the panel in free space, without a
-  baffle (:class:`FreeRigidRadiation`): half the added mass of the free plate
+  baffle (:func:`panel_free_radiation`): half the added mass of the free plate
   (:class:`~skfem_narrowgap.fe.radiation_unbaffled.FreePlate`, incompressible potential
   flow, both faces wetted; each face carries exactly half) and half its dipole (heave) or
   lateral-quadrupole (rotation) radiation resistance;
@@ -47,9 +47,8 @@ import math
 import warnings
 from collections.abc import Callable
 
-import numpy as np
-
 from .._checks import ModelValidityWarning
+from ..fe.rigid_radiation import FreeRigidFaceRadiation, RigidFaceRadiation
 from ..physics.gas import PAPER_AIR, Gas
 from ..physics.narrow_gap import Model
 from ..reference.rigid import CriticalDampingError, RigidPanel
@@ -57,7 +56,7 @@ from .data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
 from .experiments import fe_gap_load_factory, rotating_panel, translating_panel
 
 __all__ = ["MODELS", "RADIATION_ELEMENTS", "SERIES_TERMS", "END_CORRECTION_GAP",
-           "FREE_PLATE_ELEMENTS", "RigidRadiation", "FreeRigidRadiation", "with_radiation",
+           "FREE_PLATE_ELEMENTS", "panel_radiation", "panel_free_radiation", "with_radiation",
            "outer_air_table", "outer_air_study"]
 
 #: The six models, in the order of the tables.
@@ -79,6 +78,10 @@ FREE_PLATE_ELEMENTS = (12, 16)
 END_CORRECTION_GAP = {"n_elements": 8, "element": "Q2"}
 
 
+#: the rigid motion of each of the paper's panels
+_MOTION = {"translating": "heave", "rotating": "rotation"}
+
+
 def _experiment(kind: str):
     if kind == "translating":
         return TRANSLATING_PANEL
@@ -87,172 +90,25 @@ def _experiment(kind: str):
     raise ValueError(f"kind must be 'translating' or 'rotating', got {kind!r}")
 
 
-class RigidRadiation:
-    r"""The baffled radiation of a rigid panel's outer face as a polynomial in omega.
-
-    The plate's :meth:`~skfem_narrowgap.fe.radiation.BaffledRadiation.series_matrices`
-    ``A_n`` and coefficients ``f_n(omega)`` are reduced once to the scalars
-    ``r^T A_n r``; the load is then
-    :math:`L(\omega) = -r^T D(\omega) r = -\sum_n f_n(\omega)\, r^T A_n r`, a polynomial in
-    omega, valid at complex omega (the eigenfrequency search).
-
-    Parameters
-    ----------
-    kind : {"translating", "rotating"}
-        The panel of section 3.1 (``r = 1``, load in N/m) or 3.2 (``r = x``, rotation about
-        the axis ``x = 0`` parallel to y, load in N m/rad).
-    n_elements : int
-        BFS elements per side on the panel's face.
-    n_terms : int
-        Terms of the series beyond the static one.
-    gas : Gas
-        The outer air (density and speed of sound).
-    """
-
-    def __init__(self, kind: str, n_elements: int = RADIATION_ELEMENTS,
-                 n_terms: int = SERIES_TERMS, gas: Gas = PAPER_AIR) -> None:
-        from ..fe.material import PlateMaterial
-        from ..fe.mesh import rectangle_mesh
-        from ..fe.plate import Plate
-        from ..fe.radiation import BaffledRadiation
-
-        e = _experiment(kind)
-        # the radiation depends on the face's geometry and element only, not on the material
-        material = PlateMaterial.isotropic(E=7e10, nu=0.3, thickness=1e-3, density=2700.0)
-        plate = Plate(rectangle_mesh(e.lx, e.ly, n_elements, n_elements), material)
-        dofs = plate.dof_basis.get_dofs(nodes=np.arange(plate.mesh.nvertices)).nodal
-        r = np.zeros(plate.ndofs)
-        if kind == "translating":
-            r[dofs["u"]] = 1.0
-        else:  # w = x: the value x at the vertices, the slope w_x = 1
-            r[dofs["u"]] = plate.mesh.p[0]
-            r[dofs["u_x"]] = 1.0
-        self.kind, self.gas, self.n_terms = kind, gas, int(n_terms)
-        self.mode = r
-        self.radiation = BaffledRadiation(plate, gas)
-        mats = self.radiation.series_matrices(self.n_terms)
-        coefs = self.radiation.series_coefficients(self.n_terms)
-        #: r^T A_n r: the static term (m^3, or m^5 for rotation), then the distance moments
-        self.reduced = tuple(float(r @ A @ r) for A in mats)
-        #: (power, coefficient) of L(omega) = sum coefficient * omega**power
-        self.terms = tuple((c.n, -c.a * s) for c, s in zip(coefs, self.reduced, strict=True))
-        #: the face's diameter (m): the largest distance of two of its points
-        self.diameter = 2.0 * math.hypot(e.lx, e.ly)
-
-    @property
-    def mass(self) -> float:
-        """The low-frequency radiation mass ``rho0 r^T S r / (2 pi)``: kg (heave) or kg m^2
-        (rotation)."""
-        return self.gas.density * self.reduced[0] / (2.0 * math.pi)
-
-    def load(self, omega):
-        """``-r^T D(omega) r`` (N/m or N m/rad; ``exp(i omega t)``): the face's air load on
-        the panel in the direction of the mode, per unit amplitude, the sign of
-        :class:`~skfem_narrowgap.reference.rigid.RigidPanel`'s ``gap_load`` (``omega^2``
-        times the radiation mass at low frequency). ``omega`` (rad/s): a number, complex
-        allowed, or an array."""
-        return sum(a * omega**n for n, a in self.terms)
-
-    def direct_load(self, omega: complex) -> complex:
-        """The same from the full matrix :meth:`BaffledRadiation.matrix
-        <skfem_narrowgap.fe.radiation.BaffledRadiation.matrix>` (no series), for checks."""
-        r = self.mode
-        return complex(-(r @ self.radiation.matrix(omega) @ r))
-
-    def truncation_bound(self, omega: complex) -> float:
-        r"""Bound on the kernel's truncation error relative to :math:`|e^{-ikr}|`:
-        :math:`(|k| D)^{N+1} e^{|\mathrm{Im}\,k| D} / (N+1)!` (Taylor's remainder, D the
-        diameter, ``N = n_terms``)."""
-        k = complex(omega) / self.gas.speed_of_sound
-        x = abs(k) * self.diameter
-        return x ** (self.n_terms + 1) / math.factorial(self.n_terms + 1) * math.exp(
-            abs(k.imag) * self.diameter)
+def panel_radiation(kind: str, n_elements: int = RADIATION_ELEMENTS,
+                    n_terms: int = SERIES_TERMS, gas: Gas = PAPER_AIR) -> RigidFaceRadiation:
+    """The baffled radiation of the outer face of the paper's translating (``kind =
+    "translating"``, heave) or rotating (``"rotating"``, rotation about ``x = 0``) panel
+    (:class:`~skfem_narrowgap.fe.rigid_radiation.RigidFaceRadiation` on its face)."""
+    e = _experiment(kind)
+    return RigidFaceRadiation(e.lx, e.ly, _MOTION[kind], n_elements, n_terms, gas)
 
 
-class FreeRigidRadiation:
-    r"""The outer face of a rigid panel in free space (no baffle): a polynomial in omega.
-
-    The plate of the panel (:class:`~skfem_narrowgap.fe.radiation_unbaffled.FreePlate` on
-    :func:`~skfem_narrowgap.fe.radiation_unbaffled.graded_rectangle_mesh`, two meshes
-    extrapolated) in unbounded air, moving in the rigid mode (``v = 1`` heave, ``v = x``
-    rotation about ``x = 0``), has the added mass (or inertia) ``M`` of both faces; the
-    potential is odd across the plate, so the outer face carries ``M / 2`` and half the
-    radiation resistance, and the inner face's half is replaced by the gap. The load, the sign
-    of :class:`RigidRadiation` (``-D``, N/m or N m/rad), is
-
-    .. math::
-
-        L(\omega) = \omega^2 \frac{M}{2} - i\omega \frac{R(\omega)}{2}, \qquad
-        R = \frac{\omega^4 M^2}{12\pi\rho_0 c_0^3} \;\text{(heave)}, \quad
-        R = \frac{\omega^6 M^2}{60\pi\rho_0 c_0^5} \;\text{(rotation)}
-
-    (:func:`~skfem_narrowgap.fe.radiation_unbaffled.dipole_resistance`, moment ``M/rho_0``;
-    :func:`~skfem_narrowgap.fe.radiation_unbaffled.lateral_quadrupole_resistance`), valid at
-    complex omega. Neglected: the mass's own change with frequency, relative order
-    ``(k l)^2`` (6e-3 at 8.5 Hz for the translating panel).
-
-    Parameters
-    ----------
-    kind : {"translating", "rotating"}
-    n_elements : tuple of two int
-        Graded cells per side of the coarse and the fine mesh (fine / coarse = the ratio of
-        the extrapolation).
-    gas : Gas
-    """
-
-    def __init__(self, kind: str, n_elements: tuple[int, int] = FREE_PLATE_ELEMENTS,
-                 gas: Gas = PAPER_AIR) -> None:
-        from ..fe.radiation_unbaffled import (
-            FreePlate,
-            dipole_resistance,
-            graded_rectangle_mesh,
-            lateral_quadrupole_resistance,
-            richardson,
-        )
-
-        e = _experiment(kind)
-        n = tuple(n_elements)
-        if len(n) != 2 or not n[0] < n[1]:
-            raise ValueError(f"n_elements must be two cell counts, coarse < fine, got "
-                             f"{n_elements!r}")
-
-        def mode(x, y):
-            return 1.0 + 0.0 * x if kind == "translating" else x
-
-        masses = [FreePlate(graded_rectangle_mesh(e.lx, e.ly, k), gas).added_mass(mode)
-                  for k in n]
-        self.kind, self.gas, self.n_elements = kind, gas, n
-        #: the free plate's added mass or inertia, both faces (kg or kg m^2), extrapolated
-        self.free_mass = richardson(*masses, ratio=n[1] / n[0])
-        #: relative change of the finer mesh's value by the extrapolation
-        self.extrapolation_change = abs(masses[1] / self.free_mass - 1)
-        moment = self.free_mass / gas.density
-        if kind == "translating":
-            power, r1 = 5, dipole_resistance(1.0, moment, gas)  # R = r1 omega^4
-        else:
-            power, r1 = 7, lateral_quadrupole_resistance(1.0, moment, gas)  # r1 omega^6
-        #: (power, coefficient) of L(omega) = sum coefficient * omega**power
-        self.terms = ((2, 0.5 * self.free_mass), (power, -0.5j * float(r1)))
-
-    @property
-    def mass(self) -> float:
-        """The outer face's added mass ``M / 2``: kg (heave) or kg m^2 (rotation)."""
-        return 0.5 * self.free_mass
-
-    def resistance(self, omega):
-        """The outer face's radiation resistance ``R / 2`` (N s/m or N m s/rad) at ``omega``
-        (rad/s)."""
-        return -self.load(omega).imag / omega
-
-    def load(self, omega):
-        """``L(omega)`` (N/m or N m/rad; ``exp(i omega t)``), the sign of
-        :meth:`RigidRadiation.load`; ``omega`` (rad/s) a number, complex allowed, or an
-        array."""
-        return sum(a * omega**n for n, a in self.terms)
+def panel_free_radiation(kind: str, n_elements: tuple[int, int] = FREE_PLATE_ELEMENTS,
+                         gas: Gas = PAPER_AIR) -> FreeRigidFaceRadiation:
+    """The outer face of the paper's translating or rotating panel in free space
+    (:class:`~skfem_narrowgap.fe.rigid_radiation.FreeRigidFaceRadiation` on its face)."""
+    e = _experiment(kind)
+    return FreeRigidFaceRadiation(e.lx, e.ly, _MOTION[kind], n_elements, gas)
 
 
 def with_radiation(gap_load: Callable,
-                   radiation: RigidRadiation | FreeRigidRadiation | None) -> Callable:
+                   radiation: RigidFaceRadiation | FreeRigidFaceRadiation | None) -> Callable:
     """``omega -> gap_load(omega) + radiation.load(omega)``: the gap and the outer face
     together (``gap_load`` unchanged if ``radiation`` is None)."""
     if radiation is None:
@@ -274,25 +130,25 @@ def _characteristics(panel: RigidPanel) -> tuple[float, float | None]:
     return f, 100 * we.imag / abs(we)
 
 
-def outer_air_table(kind: str, radiation: RigidRadiation | None = None,
+def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
                     paper_rows: list[dict] | None = None, gas: Gas = PAPER_AIR,
                     progress: Callable[[str], None] | None = None,
-                    free_radiation: FreeRigidRadiation | None = None) -> list[dict]:
+                    free_radiation: FreeRigidFaceRadiation | None = None) -> list[dict]:
     """Table I (``kind`` "translating") or II ("rotating") six ways (:data:`MODELS`).
 
     Parameters
     ----------
     kind : {"translating", "rotating"}
-    radiation : RigidRadiation, optional
-        The outer face's radiation, baffled; default ``RigidRadiation(kind)``.
+    radiation : RigidFaceRadiation, optional
+        The outer face's radiation, baffled; default ``panel_radiation(kind)``.
     paper_rows : list of dict, optional
         The rows of :func:`~skfem_narrowgap.paper.experiments.table1` (or ``table2``): the
         paper model's ``f_phase_hz`` and ``xi_eig_pct`` are taken from them (the same
         functions) instead of computed again.
     gas : Gas
     progress : callable(str), optional
-    free_radiation : FreeRigidRadiation, optional
-        The outer face without a baffle; default ``FreeRigidRadiation(kind)``.
+    free_radiation : FreeRigidFaceRadiation, optional
+        The outer face without a baffle; default ``panel_free_radiation(kind)``.
 
     Returns
     -------
@@ -307,8 +163,8 @@ def outer_air_table(kind: str, radiation: RigidRadiation | None = None,
     _experiment(kind)
     measured = TABLE_I if kind == "translating" else TABLE_II
     make = translating_panel if kind == "translating" else rotating_panel
-    rad = RigidRadiation(kind, gas=gas) if radiation is None else radiation
-    free = FreeRigidRadiation(kind, gas=gas) if free_radiation is None else free_radiation
+    rad = panel_radiation(kind, gas=gas) if radiation is None else radiation
+    free = panel_free_radiation(kind, gas=gas) if free_radiation is None else free_radiation
     fe = fe_gap_load_factory(kind, gas=gas, end_correction=True, **END_CORRECTION_GAP)
     by_h0 = {r["h0_mm"]: r for r in paper_rows or []}
     rows = []
@@ -374,8 +230,8 @@ def outer_air_study(paper_tables: dict | None = None, gas: Gas = PAPER_AIR,
     for key, kind, measured in (("table1", "translating", TABLE_I),
                                 ("table2", "rotating", TABLE_II)):
         e = _experiment(kind)
-        rad = RigidRadiation(kind, gas=gas)
-        free = FreeRigidRadiation(kind, gas=gas)
+        rad = panel_radiation(kind, gas=gas)
+        free = panel_free_radiation(kind, gas=gas)
         omega = 2 * math.pi * max(f for _, f, _ in measured)
         series, direct = complex(rad.load(omega)), rad.direct_load(omega)
         unit = "kg" if kind == "translating" else "kg m^2"
