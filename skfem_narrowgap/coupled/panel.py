@@ -100,7 +100,9 @@ class CoupledPanel(CoupledSystem):
         Further physics parts (:class:`~skfem_narrowgap.coupled.blocks.Block`: a lumped
         element, a perforation, ...), each its fields, terms and right-hand sides.
 
-    The attributes and the operator, the unknowns and the fingerprint are those of
+    Notes
+    -----
+    The attributes, the operator, the unknowns and the fingerprint are those of
     :class:`~skfem_narrowgap.coupled.system.CoupledSystem`.
     """
 
