@@ -200,25 +200,15 @@ def _interrupted(args: argparse.Namespace) -> str:
 BLAS_THREAD_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS")
 
 
-def main(argv: list[str] | None = None) -> int:
-    """Entry point of the ``narrowgap`` console script; returns the exit code."""
+def _limit_blas_threads() -> None:
+    """Set the BLAS thread variables to 1 unless the user set them (before numpy loads)."""
     if "numpy" not in sys.modules:  # only effective before numpy loads its BLAS
         for name in BLAS_THREAD_VARIABLES:
             os.environ.setdefault(name, "1")
-    parser = _Parser(
-        prog="narrowgap",
-        description="Viscothermal narrow-gap air layers (Beltman et al., 'Air loads on solar "
-                    "panels during launch') for scikit-fem. SI units, exp(i omega t).",
-        epilog="examples:\n"
-               "  narrowgap reproduce --out reproduction   # the paper's tables and figures\n"
-               "  narrowgap parameters --frequency 5 --gap-mm 3 --half-length 0.49\n"
-               "  narrowgap parameters --frequency 20 --gap-mm 10 --pressure 1000\n"
-               "  narrowgap study panel.toml --workers 2   # a parameter study from a file\n"
-               "For your own panels, use the Python API (see README.md and the user guide).",
-        formatter_class=argparse.RawDescriptionHelpFormatter,
-    )
-    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
-    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+
+
+def _add_reproduce_command(sub) -> None:
+    """The ``narrowgap reproduce`` subcommand and its options."""
     rep = sub.add_parser(
         "reproduce", help="reproduce the paper's tables and figures",
         description="Compute every table and figure of the paper that the model reproduces "
@@ -245,6 +235,10 @@ def main(argv: list[str] | None = None) -> int:
                      help="processes: 2 runs the flexible-panel stages in a second process, "
                           "the same numbers (default 2 on two cores or more, else 1)")
     rep.set_defaults(func=_reproduce)
+
+
+def _add_parameters_command(sub) -> None:
+    """The ``narrowgap parameters`` subcommand and its options."""
     par = sub.add_parser(
         "parameters", help="dimensionless parameters and B, n for one gap",
         description="Print the shear wave number, reduced frequency, narrowness, B(s) and n for "
@@ -267,6 +261,10 @@ def main(argv: list[str] | None = None) -> int:
                           "transition-regime effective viscosity (transition, Reynolds model, "
                           "Kn up to 10); default none")
     par.set_defaults(func=_parameters)
+
+
+def _add_study_command(sub) -> None:
+    """The ``narrowgap study`` subcommand and its options."""
     stu = sub.add_parser(
         "study", help="run a parameter study from a TOML file",
         description="Run the parameter study a TOML file describes (mesh, plate, supports, "
@@ -293,10 +291,32 @@ def main(argv: list[str] | None = None) -> int:
     stu.add_argument("--no-plots", action="store_true", help="write no PNG plots")
     stu.add_argument("--quiet", action="store_true", help="no progress lines")
     stu.set_defaults(func=_study)
-    args = parser.parse_args(argv)
-    if args.command is None:
-        parser.print_help()
-        return 2
+
+
+def _build_parser() -> _Parser:
+    """The ``narrowgap`` argument parser with its three subcommands."""
+    parser = _Parser(
+        prog="narrowgap",
+        description="Viscothermal narrow-gap air layers (Beltman et al., 'Air loads on solar "
+                    "panels during launch') for scikit-fem. SI units, exp(i omega t).",
+        epilog="examples:\n"
+               "  narrowgap reproduce --out reproduction   # the paper's tables and figures\n"
+               "  narrowgap parameters --frequency 5 --gap-mm 3 --half-length 0.49\n"
+               "  narrowgap parameters --frequency 20 --gap-mm 10 --pressure 1000\n"
+               "  narrowgap study panel.toml --workers 2   # a parameter study from a file\n"
+               "For your own panels, use the Python API (see README.md and the user guide).",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    _add_reproduce_command(sub)
+    _add_parameters_command(sub)
+    _add_study_command(sub)
+    return parser
+
+
+def _run_command(args: argparse.Namespace) -> int:
+    """Run the chosen subcommand; its errors and Ctrl-C become one stderr line and an exit code."""
     try:
         return args.func(args)
     except KeyboardInterrupt:
@@ -309,6 +329,17 @@ def main(argv: list[str] | None = None) -> int:
         print(f"narrowgap {args.command}: error: cannot write the results ({exc}); choose "
               f"another directory with --out", file=sys.stderr)
         return 1
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of the ``narrowgap`` console script; returns the exit code."""
+    _limit_blas_threads()
+    parser = _build_parser()
+    args = parser.parse_args(argv)
+    if args.command is None:
+        parser.print_help()
+        return 2
+    return _run_command(args)
 
 
 if __name__ == "__main__":  # pragma: no cover

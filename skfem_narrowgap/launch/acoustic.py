@@ -152,6 +152,81 @@ def _diameter(x: np.ndarray) -> float:
     return float(np.hypot(*(x.max(axis=1) - x.min(axis=1))))
 
 
+def _check_field_and_plate(panel, field: str, plate) -> None:
+    """Raise ValueError unless ``field`` is one of :data:`FIELDS` and ``plate`` indexes one of
+    the panel's plates."""
+    if field not in FIELDS:
+        raise ValueError(f"field must be one of {FIELDS}, got {field!r}")
+    if isinstance(plate, bool) or not isinstance(plate, int | np.integer) \
+            or not 0 <= plate < len(panel.plates):
+        raise ValueError(f"plate must be an index in [0, {len(panel.plates) - 1}], got "
+                         f"{plate!r}")
+
+
+def _outside_speed_of_sound(panel, c0: float | None) -> float:
+    """The outside air's speed of sound, m/s: ``c0``, or by default the (first) gap gas's, in
+    vacuum :data:`~skfem_narrowgap.physics.gas.PAPER_AIR`'s."""
+    if c0 is None:
+        c0 = panel.gaps[0].gas.speed_of_sound if panel.gaps else PAPER_AIR.speed_of_sound
+    return float(check_positive("c0", c0, "m/s"))
+
+
+def _stacked_probes(panel, plate_points, pressure_points):
+    """The output names, their probes stacked into one CSR matrix (K, number of unknowns), and
+    the row offsets of each name's block (len(names) + 1)."""
+    probes, _ = probe_outputs(panel, plate_points, pressure_points)
+    names = list(probes)
+    if not names:
+        raise ValueError("give plate_points or pressure_points: there is nothing to report")
+    C = sp.vstack([probes[n] for n in names]).tocsr()
+    cuts = np.cumsum([0] + [probes[n].shape[0] for n in names])
+    return names, C, cuts
+
+
+def _resolved_frequency(dx_face: np.ndarray, c0: float) -> float:
+    """The highest frequency (Hz) whose plane waves the face's quadrature resolves: two points
+    per wavelength at the mean point spacing."""
+    return c0 / (2 * np.sqrt(dx_face.sum() / dx_face.size))
+
+
+def _output_units(names: list[str]) -> dict[str, str]:
+    """The unit of each output: Pa for the pressure, m for the deflections and the base."""
+    units = {n: "Pa" if n == "p" else "m" for n in names}
+    if "w 0" in names:
+        units["base"] = "m"  # the wall does not move: zero, for the gap closure of plate 0
+    return units
+
+
+def _under_resolution_message(f_max: float, f_resolved: float, plate: int, c0: float) -> str:
+    """The text of the :class:`AcousticResolutionWarning` for loads up to ``f_max`` Hz."""
+    return (f"acoustic loads up to {f_max:.4g} Hz: the quadrature of plate {plate}'s "
+            f"face (spacing {c0 / (2 * f_resolved):.3g} m) resolves the acoustic "
+            f"wavelength only up to {f_resolved:.4g} Hz (two points per wavelength); "
+            "above it the diffuse-field loads are under-integrated: refine the plate mesh "
+            "or limit the band")
+
+
+def _weighted_responses(panel, fi: float, C, plate: int, field: str, c0: float,
+                        diameter: float) -> np.ndarray:
+    """The outputs ``C`` at frequency ``fi`` (Hz) per plane wave of the field, each times the
+    square root of its weight: (K, m)."""
+    if field == "normal":
+        s, w = np.zeros((2, 1)), np.ones(1)
+    else:
+        s, w = diffuse_directions(2 * np.pi * fi / c0 * diameter)
+    y = plane_wave_responses(panel, fi, 2 * np.pi * fi / c0 * s, C, plate=plate)
+    return y * np.sqrt(w)
+
+
+def _padded_responses(rows: list[np.ndarray], n_outputs: int) -> np.ndarray:
+    """The per-frequency responses (K, m_i) in one array (n_f, K, max m_i), zero-padded."""
+    m = max(r.shape[1] for r in rows)
+    Y = np.zeros((len(rows), n_outputs, m), dtype=complex)
+    for i, r in enumerate(rows):
+        Y[i, :, :r.shape[1]] = r
+    return Y
+
+
 def acoustic_transfer(panel, plate_points, pressure_points=None, *, plate: int = 0,
                       field: str = "diffuse", c0: float | None = None,
                       progress: ProgressLike = None):
@@ -183,52 +258,25 @@ def acoustic_transfer(panel, plate_points, pressure_points=None, *, plate: int =
         Pa/Pa, the last axis over the plane waves (each times the square root of its
         weight); ``transfer.units`` the unit of each output.
     """
-    if field not in FIELDS:
-        raise ValueError(f"field must be one of {FIELDS}, got {field!r}")
-    if isinstance(plate, bool) or not isinstance(plate, int | np.integer) \
-            or not 0 <= plate < len(panel.plates):
-        raise ValueError(f"plate must be an index in [0, {len(panel.plates) - 1}], got "
-                         f"{plate!r}")
-    if c0 is None:
-        c0 = panel.gaps[0].gas.speed_of_sound if panel.gaps else PAPER_AIR.speed_of_sound
-    c0 = float(check_positive("c0", c0, "m/s"))
-    probes, _ = probe_outputs(panel, plate_points, pressure_points)
-    names = list(probes)
-    if not names:
-        raise ValueError("give plate_points or pressure_points: there is nothing to report")
-    C = sp.vstack([probes[n] for n in names]).tocsr()
-    cuts = np.cumsum([0] + [probes[n].shape[0] for n in names])
+    _check_field_and_plate(panel, field, plate)
+    c0 = _outside_speed_of_sound(panel, c0)
+    names, C, cuts = _stacked_probes(panel, plate_points, pressure_points)
     x_face, dx_face = face_quadrature(panel.plates[plate])
     diameter = _diameter(x_face)
-    # the face's quadrature resolves plane waves of up to two points per wavelength
-    f_resolved = c0 / (2 * np.sqrt(dx_face.sum() / dx_face.size))
-    units = {n: "Pa" if n == "p" else "m" for n in names}
-    if "w 0" in names:
-        units["base"] = "m"  # the wall does not move: zero, for the gap closure of plate 0
+    f_resolved = _resolved_frequency(dx_face, c0)
+    units = _output_units(names)
 
     def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
         f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
         if field == "diffuse" and f.max() > f_resolved:
-            warnings.warn(
-                f"acoustic loads up to {f.max():.4g} Hz: the quadrature of plate {plate}'s "
-                f"face (spacing {c0 / (2 * f_resolved):.3g} m) resolves the acoustic "
-                f"wavelength only up to {f_resolved:.4g} Hz (two points per wavelength); "
-                "above it the diffuse-field loads are under-integrated: refine the plate mesh "
-                "or limit the band", AcousticResolutionWarning, stacklevel=2)
+            warnings.warn(_under_resolution_message(f.max(), f_resolved, plate, c0),
+                          AcousticResolutionWarning, stacklevel=2)
         bar = Progress(progress, "acoustic transfer", total=f.size, unit="Hz")
         rows = []
         for i, fi in enumerate(f):
-            if field == "normal":
-                s, w = np.zeros((2, 1)), np.ones(1)
-            else:
-                s, w = diffuse_directions(2 * np.pi * fi / c0 * diameter)
-            y = plane_wave_responses(panel, fi, 2 * np.pi * fi / c0 * s, C, plate=plate)
-            rows.append(y * np.sqrt(w))
+            rows.append(_weighted_responses(panel, fi, C, plate, field, c0, diameter))
             bar(i + 1, f.size, float(fi))
-        m = max(r.shape[1] for r in rows)
-        Y = np.zeros((f.size, C.shape[0], m), dtype=complex)
-        for i, r in enumerate(rows):
-            Y[i, :, :r.shape[1]] = r
+        Y = _padded_responses(rows, C.shape[0])
         out = {n: Y[:, cuts[j]:cuts[j + 1]] for j, n in enumerate(names)}
         if "base" in units:
             out["base"] = np.zeros_like(out["w 0"])

@@ -108,9 +108,35 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
     check_in_range("relative_floor", relative_floor, 0.0, 1e-3)
     relative = dict(relative or {})
     gap_widths = dict(gap_widths or {})
+    probe = _probed_outputs(transfer, lo, hi)
+    quantities = _quantities(probe, outputs, velocity, acceleration, relative)
+    _check_gap_widths(gap_widths, relative)
+    units = dict(units or {})
+    slices = np.cumsum([0] + [int(np.shape(probe[q[1]])[1]) for q in quantities])
+    res = integrate_adaptive(_response_factors(transfer, quantities, relative_floor),
+                             spectrum.psd, (lo, hi), breakpoints=spectrum.breakpoints,
+                             tol=tol, points_per_decade=points_per_decade,
+                             max_samples=max_samples, progress=progress,
+                             label="random response")
+    return _random_response_result(res, spectrum, quantities, slices, units, gap_widths,
+                                   (lo, hi), tol)
+
+
+def _probed_outputs(transfer: Callable, lo: float, hi: float) -> Mapping[str, np.ndarray]:
+    """``transfer`` at the geometric middle of the band ``(lo, hi)`` (Hz): the outputs it
+    returns and their shapes, or a TypeError if it returns no dict of arrays."""
     probe = transfer(np.array([np.sqrt(lo * hi)]))
     if not isinstance(probe, Mapping) or not probe:
         raise TypeError(f"transfer must return a non-empty dict of arrays, got {probe!r}")
+    return probe
+
+
+def _quantities(probe: Mapping[str, np.ndarray], outputs, velocity, acceleration,
+                relative: dict) -> list[tuple[str, str, str | None, int]]:
+    """The reported quantities ``(name, a, b, order)``: the transfer output ``a`` (minus
+    ``b`` for a relative quantity, else None) times :math:`(i\\omega)^{order}`, in the order
+    outputs, velocities, accelerations, relative quantities; the names checked against
+    ``probe``."""
     known = set(probe)
     outputs = sorted(known) if outputs is None else _names(outputs, "outputs", known)
     quantities = [(name, name, None, 0) for name in outputs]
@@ -128,14 +154,24 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
                              f"{np.shape(probe[a])} and {np.shape(probe[b])}; they must be "
                              "at the same points")
         quantities.append((name, a, b, 0))
+    return quantities
+
+
+def _check_gap_widths(gap_widths: dict, relative: dict) -> None:
+    """Every gap width names a relative quantity and is > 0 (m)."""
     for name, width in gap_widths.items():
         if name not in relative:
             raise ValueError(f"gap_widths: {name!r} is not a relative quantity (relative = "
                              f"{sorted(relative)!r})")
         check_positive(f"gap_widths[{name!r}]", width, "m")
-    units = dict(units or {})
-    cols = [int(np.shape(probe[q[1]])[1]) for q in quantities]
-    slices = np.cumsum([0] + cols)
+
+
+def _response_factors(transfer: Callable, quantities: list, relative_floor: float
+                      ) -> Callable[[np.ndarray], np.ndarray]:
+    """The response function of :func:`~skfem_narrowgap.launch.sampling.integrate_adaptive`:
+    frequencies (n_f,), Hz, in, the squared magnitudes :math:`\\omega^{2 order} \\sum_q |H_q|^2`
+    of every quantity side by side (n_f, sum of k) out, a relative difference below
+    ``relative_floor`` times the larger output set to zero."""
 
     def factors(f: np.ndarray) -> np.ndarray:
         tr = transfer(f)
@@ -153,10 +189,15 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
             out.append(r * (om**2)[:, None] ** order)
         return np.concatenate(out, axis=1)
 
-    res = integrate_adaptive(factors, spectrum.psd, (lo, hi), breakpoints=spectrum.breakpoints,
-                             tol=tol, points_per_decade=points_per_decade,
-                             max_samples=max_samples, progress=progress,
-                             label="random response")
+    return factors
+
+
+def _random_response_result(res, spectrum, quantities: list, slices: np.ndarray,
+                            units: dict, gap_widths: dict, band: tuple[float, float],
+                            tol: float) -> RandomResponse:
+    """The adaptive integral ``res`` split back into the quantities (columns
+    ``slices[i]:slices[i + 1]``): response PSDs (unit squared per Hz), RMS values and their
+    estimated relative errors, with the units (default ``"m"``) and the input's description."""
     names = [q[0] for q in quantities]
     unit_of = {q[0]: units.get(q[1], "m") + _ORDER_UNIT[q[3]] for q in quantities}
     psd = {n: res.psd[:, None] * res.response[:, slices[i]:slices[i + 1]]
@@ -168,5 +209,5 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
         input_name=getattr(spectrum, "name", type(spectrum).__name__), names=names,
         units=unit_of, psd=psd, rms={n: np.sqrt(v) for n, v in ms.items()},
         rms_error={n: rel[slices[i]:slices[i + 1]] for i, n in enumerate(names)},
-        gap_widths={k: float(v) for k, v in gap_widths.items()}, band=(lo, hi),
+        gap_widths={k: float(v) for k, v in gap_widths.items()}, band=band,
         batches=res.batches, converged=res.converged, tol=float(tol), seconds=res.seconds)

@@ -215,6 +215,35 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
     AdaptiveIntegral
     """
     t0 = time.perf_counter()
+    lo, hi = _checked_band_and_options(band, tol, points_per_decade)
+    bar = Progress(progress, label, unit="samples")
+    F, R, cells = _initial_samples(response, (lo, hi), breakpoints, int(points_per_decade))
+    batches, converged = 1, False
+    bar(batches, None, float(F.size))
+    while True:
+        simpson, err = _cell_simpson_and_error(F, R, psd, cells)
+        value, estimate = simpson.sum(axis=0), err.sum(axis=0)
+        marks = _cells_to_halve(F, R, psd, cells, err, value, estimate, tol)
+        if not marks.any():
+            converged = True
+            break
+        new = _half_cell_midpoints(F, cells[marks])
+        if F.size + new.size > max_samples:
+            warnings.warn(_sample_cap_message(label, F.size, max_samples, value, estimate, tol),
+                          SamplingWarning, stacklevel=3)
+            break
+        F, R, cells = _halved_cells(response, F, R, cells, marks, new)
+        batches += 1
+        bar(batches, None, float(F.size))
+    bar.close()
+    order = np.argsort(F)
+    return AdaptiveIntegral(value, estimate, F[order], R[order], psd(F[order]), batches,
+                            converged, time.perf_counter() - t0)
+
+
+def _checked_band_and_options(band, tol: float, points_per_decade: int) -> tuple[float, float]:
+    """The band ``(low, high)`` (Hz) as floats, after checking it, ``tol`` and
+    ``points_per_decade`` with the messages of :func:`integrate_adaptive`."""
     lo, hi = (float(x) for x in check_positive("band", np.asarray(band, dtype=float), "Hz"))
     if np.shape(band) != (2,) or not lo < hi:
         raise ValueError(f"band must be (low, high) in Hz with 0 < low < high, got {band!r}")
@@ -222,56 +251,83 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
     if isinstance(points_per_decade, bool) or not isinstance(points_per_decade, int | np.integer) \
             or points_per_decade < 2:
         raise ValueError(f"points_per_decade must be an integer >= 2, got {points_per_decade!r}")
-    bar = Progress(progress, label, unit="samples")
-    edges = _initial_cells((lo, hi), breakpoints, int(points_per_decade))
+    return lo, hi
+
+
+def _initial_samples(response: Callable, band: tuple[float, float], breakpoints,
+                     points_per_decade: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The first pass: the frequencies ``F`` (n,), Hz, of the initial cells' ends and
+    geometric midpoints (ends first), their response factors ``R`` (n, k), and the cells
+    (n_c, 3) as indices into ``F`` of (low end, midpoint, high end)."""
+    edges = _initial_cells(band, breakpoints, points_per_decade)
     mids = np.sqrt(edges[:-1] * edges[1:])
     F = np.concatenate([edges, mids])
     order = np.argsort(F)
     R = _checked(response, F[order])[np.argsort(order)]
     n_e = edges.size
     cells = np.stack([np.arange(n_e - 1), n_e + np.arange(n_e - 1), np.arange(1, n_e)], axis=1)
-    batches, converged = 1, False
-    bar(batches, None, float(F.size))
-    while True:
-        f = F[cells]  # (n_c, 3)
-        s = np.stack([psd(f[:, 0] * (1 + INSIDE)), psd(f[:, 1]), psd(f[:, 2] * (1 - INSIDE))],
-                     axis=1)
-        g = s[:, :, None] * R[cells]  # (n_c, 3, k)
-        h = np.log(f[:, 2] / f[:, 0])[:, None]
-        G = g * f[:, :, None]
-        simpson = h / 6 * (G[:, 0] + 4 * G[:, 1] + G[:, 2])
-        err = h / 12 * np.abs(G[:, 0] - 2 * G[:, 1] + G[:, 2])
-        value, estimate = simpson.sum(axis=0), err.sum(axis=0)
-        budget = 2.0 * tol * value
-        open_cols = estimate > budget
-        marks = np.any((err > budget / len(cells)) & open_cols, axis=1)
-        marks |= _resonance_marks(F, R, psd, cells, budget)
-        if not marks.any():
-            converged = True
-            break
-        split = cells[marks]
-        new = np.sqrt(F[split[:, [0, 1]]] * F[split[:, [1, 2]]])  # (m, 2)
-        if F.size + new.size > max_samples:
-            warnings.warn(f"{label}: stopped at {F.size} samples (max_samples = {max_samples})"
-                          f" with the estimated RMS error up to "
-                          f"{np.max(0.5 * estimate / np.where(value > 0, value, 1)):.2g} "
-                          f"(tol = {tol:g}); raise max_samples or tol", SamplingWarning,
-                          stacklevel=3)
-            break
-        idx = F.size + np.arange(new.size).reshape(new.shape)
-        fn = new.ravel()
-        order = np.argsort(fn)
-        Rn = _checked(response, fn[order])[np.argsort(order)]
-        F, R = np.concatenate([F, fn]), np.concatenate([R, Rn])
-        halves = np.concatenate([np.stack([split[:, 0], idx[:, 0], split[:, 1]], axis=1),
-                                 np.stack([split[:, 1], idx[:, 1], split[:, 2]], axis=1)])
-        cells = np.concatenate([cells[~marks], halves])
-        batches += 1
-        bar(batches, None, float(F.size))
-    bar.close()
-    order = np.argsort(F)
-    return AdaptiveIntegral(value, estimate, F[order], R[order], psd(F[order]), batches,
-                            converged, time.perf_counter() - t0)
+    return F, R, cells
+
+
+def _cell_simpson_and_error(F: np.ndarray, R: np.ndarray, psd: Callable, cells: np.ndarray
+                            ) -> tuple[np.ndarray, np.ndarray]:
+    """Per cell and column (n_c, k): Simpson's rule :math:`S_c` in ``u = ln f`` of
+    :math:`G = S R f` and its error estimate :math:`|S_c - T_c|` (module docstring), in the
+    unit of the column squared; the PSD read just inside the cell's ends."""
+    f = F[cells]  # (n_c, 3)
+    s = np.stack([psd(f[:, 0] * (1 + INSIDE)), psd(f[:, 1]), psd(f[:, 2] * (1 - INSIDE))],
+                 axis=1)
+    g = s[:, :, None] * R[cells]  # (n_c, 3, k)
+    h = np.log(f[:, 2] / f[:, 0])[:, None]
+    G = g * f[:, :, None]
+    simpson = h / 6 * (G[:, 0] + 4 * G[:, 1] + G[:, 2])
+    err = h / 12 * np.abs(G[:, 0] - 2 * G[:, 1] + G[:, 2])
+    return simpson, err
+
+
+def _cells_to_halve(F: np.ndarray, R: np.ndarray, psd: Callable, cells: np.ndarray,
+                    err: np.ndarray, value: np.ndarray, estimate: np.ndarray, tol: float
+                    ) -> np.ndarray:
+    """Cells (n_c,) to halve: those with too large a share of the error estimate of a column
+    not yet within its budget (``2 tol`` times its mean square), and those holding a
+    resonance narrower than the cell (:func:`_resonance_marks`)."""
+    budget = 2.0 * tol * value
+    open_cols = estimate > budget
+    marks = np.any((err > budget / len(cells)) & open_cols, axis=1)
+    marks |= _resonance_marks(F, R, psd, cells, budget)
+    return marks
+
+
+def _half_cell_midpoints(F: np.ndarray, split: np.ndarray) -> np.ndarray:
+    """The new frequencies (m, 2), Hz: the geometric midpoints of the lower and upper halves
+    of the cells ``split`` (m, 3)."""
+    return np.sqrt(F[split[:, [0, 1]]] * F[split[:, [1, 2]]])  # (m, 2)
+
+
+def _sample_cap_message(label: str, n_samples: int, max_samples: int, value: np.ndarray,
+                        estimate: np.ndarray, tol: float) -> str:
+    """The :class:`SamplingWarning` text: stopped at ``max_samples``, with the largest
+    estimated relative RMS error of the columns."""
+    return (f"{label}: stopped at {n_samples} samples (max_samples = {max_samples})"
+            f" with the estimated RMS error up to "
+            f"{np.max(0.5 * estimate / np.where(value > 0, value, 1)):.2g} "
+            f"(tol = {tol:g}); raise max_samples or tol")
+
+
+def _halved_cells(response: Callable, F: np.ndarray, R: np.ndarray, cells: np.ndarray,
+                  marks: np.ndarray, new: np.ndarray
+                  ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """One refinement pass: the response at the ``new`` frequencies (m, 2), Hz, in one call,
+    appended to ``F`` and ``R``, and the marked cells replaced by their two halves."""
+    split = cells[marks]
+    idx = F.size + np.arange(new.size).reshape(new.shape)
+    fn = new.ravel()
+    order = np.argsort(fn)
+    Rn = _checked(response, fn[order])[np.argsort(order)]
+    F, R = np.concatenate([F, fn]), np.concatenate([R, Rn])
+    halves = np.concatenate([np.stack([split[:, 0], idx[:, 0], split[:, 1]], axis=1),
+                             np.stack([split[:, 1], idx[:, 1], split[:, 2]], axis=1)])
+    return F, R, np.concatenate([cells[~marks], halves])
 
 
 def _checked(response: Callable, f: np.ndarray) -> np.ndarray:

@@ -231,6 +231,18 @@ _OUTER_COLS = (
     + [(f"xi_{m}_pct", f"ξ {h}") for m, h in _OUTER_MODELS])
 
 
+#: The closing paragraph of the outer-air section: neither face is the real one.
+_OUTER_AIR_CAVEAT = (
+    "Neither face is the real one: the panels had no baffle, and the air the "
+    "gap expels at its edges is air the outer face draws in. The unbaffled face is "
+    "a lower bound of the outer air's mass (Thomson's principle: the free plate's "
+    "half-space flow has the least kinetic energy of all flows with the face's "
+    "velocity; the real one exceeds it by the inertia of the flow gathered into "
+    "the edge slits); the baffled face is larger but no bound, and its radiation "
+    "damping is a monopole's, (kl)² against the (kl)⁴ of a source that moves no "
+    "net volume.")
+
+
 def _outer_air_md(results: dict) -> list[str]:
     """The report's section on Tables I and II with the air outside the gap, six ways."""
     study = results.get("outer_air")
@@ -240,9 +252,19 @@ def _outer_air_md(results: dict) -> list[str]:
     free = study["radiation_unbaffled"]
     t1, t2 = study["table1"], study["table2"]
     ft, fr = free["translating"], free["rotating"]
-    lines = [
+    return [
         "## The air outside the gap: Tables I and II six ways (not the paper's "
         "model)", "",
+        _outer_air_models(rad, ft), "",
+        _outer_air_faces(rad, ft, fr),
+        "", "Table I (translating panel):", "", _table_md(t1, _OUTER_COLS),
+        "Table II (rotating panel):", "", _table_md(t2, _OUTER_COLS),
+        _outer_air_verdict(t1, t2), "", _OUTER_AIR_CAVEAT, ""]
+
+
+def _outer_air_models(rad: dict, ft: dict) -> str:
+    """The paragraph defining the six models of the outer-air tables."""
+    return (
         "*paper*: the model above (series, p = 0 at the open edges). *+ rad.*: plus the "
         "radiation of the panel's outer face into a baffled half space (Rayleigh integral on "
         f"{rad['translating']['n_elements']} x {rad['translating']['n_elements']} BFS "
@@ -264,7 +286,13 @@ def _outer_air_md(results: dict) -> list[str]:
         "gaps, where the flow at the edges is inertial, a potential-flow estimate is about "
         "1.5 h0: docs/theory.rst, “Open-edge end correction”). *both*: the baffled face and "
         "the end correction; *both (unbaffled)*: the unbaffled face and the end correction. "
-        "f: phase resonance (Hz); ξ: complex eigenvalue (%).", "",
+        "f: phase resonance (Hz); ξ: complex eigenvalue (%).")
+
+
+def _outer_air_faces(rad: dict, ft: dict, fr: dict) -> str:
+    """The paragraph on the outer face's radiation mass and resistance, baffled and
+    unbaffled."""
+    return (
         f"Radiation mass of the translating panel's face {rad['translating']['radiation_mass']:.4g}"
         f" kg baffled, {ft['radiation_mass']:.4g} kg unbaffled (panel 2.516 kg; the free "
         f"plate's added-mass coefficient {ft['added_mass_coefficient']:.4g}, DNV's table "
@@ -278,14 +306,17 @@ def _outer_air_md(results: dict) -> list[str]:
         f"{rad['translating']['series_bound']:.0e}, {rad['rotating']['series_bound']:.0e}); "
         "the unbaffled face's radiation resistance is "
         f"{ft['resistance_ratio']:.1e} and {fr['resistance_ratio']:.1e} times the baffled "
-        "face's.",
-        "", "Table I (translating panel):", "", _table_md(t1, _OUTER_COLS),
-        "Table II (rotating panel):", "", _table_md(t2, _OUTER_COLS)]
+        "face's.")
+
+
+def _outer_air_verdict(t1: list[dict], t2: list[dict]) -> str:
+    """The paragraph on what the outer air closes of the difference with experiment,
+    and what it does not."""
     d1 = {r["h0_mm"]: r for r in t1}
     d2 = {r["h0_mm"]: r for r in t2}
     wide, narrow = d1[max(d1)], d1[min(d1)]
     lo2, hi2 = d2[min(d2)], d2[max(d2)]
-    lines.append(
+    return (
         "**What closes the difference and what does not.** For the translating panel the "
         "outer air closes most of the difference where the gap is wide (at "
         f"{wide['h0_mm']:g} mm {wide['f_paper_diff_pct']:+.1f} % becomes "
@@ -311,15 +342,6 @@ def _outer_air_md(results: dict) -> list[str]:
         "on its stated 2.96 Hz vacuum frequency, which its stated springs contradict "
         "(10.4 Hz; docs/corrections.rst item 4) and which, if it was measured in air, "
         "already holds part of the outer air's inertia.")
-    lines += ["", "Neither face is the real one: the panels had no baffle, and the air the "
-              "gap expels at its edges is air the outer face draws in. The unbaffled face is "
-              "a lower bound of the outer air's mass (Thomson's principle: the free plate's "
-              "half-space flow has the least kinetic energy of all flows with the face's "
-              "velocity; the real one exceeds it by the inertia of the flow gathered into "
-              "the edge slits); the baffled face is larger but no bound, and its radiation "
-              "damping is a monopole's, (kl)² against the (kl)⁴ of a source that moves no "
-              "net volume."]
-    return lines + [""]
 
 
 def _drop(rows: list[dict], model: str = "both") -> str:

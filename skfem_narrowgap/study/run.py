@@ -220,6 +220,88 @@ def _lost(key: str, params: dict, exc: BaseException) -> dict:
                                                             exc.__traceback__))}
 
 
+def _records_done_before(study: Study, keys: list[str], store: ResultStore | None,
+                         request: dict) -> list[dict | None]:
+    """The record of each point found done in ``store`` (None: to compute); writes the study."""
+    records: list[dict | None] = [None] * len(keys)
+    if store is not None:
+        store.write_study({"name": study.name, "request": request,
+                           "points": [{"point": i, "key": k, "params": p} for i, (k, p)
+                                      in enumerate(zip(keys, study.points, strict=True))]})
+        for i, k in enumerate(keys):
+            records[i] = store.load(k)
+    return records
+
+
+def _start_report(study: Study, progress: ProgressLike, total: int, skipped: int,
+                  n_todo: int) -> Progress:
+    """The progress report of the run, noting the points done in an earlier run."""
+    label = "study" if study.name == "study" else f"study {study.name!r}"
+    report = Progress(progress, label, total=total, unit="s left")
+    if skipped:
+        report.note(f"{skipped} of {total} points done in an earlier run, "
+                    f"{n_todo} to compute")
+    return report
+
+
+@dataclass
+class _Finish:
+    """What happens to each finished point: stored, recorded, reported (called once per point)."""
+
+    store: ResultStore | None
+    request: dict
+    records: list[dict | None]
+    report: Progress
+    total: int
+    skipped: int
+    n_todo: int
+    arrays: dict[str, dict] = field(init=False, default_factory=dict)
+    count: int = field(init=False, default=0)
+    t_run: float = field(init=False, default_factory=time.perf_counter)
+
+    def __call__(self, i: int, outcome: dict) -> None:
+        self.count += 1
+        if self.store is not None:
+            if outcome["status"] == "done":
+                self.store.write_done(outcome, self.request)
+            else:
+                self.store.write_failed(outcome, self.request)
+        if outcome["status"] == "done" and self.store is None:
+            self.arrays[outcome["key"]] = outcome.get("arrays") or {}
+        self.records[i] = {k: v for k, v in outcome.items() if k != "arrays"}
+        if outcome["status"] != "done":
+            self.report.note(f"point {i} {outcome['params']} failed: "
+                             f"{outcome['error_type']}: {outcome['error']}")
+        left = (time.perf_counter() - self.t_run) / self.count * (self.n_todo - self.count)
+        self.report(self.skipped + self.count, self.total, left)
+
+
+def _run_on_pool(pool: Executor, study: Study, keys: list[str], todo: list[int],
+                 finish: _Finish) -> None:
+    """Submit the points ``todo`` to ``pool`` and finish each as it completes; on an
+    interruption or error, cancel the ones not started."""
+    dask = type(pool).__module__.split(".")[0] == "distributed"
+    if dask or isinstance(pool, ProcessPoolExecutor):
+        _check_picklable(study)
+    # Dask: a new task per submission (pure=False), so that a re-run on the same
+    # client does not get the erred result of an earlier attempt back
+    extra = {"pure": False} if dask else {}
+    futures = {pool.submit(run_point, study.build, study.task, study.points[i],
+                           keys[i], **extra): i for i in todo}
+    try:
+        for fut in as_completed(futures):
+            i = futures[fut]
+            try:
+                outcome = fut.result()
+            except Exception as exc:  # the task never returned: a lost worker
+                outcome = _lost(keys[i], study.points[i], exc)
+            finish(i, outcome)
+    except BaseException:
+        for fut in futures:
+            fut.cancel()
+        raise
+
+
 def run_study(study: Study, out: str | PathLike | None = None, *,
               executor: Executor | None = None, workers: int | None = None,
               scheduler: str | None = None, progress: ProgressLike = None,
@@ -268,66 +350,17 @@ def run_study(study: Study, out: str | PathLike | None = None, *,
     request = study.request()
     store = None if out is None else ResultStore(out)
     keys = study.keys
-    records: list[dict | None] = [None] * len(keys)
-    if store is not None:
-        store.write_study({"name": study.name, "request": request,
-                           "points": [{"point": i, "key": k, "params": p} for i, (k, p)
-                                      in enumerate(zip(keys, study.points, strict=True))]})
-        for i, k in enumerate(keys):
-            records[i] = store.load(k)
+    records = _records_done_before(study, keys, store, request)
     todo = [i for i, r in enumerate(records) if r is None]
     skipped = len(keys) - len(todo)
-    label = "study" if study.name == "study" else f"study {study.name!r}"
-    report = Progress(progress, label, total=len(keys), unit="s left")
-    if skipped:
-        report.note(f"{skipped} of {len(keys)} points done in an earlier run, "
-                    f"{len(todo)} to compute")
-    arrays: dict[str, dict] = {}
-    count = 0
-    t_run = time.perf_counter()
-
-    def finish(i: int, outcome: dict) -> None:
-        nonlocal count
-        count += 1
-        if store is not None:
-            if outcome["status"] == "done":
-                store.write_done(outcome, request)
-            else:
-                store.write_failed(outcome, request)
-        if outcome["status"] == "done" and store is None:
-            arrays[outcome["key"]] = outcome.get("arrays") or {}
-        records[i] = {k: v for k, v in outcome.items() if k != "arrays"}
-        if outcome["status"] != "done":
-            report.note(f"point {i} {outcome['params']} failed: {outcome['error_type']}: "
-                        f"{outcome['error']}")
-        left = (time.perf_counter() - t_run) / count * (len(todo) - count)
-        report(skipped + count, len(keys), left)
-
+    report = _start_report(study, progress, len(keys), skipped, len(todo))
+    finish = _Finish(store, request, records, report, len(keys), skipped, len(todo))
     with _executor(executor, workers, scheduler) as pool:
         if pool is None:
             for i in todo:
                 finish(i, run_point(study.build, study.task, study.points[i], keys[i]))
         elif todo:
-            dask = type(pool).__module__.split(".")[0] == "distributed"
-            if dask or isinstance(pool, ProcessPoolExecutor):
-                _check_picklable(study)
-            # Dask: a new task per submission (pure=False), so that a re-run on the same
-            # client does not get the erred result of an earlier attempt back
-            extra = {"pure": False} if dask else {}
-            futures = {pool.submit(run_point, study.build, study.task, study.points[i],
-                                   keys[i], **extra): i for i in todo}
-            try:
-                for fut in as_completed(futures):
-                    i = futures[fut]
-                    try:
-                        outcome = fut.result()
-                    except Exception as exc:  # the task never returned: a lost worker
-                        outcome = _lost(keys[i], study.points[i], exc)
-                    finish(i, outcome)
-            except BaseException:
-                for fut in futures:
-                    fut.cancel()
-                raise
+            _run_on_pool(pool, study, keys, todo, finish)
     report.close()
     return StudyResult(study, None if store is None else store.directory, records,
-                       count, skipped, time.perf_counter() - t0, arrays)
+                       finish.count, skipped, time.perf_counter() - t0, finish.arrays)
