@@ -21,8 +21,9 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fe.face import Face
+from ..fe.points import as_points
 
-__all__ = ["Structure", "check_structure", "REQUIRED"]
+__all__ = ["Structure", "AssembledStructure", "check_structure", "REQUIRED"]
 
 
 @runtime_checkable
@@ -73,6 +74,59 @@ class Structure(Protocol):
     def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
         """The springs to the base at points that K holds: points (2, k), m, and
         stiffnesses (k,), N/m (a launch analysis reports their forces)."""
+
+
+class AssembledStructure:
+    """What the structures with matrices assembled once share (SkfemStructure, SolidFace,
+    RigidBody): a subclass sets ``_K``, ``_M`` (csr: N/m, kg per unit DOF), ``face``,
+    ``name`` and ``where`` (the face, for messages) and gives ``dofs_for`` and
+    ``rigid_translation``; the matrices never change (``revision`` 0) and K holds no springs
+    to the base at points."""
+
+    name: str = "structure"
+
+    @property
+    def where(self) -> str:
+        """The face, as error messages name it."""
+        return f"the face of {self.name}"
+
+    @property
+    def ndofs(self) -> int:
+        """Number of DOFs."""
+        return self._K.shape[0]
+
+    @property
+    def revision(self) -> int:
+        """The matrices never change after construction: 0."""
+        return 0
+
+    def stiffness(self) -> sp.csr_matrix:
+        """K (N/m per unit DOF)."""
+        return self._K
+
+    def mass(self) -> sp.csr_matrix:
+        """M (kg per unit DOF)."""
+        return self._M
+
+    def normal_displacement(self, points, *, name: str = "points") -> sp.csr_matrix:
+        """Matrix (k, ndofs): ``w`` (m) at ``points`` (m) on the face."""
+        return self.face.probes(points, name, self.where)
+
+    def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
+        """No springs to the base at points: ``(zeros((2, 0)), zeros(0))``."""
+        return np.zeros((2, 0)), np.zeros(0)
+
+    def point_support_dofs(self, point_supports) -> list[np.ndarray]:
+        """For ``dofs_for``: the DOF of ``w`` at the face vertex nearest each point (m) of
+        ``point_supports`` (:meth:`Face.point_dof <skfem_narrowgap.fe.face.Face.point_dof>`:
+        off the face an error, far from a vertex a warning at the caller of ``dofs_for``)."""
+        points = as_points("point_supports", list(point_supports)) if len(point_supports) \
+            else np.zeros((2, 0))
+        out = []
+        for j, xy in enumerate(points.T):  # a loop, not a comprehension: the stacklevel
+            out.append(np.array([self.face.point_dof(xy, f"point_supports[{j}]", self.where,
+                                                     stacklevel=3)]))
+        return out
 
 
 #: the members every structure has (:func:`check_structure`)

@@ -16,7 +16,7 @@ import skfem
 from skfem import Basis
 
 from ..fe.face import Face, portable_element, rebuilt_element
-from ..fe.points import as_points
+from .contract import AssembledStructure
 
 __all__ = ["SkfemStructure", "CONDITIONS", "structure_matrix"]
 
@@ -46,7 +46,7 @@ def structure_matrix(name: str, A, basis: skfem.CellBasis) -> sp.csr_matrix:
     return A
 
 
-class SkfemStructure:
+class SkfemStructure(AssembledStructure):
     r"""A structure written in scikit-fem: its basis, stiffness and mass, and which field is
     the normal displacement ``w`` (m, +z of the gap plane).
 
@@ -108,6 +108,11 @@ class SkfemStructure:
         self.face = Face(self.w_basis, trace)
         self._rigid = None if rigid is None else self._check_rigid(rigid)
 
+    @property
+    def where(self) -> str:
+        """The structure's mesh, as error messages name it."""
+        return f"the mesh of {self.name}"
+
     def __getstate__(self) -> dict:
         """The state to pickle: the bases as their mesh, element
         (:func:`~skfem_narrowgap.fe.face.portable_element`: a global element as its class)
@@ -132,32 +137,6 @@ class SkfemStructure:
             raise ValueError(f"rigid must be a finite DOF vector of shape ({self.ndofs},), got "
                              f"shape {r.shape}")
         return r
-
-    @property
-    def ndofs(self) -> int:
-        """Number of DOFs."""
-        return self.basis.N
-
-    @property
-    def revision(self) -> int:
-        """The matrices never change after construction: 0."""
-        return 0
-
-    def stiffness(self) -> sp.csr_matrix:
-        """K (N/m per unit DOF)."""
-        return self._K
-
-    def mass(self) -> sp.csr_matrix:
-        """M (kg per unit DOF)."""
-        return self._M
-
-    def normal_displacement(self, points, *, name: str = "points") -> sp.csr_matrix:
-        """Matrix (k, ndofs): ``w`` (m) at ``points`` (m)."""
-        return self.face.probes(points, name, f"the mesh of {self.name}")
-
-    def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
-        """No springs to the base at points: ``(zeros((2, 0)), zeros(0))``."""
-        return np.zeros((2, 0)), np.zeros(0)
 
     def rigid_translation(self) -> np.ndarray:
         """The DOF vector of ``w = 1`` m (module docstring: ``rigid``)."""
@@ -204,11 +183,7 @@ class SkfemStructure:
                 w = local.all("u") if "u" in local.nodal or "u" in local.facet else \
                     local.all()
                 out.append(self.w_indices[w])
-        points = as_points("point_supports", list(point_supports)) if len(point_supports) \
-            else np.zeros((2, 0))
-        where = f"the mesh of {self.name}"
-        out += [np.array([self.face.point_dof(xy, f"point_supports[{j}]", where, stacklevel=2)])
-                for j, xy in enumerate(points.T)]
+        out += self.point_support_dofs(point_supports)
         return np.unique(np.concatenate(out)).astype(int)
 
     def __repr__(self) -> str:

@@ -22,11 +22,12 @@ from skfem import Basis, ElementQuad1, ElementTriP1, MeshQuad1, MeshTri1
 
 from .._checks import check_finite, check_positive
 from ..fe.face import Face
+from .contract import AssembledStructure
 
 __all__ = ["RigidBody"]
 
 
-class RigidBody:
+class RigidBody(AssembledStructure):
     r"""A rigid body on springs whose face bounds a gap (module docstring).
 
     Parameters
@@ -84,27 +85,6 @@ class RigidBody:
     def ndofs(self) -> int:
         """1 (heave) or 3 (heave and two rotations)."""
         return self._K.shape[0]
-
-    @property
-    def revision(self) -> int:
-        """The matrices never change: 0."""
-        return 0
-
-    def stiffness(self) -> sp.csr_matrix:
-        """``diag(k, k_alpha, k_beta)`` (N/m, N m/rad)."""
-        return self._K
-
-    def mass(self) -> sp.csr_matrix:
-        """``diag(m, I_alpha, I_beta)`` (kg, kg m^2)."""
-        return self._M
-
-    def normal_displacement(self, points, *, name: str = "points") -> sp.csr_matrix:
-        """Matrix (k, ndofs): ``w`` (m) at ``points`` (m) on the face."""
-        return self.face.probes(points, name, f"the face of {self.name}")
-
-    def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
-        """No springs to the base at points: ``(zeros((2, 0)), zeros(0))``."""
-        return np.zeros((2, 0)), np.zeros(0)
 
     def rigid_translation(self) -> np.ndarray:
         """Heave 1 m, no rotation."""

@@ -51,7 +51,7 @@ from skfem.quadrature import get_quadrature
 from .._checks import check_positive
 from ..fe.boundary_face import FACE_MESH_TYPES, planar_face_mesh, trace_by_location
 from ..fe.face import Face
-from ..fe.points import as_points
+from .contract import AssembledStructure
 from .custom import structure_matrix
 
 __all__ = ["SolidFace", "CONDITIONS", "FACE_ELEMENTS"]
@@ -134,7 +134,7 @@ def _check_mesh(mesh) -> None:
                         f"{type(mesh).__name__}")
 
 
-class SolidFace:
+class SolidFace(AssembledStructure):
     r"""A 3-D linear elastic solid whose planar face ``z = const`` bounds the gap (module
     docstring); ``w = u_z`` on that face.
 
@@ -270,36 +270,15 @@ class SolidFace:
 
     # ------------------------------------------------------------------ the contract
     @property
-    def ndofs(self) -> int:
-        """Number of DOFs (3 per displacement node)."""
-        return self._K.shape[0]
-
-    @property
-    def revision(self) -> int:
-        """The matrices never change after construction: 0."""
-        return 0
-
-    def stiffness(self) -> sp.csr_matrix:
-        """K (N/m per unit DOF)."""
-        return self._K
-
-    def mass(self) -> sp.csr_matrix:
-        """M (kg per unit DOF)."""
-        return self._M
-
-    def normal_displacement(self, points, *, name: str = "points") -> sp.csr_matrix:
-        """Matrix (k, ndofs): ``w = u_z`` (m) at ``points`` (m, (x, y) on the face)."""
-        return self.face.probes(points, name, f"the face {self.face_name!r} of {self.name}")
+    def where(self) -> str:
+        """The face, as error messages name it."""
+        return f"the face {self.face_name!r} of {self.name}"
 
     def rigid_translation(self) -> np.ndarray:
         """``u_z = 1`` m everywhere, ``u_x = u_y = 0``."""
         r = np.zeros(self.ndofs)
         r[self.uz_dofs] = 1.0
         return r
-
-    def base_springs(self) -> tuple[np.ndarray, np.ndarray]:
-        """No springs to the base at points: ``(zeros((2, 0)), zeros(0))``."""
-        return np.zeros((2, 0)), np.zeros(0)
 
     def dofs_for(self, conditions: dict, point_supports=()) -> np.ndarray:
         """The DOFs to eliminate: ``{boundary name: "clamped" | "simply_supported" | "w" |
@@ -329,11 +308,7 @@ class SolidFace:
                     raise ValueError(f"{boundary!r} cannot be simply supported: {simple} "
                                      "(hold u_z only with 'w')")
                 out.append(simple)
-        points = as_points("point_supports", list(point_supports)) if len(point_supports) \
-            else np.zeros((2, 0))
-        where = f"the face {self.face_name!r} of {self.name}"
-        out += [np.array([self.face.point_dof(xy, f"point_supports[{j}]", where, stacklevel=2)])
-                for j, xy in enumerate(points.T)]
+        out += self.point_support_dofs(point_supports)
         return np.unique(np.concatenate(out)).astype(int)
 
     def __repr__(self) -> str:
