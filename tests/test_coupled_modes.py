@@ -1,15 +1,15 @@
-"""Complex eigenmodes of plates coupled to a gap (eigen.py).
+"""Complex eigenmodes of plates coupled to a gap (skfem_narrowgap.coupled.modes).
 
-References, all independent of eigen.py:
+References, all independent of coupled/modes.py:
 
 * the rigid panel: a stiff plate on four corner springs against ``RigidPanel`` (a scalar root
-  of K - omega^2 m - Z(omega), rigid.py) with Z from ``RigidGapFE`` on the same gap (tight)
+  of K - omega^2 m - Z(omega), reference/rigid.py) with Z from ``RigidGapFE`` on the same gap (tight)
   and from the Fourier series ``translating_panel_force`` (FE discretization, O(h^2));
   rotations at sqrt(3) times the heave in vacuum (m lx^2/3 against K lx^2);
 * two identical stacked plates, derived: the in-phase mode does not squeeze the gap (the
   vacuum mode exactly); the anti-phase mode opens the gap by 2 w, doubling the pressure, i.e.
   one plate of half mass and half bending stiffness over a wall;
-* the harmonic response (coupled.py's solve at real frequencies): peak, half-power bandwidth
+* the harmonic response (the coupled panel's solve at real frequencies): peak, half-power bandwidth
   and -90 degree phase of the driving-point receptance against f and xi;
 * the defining equations: the pressure of a mode is GapFE's own solution for its motion at
   the complex eigenfrequency, and the plate rows balance; unit mean-square normalization

@@ -1,4 +1,4 @@
-"""Requests of coupled_modes that used to run for minutes: they answer, or refuse at once.
+"""Requests of coupled_modes that could run for minutes: they answer, or refuse at once.
 
 References: the default request's roots (a second, independent run of the search with
 another reduction size must land on the same roots) and the discretization's own highest
