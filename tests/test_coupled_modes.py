@@ -3,8 +3,8 @@
 References, all independent of coupled/modes.py:
 
 * the rigid panel: a stiff plate on four corner springs against ``RigidPanel`` (a scalar root
-  of K - omega^2 m - Z(omega), reference/rigid.py) with Z from ``RigidGapFE`` on the same gap (tight)
-  and from the Fourier series ``translating_panel_force`` (FE discretization, O(h^2));
+  of K - omega^2 m - Z(omega), reference/rigid.py) with Z from ``RigidGapFE`` on the same gap
+  (tight) and from the Fourier series ``translating_panel_force`` (FE discretization, O(h^2));
   rotations at sqrt(3) times the heave in vacuum (m lx^2/3 against K lx^2);
 * two identical stacked plates, derived: the in-phase mode does not squeeze the gap (the
   vacuum mode exactly); the anti-phase mode opens the gap by 2 w, doubling the pressure, i.e.
