@@ -81,8 +81,8 @@ _EXPORTS = {
     "PointForce": "coupled.loads",
     "OuterPressure": "coupled.loads",
     "BaseMotion": "coupled.loads",
-    "HarmonicResponse": "coupled.results",
-    "CoupledModes": "coupled.results",
+    "HarmonicResponse": "coupled.harmonic_result",
+    "CoupledModes": "coupled.modes_result",
     "coupled_modes": "coupled.modes",
     "write_modes": "io.export",
     "write_response": "io.export",
@@ -112,11 +112,12 @@ _EXPORTS = {
 
 if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/test_public_api.py)
     from ._checks import ModelValidityWarning
+    from .coupled.harmonic_result import HarmonicResponse
     from .coupled.loads import BaseMotion, OuterPressure, PointForce
     from .coupled.modes import coupled_modes
+    from .coupled.modes_result import CoupledModes
     from .coupled.panel import CoupledPanel
     from .coupled.radiation_terms import OuterRadiation
-    from .coupled.results import CoupledModes, HarmonicResponse
     from .coupled.stack import HoldDowns, PanelStack
     from .fe.face import Face
     from .fe.gap import GapFE

@@ -1,7 +1,7 @@
 """Plain-text tables, CSV files and JSON-ready dicts of result columns (numpy + stdlib only).
 
-The result objects (:class:`~skfem_narrowgap.coupled.results.CoupledModes`,
-:class:`~skfem_narrowgap.coupled.results.HarmonicResponse`,
+The result objects (:class:`~skfem_narrowgap.coupled.modes_result.CoupledModes`,
+:class:`~skfem_narrowgap.coupled.harmonic_result.HarmonicResponse`,
 :class:`~skfem_narrowgap.reference.rigid.RigidPanelResponse`) describe themselves with these
 helpers; the module imports nothing else from the package.
 

@@ -26,8 +26,8 @@ from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, Functional,
 
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
+from skfem_narrowgap.coupled.modes_result import CoupledModes
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.coupled.results import CoupledModes
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.material import PlateMaterial
 from skfem_narrowgap.fe.mesh import rectangle_mesh

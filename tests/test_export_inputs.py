@@ -15,9 +15,10 @@ import numpy as np
 import pytest
 from skfem import MeshQuad1
 
+from skfem_narrowgap.coupled.harmonic_result import HarmonicResponse
 from skfem_narrowgap.coupled.loads import PointForce
+from skfem_narrowgap.coupled.modes_result import CoupledModes
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.coupled.results import CoupledModes, HarmonicResponse
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.fe.mesh import rectangle_mesh
 from skfem_narrowgap.fe.plate import Plate

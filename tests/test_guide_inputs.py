@@ -7,7 +7,7 @@ import inspect
 import re
 from pathlib import Path
 
-from skfem_narrowgap.coupled.results import CoupledModes
+from skfem_narrowgap.coupled.modes_result import CoupledModes
 from skfem_narrowgap.fe.gap import GapFE
 from skfem_narrowgap.io.export import write_modes
 from skfem_narrowgap.physics.gas import PAPER_AIR, air

@@ -40,20 +40,20 @@ generalized added mass at unit mean-square displacement. The matrices are assemb
 gap width; a pressure changes only the complex scalars
 (:meth:`~skfem_narrowgap.coupled.panel.CoupledPanel.with_gap_parameters`).
 
-What it shows. At 10 mm the panel moves smoothly from 10.2 Hz (22 kg of air) at 1 atm to
-its vacuum frequency of 33.1 Hz, its damping ratio staying between 3.3 % and 4.3 %. At 3 mm
-the story is dramatic: at 1 atm the mode is at 5.4 Hz with 24 % damping (84 kg of air); as
-the air thins the damping ratio climbs to 89 % at 4.7 kPa and reaches 1 near 3.3 kPa. There
-this branch of the mode becomes *overdamped*: its roots reach the imaginary axis and the
-panel creeps back without vibrating (at 3.2 kPa no oscillatory root has the fundamental's
-shape: :func:`~skfem_narrowgap.paper.flexible_panel.first_mode` raises
-:class:`~skfem_narrowgap.coupled.results.OverdampedModeError`, which the script catches). Below, the
-gas spring takes over: the air can no longer leave the gap within a period, and the
-fundamental shape vibrates on its stiffness, at 153 Hz at 2.2 kPa (22 % damping; a negative
-added mass, i.e. a stiffening), far above the vacuum frequency, falling back towards it,
-still 25 % above at 100 Pa. From 215 Pa downwards the 3 mm gap has Kn > 0.01, outside the
-model's no-slip range (dotted in the figure); the 10 mm gap stays inside it down to 100 Pa
-(its limit is 64 Pa).
+What it shows. At 10 mm the panel moves smoothly from 10.2 Hz (22 kg of air) at 1 atm to its
+vacuum frequency of 33.1 Hz, its damping ratio staying between 3.3 % and 4.3 %. At 3 mm the
+story is dramatic: at 1 atm the mode is at 5.4 Hz with 24 % damping (84 kg of air); as the
+air thins the damping ratio climbs to 89 % at 4.7 kPa and reaches 1 near 3.3 kPa. There this
+branch of the mode becomes *overdamped*: its roots reach the imaginary axis and the panel
+creeps back without vibrating (at 3.2 kPa no oscillatory root has the fundamental's shape:
+:func:`~skfem_narrowgap.paper.flexible_panel.first_mode` raises
+:class:`~skfem_narrowgap.coupled.modes_result.OverdampedModeError`, which the script
+catches). Below, the gas spring takes over: the air can no longer leave the gap within a
+period, and the fundamental shape vibrates on its stiffness, at 153 Hz at 2.2 kPa (22 %
+damping; a negative added mass, i.e. a stiffening), far above the vacuum frequency, falling
+back towards it, still 25 % above at 100 Pa. From 215 Pa downwards the 3 mm gap has Kn >
+0.01, outside the model's no-slip range (dotted in the figure); the 10 mm gap stays inside it
+down to 100 Pa (its limit is 64 Pa).
 
 With slip (dashed in the figure) nothing changes on the pad (Kn = 2e-5: the frequencies
 agree to 1e-4). High in the ascent the slip matters for the damping, not for the frequency:
@@ -86,7 +86,7 @@ from pathlib import Path
 
 import numpy as np
 
-from skfem_narrowgap.coupled.results import OverdampedModeError
+from skfem_narrowgap.coupled.modes_result import OverdampedModeError
 from skfem_narrowgap.fe.vacuum import vacuum_modes
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, first_mode, panel_system
 from skfem_narrowgap.physics.gas import air

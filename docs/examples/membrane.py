@@ -47,7 +47,7 @@ a 3-sigma closure of 16 % of the 2 mm gap.
 
 Results (module level): ``membrane`` (the structure), ``vacuum_hz`` and ``bessel_hz``
 (Hz, the lowest six modes), ``panel`` (the :class:`~skfem_narrowgap.coupled.panel.CoupledPanel`),
-``modes`` (:class:`~skfem_narrowgap.coupled.results.CoupledModes`), ``dispersion_roots``
+``modes`` (:class:`~skfem_narrowgap.coupled.modes_result.CoupledModes`), ``dispersion_roots``
 (complex rad/s, the scalar equation's root for each coupled mode), ``frequencies`` and
 ``receptance`` (Hz; m/N at ``force_point``), ``vibration`` (the
 :class:`~skfem_narrowgap.launch.results.RandomResponse`).

@@ -2,11 +2,12 @@
 air as operator terms, harmonic response and complex modes. SI units, ``exp(i omega t)``."""
 
 from .blocks import Block, BlockBase, LossFactor, SpringLinks
+from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce
 from .modes import coupled_modes
+from .modes_result import CoupledModes
 from .panel import CoupledPanel
 from .radiation_terms import OuterRadiation
-from .results import CoupledModes, HarmonicResponse
 from .stack import HoldDowns, PanelStack
 from .system import CoupledSystem
 

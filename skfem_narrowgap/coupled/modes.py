@@ -74,8 +74,8 @@ from ..solvers.nep import (
     refine_eigenpair,
 )
 from ..solvers.progress import Progress, ProgressLike
+from .modes_result import CoupledModes
 from .reduction import DENSE_STRUCTURE_LIMIT, VacuumReduction
-from .results import CoupledModes
 from .system import CoupledSystem
 
 __all__ = ["coupled_modes", "LOWERING_BOUND"]

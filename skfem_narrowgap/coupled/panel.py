@@ -58,8 +58,8 @@ from ..solvers.progress import ProgressLike
 from ..structures.contract import Structure, check_structure
 from . import response
 from .gap_block import GapBlock
+from .harmonic_result import HarmonicResponse
 from .layout import fixed_dofs
-from .results import HarmonicResponse
 from .system import CoupledSystem, outer_air_list
 
 __all__ = ["CoupledPanel", "outer_air_list"]

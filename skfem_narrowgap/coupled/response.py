@@ -4,7 +4,7 @@ outputs of a frequency sweep on the panel's split operator.
 SI units, time dependence ``exp(i omega t)``; w positive in +z. The sweep itself is
 :func:`skfem_narrowgap.solvers.harmonic.sweep` (matrices only); this module turns the panel's
 loads (:mod:`~skfem_narrowgap.coupled.loads`) and points into vectors and probe matrices, and
-the sweep's solutions into a :class:`~skfem_narrowgap.coupled.results.HarmonicResponse`.
+the sweep's solutions into a :class:`~skfem_narrowgap.coupled.harmonic_result.HarmonicResponse`.
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
 from ..solvers.rom import DEFAULT_TOL, reduced_sweep
+from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
-from .results import HarmonicResponse
 
 if TYPE_CHECKING:
     from .system import CoupledSystem

@@ -37,8 +37,8 @@ import numpy as np
 import skfem
 from meshio.xdmf import TimeSeriesWriter
 
+from ..coupled.harmonic_result import HarmonicResponse
 from ..coupled.modes import CoupledModes
-from ..coupled.results import HarmonicResponse
 from ..coupled.stack import PanelStack
 from ..coupled.system import CoupledSystem
 from ..fe.gap import GapFE

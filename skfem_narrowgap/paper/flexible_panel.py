@@ -24,8 +24,8 @@ from collections.abc import Callable, Iterable
 import numpy as np
 
 from ..coupled.modes import coupled_modes
+from ..coupled.modes_result import OverdampedModeError
 from ..coupled.panel import CoupledPanel
-from ..coupled.results import OverdampedModeError
 from ..fe.gap import GapFE
 from ..fe.material import PlateMaterial
 from ..fe.mesh import rectangle_mesh

@@ -131,7 +131,7 @@ class Modes:
     Notes
     -----
     One row per mode, the columns of :meth:`CoupledModes.to_csv
-    <skfem_narrowgap.coupled.results.CoupledModes.to_csv>`: ``mode`` (0 the lowest),
+    <skfem_narrowgap.coupled.modes_result.CoupledModes.to_csv>`: ``mode`` (0 the lowest),
     ``frequency_hz`` (``|omega| / 2 pi``), ``damped_frequency_hz``, ``damping_ratio``
     (``Im omega / |omega|``, not %), ``added_mass_kg``, ``vacuum_frequency_hz``, ...,
     ``omega_re_rad_s``, ``omega_im_rad_s`` (``exp(i omega t)``: Im > 0 decays).
