@@ -192,12 +192,6 @@ class CoupledSystem(SharedCopy):
         self.coupling = (sp.vstack(self.couplings).tocsr() if self.couplings else
                          sp.csr_matrix((0, self.n_plate)))  # in vacuum
 
-    @property
-    def joined(self) -> bool:
-        """True when a block's stiffness joins the structures (springs between them): their
-        vacuum modes are then those of all structures together."""
-        return any(b.structure_stiffness(self) is not None for b in self.blocks)
-
     def _radiation_block(self, spec) -> RadiationBlock:
         """The radiating face ``spec`` (an :class:`OuterRadiation`) on its plate."""
         if not isinstance(spec, OuterRadiation):
@@ -257,10 +251,14 @@ class CoupledSystem(SharedCopy):
             return sp.block_diag(blocks, format="csr") if blocks else sp.csr_matrix((0, 0))
 
         K = plates(self.stiffness_matrices)
+        #: True when a block's stiffness joins the structures (springs between them): their
+        #: vacuum modes are then those of all structures together
+        self.joined = False
         for b in self.blocks:
             extra = b.structure_stiffness(self)
             if extra is not None:
                 K = K + extra
+                self.joined = True
         #: the K term's matrix (n, n): the plates' stiffness and the blocks' springs, N/m
         self.operator_stiffness = embed(K, 0, n) if npd else sp.csr_matrix((n, n))
         terms = [Term("K", self.operator_stiffness, constant(1.0)),

@@ -110,6 +110,7 @@ class Face:
                                  f"shape {trace.shape}")
         self.values, self.trace = values, trace
         self._vertex_dofs: np.ndarray | None = None
+        self._area: sp.csr_matrix | None = None
 
     def __getstate__(self) -> dict:
         """The state to pickle: the values' arrays and the element as
@@ -123,7 +124,7 @@ class Face:
         mesh = state["mesh"]
         self.values = QuadratureValues(mesh, element, state["quadrature"],
                                        Basis(mesh, element, intorder=1), *state["arrays"])
-        self.trace, self._vertex_dofs = state["trace"], None
+        self.trace, self._vertex_dofs, self._area = state["trace"], None, None
 
     # ------------------------------------------------------------------ layout
     @property
@@ -230,7 +231,12 @@ class Face:
 
     def area_matrix(self) -> sp.csr_matrix:
         """``int w w' dA`` (m^2) on the structure's DOFs (the mass matrix of a unit mass per
-        area on the face)."""
+        area on the face); assembled once."""
+        if self._area is None:
+            self._area = self._assemble_area()
+        return self._area
+
+    def _assemble_area(self) -> sp.csr_matrix:
         qv = self.values
         local = np.einsum("ieq,jeq,eq->ije", qv.values, qv.values, qv.dx)
         dofs = qv.dof_basis.element_dofs
