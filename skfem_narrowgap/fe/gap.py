@@ -16,14 +16,9 @@ and C = int W v are real, frequency-independent matrices assembled once; B(s) an
 scalars. Dividing by ``h0 B`` gives eq. (13)/(33) of the paper,
 ``lap P + omega^2 gamma / (c0^2 n B) P = -rho0 omega^2 W / (h0 B)``.
 
-Edges, by boundary name (``mesh.boundaries``):
-
-* open (``P = 0``, the paper's case): Dirichlet, the open DOFs are eliminated;
-* closed (``dP/dn = 0``, a wall): natural; **every boundary facet not named is closed**
-  (a vertex shared by an open and a closed edge is open);
-* open with an end correction (``P + dl dP/dn = 0``: the gap continues a length ``dl``
-  beyond the edge with a linear pressure drop to zero): the Robin term R. ``dl`` is given
-  (m) or ``"veijola"``: :func:`edge_elongation`.
+Edges, by boundary name (``mesh.boundaries``), are open (``P = 0``, the paper's case),
+closed (``dP/dn = 0``; every boundary facet not named) or open with an end correction
+(``P + dl dP/dn = 0``, the Robin term R): :mod:`~skfem_narrowgap.fe.edges`.
 
 The coupled plate--gap model (paper eq. 35) is :mod:`skfem_narrowgap.coupled.panel`.
 
@@ -31,13 +26,11 @@ A gap ``h0(x, y)`` that varies (a tilted or curved panel) makes B and n vary poi
 (:mod:`skfem_narrowgap.fe.gap_matrices`: assembled once where h0 factors out, per frequency
 otherwise); the pointwise B and n assume a slowly varying gap, ``|grad h0| << 1``.
 
-The class is the gap's public face; its parts live beside it: edges
-(:mod:`~skfem_narrowgap.fe.edges`), the gap width (:mod:`~skfem_narrowgap.fe.gap_width`),
-the matrices (:mod:`~skfem_narrowgap.fe.gap_matrices`), the wall motion
-(:mod:`~skfem_narrowgap.fe.wall`) and the pressure result
-(:mod:`~skfem_narrowgap.fe.gap_pressure`). This module is the one class whose short methods
-all work on the same assembled matrices (over half of it numpydoc): splitting it further
-would scatter one object's state over several files.
+The class's parts live beside it: the edges (:mod:`~skfem_narrowgap.fe.edges`), the gap
+width (:mod:`~skfem_narrowgap.fe.gap_width`), the matrices
+(:mod:`~skfem_narrowgap.fe.gap_matrices`), the split-form operator the solvers use
+(:mod:`~skfem_narrowgap.fe.gap_operator`), the wall motion (:mod:`~skfem_narrowgap.fe.wall`)
+and the pressure result (:mod:`~skfem_narrowgap.fe.gap_pressure`).
 """
 
 from __future__ import annotations
@@ -59,19 +52,14 @@ from ..physics.narrow_gap import Model, gap_coefficients
 from ..physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
 from ..physics.rarefaction import Rarefaction
 from ..solvers.linalg import ScaledLU, check_omega
-from ..solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
-from .assembly import QuadratureValues
 from .edges import VEIJOLA, classify_edges, edge_elongation
-from .gap_matrices import acoustic_modes, assemble_fixed, assemble_varying, edge_bases
+from .gap_matrices import assemble_fixed, assemble_varying, edge_bases
+from .gap_operator import SplitFormGap
 from .gap_pressure import GapPressure
 from .gap_width import gap_width_at, half_width, parse_gap_width
-from .wall import check_dofs, wall_coupling_matrix, wall_load
+from .wall import WallMotion
 
 __all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
-
-
-def _omega_squared(omega: complex) -> complex:
-    return omega * omega
 
 
 def _check_rarefaction(rarefaction, model: Model) -> Rarefaction | None:
@@ -82,7 +70,7 @@ def _check_rarefaction(rarefaction, model: Model) -> Rarefaction | None:
                          f"{model.value!r}; use rarefaction 'slip' with the other models")
     return rare
 
-class GapFE(SharedCopy):
+class GapFE(SplitFormGap, WallMotion, SharedCopy):
     """Finite element model of a thin air layer between a wall and a panel (section 4.2).
 
     Parameters
@@ -431,77 +419,6 @@ class GapFE(SharedCopy):
             self._lu_cache = (om, ScaledLU(self._free_matrix(om)))
         return self._lu_cache[1]
 
-    # ---------------------------------------------------------------- the solver contract
-    def stiffness_coefficient(self, omega: complex) -> complex:
-        """The factor of the fixed stiffness matrix in A(omega): ``h0 B`` (m; uniform gap) or
-        ``B`` (varying gap with a factorable model)."""
-        return self._scalars(omega)[0]
-
-    def mass_coefficient(self, omega: complex) -> complex:
-        """The factor of the fixed mass matrix in A(omega): ``-omega^2 h0 rho0 / (n p0)``
-        (s^0 m^-1 ... per unit of M; uniform gap) or its h0-free part (varying gap)."""
-        return -omega**2 * self._scalars(omega)[1]
-
-    def _free_varying(self, omega: complex) -> sp.coo_matrix:
-        free = self.free_dofs
-        return sp.coo_matrix(self.system_matrix(omega)[free][:, free])
-
-    def operator(self) -> SplitOperator:
-        """``A(omega)`` on the free pressure DOFs as a split-form operator: terms
-        ``"stiffness"`` (``K + R``, factor :meth:`stiffness_coefficient`) and ``"mass"``
-        (``M``, factor :meth:`mass_coefficient`); a gap whose matrices cannot be fixed (a
-        varying gap with the viscothermal, isothermal or adiabatic model) is a remainder.
-        Field ``"pressure"``; right-hand sides by :meth:`operator_load`.
-        """
-        dofs = DofMap([Field("pressure", self.basis.N, self.free_dofs)])
-        if self.factorable:
-            terms = [Term("stiffness", self._fixed_ff["stiffness"], self.stiffness_coefficient),
-                     Term("mass", self._fixed_ff["mass"], self.mass_coefficient)]
-            return SplitOperator(terms, dofs)
-        free = self.free_dofs
-        pattern = abs(self.K[free][:, free]) + abs(self.M[free][:, free])
-        return SplitOperator([], dofs, remainder=Remainder(pattern, self._free_varying))
-
-    def operator_load(self, W, basis: skfem.CellBasis | None = None) -> SplitVector:
-        """The right-hand side of :meth:`operator` for the wall motion W (see
-        :meth:`wall_load_vector`): ``omega^2 rho0 f`` on the free DOFs (N/m)."""
-        f = self.wall_load_vector(W, basis)[self.free_dofs]
-        return SplitVector((self.gas.density * f,), (_omega_squared,))
-
-    @property
-    def factorable(self) -> bool:
-        """True when ``A = a_K S - omega^2 a_M T`` with fixed real S, T (no re-assembly)."""
-        return all(m is not None for m in self._fixed_ff.values())
-
-    def modes(self) -> tuple[np.ndarray, np.ndarray]:
-        """Acoustic modes of the gap: ``S phi = lambda T phi`` on the free DOFs.
-
-        S and T are the frequency-independent stiffness (``K + R``) and mass (``M``) matrices
-        restricted to the free DOFs (h0-weighted for a factorable variable gap). With
-        ``Phi^T T Phi = I``, ``A(omega)^-1 = Phi diag(1 / (a_K lambda - omega^2 a_M)) Phi^T``
-        exactly, for every frequency: solves become O(N) per frequency after one dense
-        eigendecomposition (O(N^3); worthwhile for N up to a few thousand and many
-        frequencies, as in eigenvalue searches).
-
-        Returns
-        -------
-        lam : ndarray, shape (n_free,)
-            Eigenvalues, 1/m^2 (zero only for a gap with no open edge).
-        phi : ndarray, shape (n_free, n_free)
-            T-orthonormal eigenvectors (columns), on ``free_dofs``.
-        """
-        if not self.factorable:
-            raise ValueError("modes() needs frequency-independent matrices: a uniform gap, "
-                             "or a varying gap with the inviscid or Reynolds model")
-        if "modes" not in self._shared:
-            self._shared["modes"] = acoustic_modes(self._fixed_ff["stiffness"],
-                                                   self._fixed_ff["mass"])
-        return self._shared["modes"]
-
-    def modal_scalars(self, omega: complex) -> tuple[complex, complex]:
-        """``(a_K, a_M)`` multiplying the fixed matrices of :meth:`modes` at ``omega``."""
-        return self._scalars(check_omega(omega))
-
     def solve(self, omega: complex, rhs: np.ndarray) -> np.ndarray:
         """Solve ``A(omega) P = rhs`` with P = 0 on the open edges.
 
@@ -528,99 +445,6 @@ class GapFE(SharedCopy):
         if len(free):
             P[free] = self._lu(om).solve(np.ascontiguousarray(rhs[free], dtype=complex))
         return P
-
-    # ---------------------------------------------------------------- wall motion
-    def coupling_matrix(self, basis: skfem.CellBasis | QuadratureValues | None = None
-                        ) -> sp.csr_matrix:
-        """C = int W v dA (m^2), shape (pressure.N, displacement.N): wall motion to gap.
-
-        Parameters
-        ----------
-        basis : skfem.CellBasis, optional
-            Basis of the wall (plate) displacement W: on the gap mesh (any element, e.g. a
-            plate element, whose value is W) or on another mesh covering the gap (then
-            integrated at the gap's quadrature points, W evaluated by point probes).
-            Default the pressure basis itself (C = M).
-            Or the :class:`~skfem_narrowgap.fe.assembly.QuadratureValues` of such a basis
-            (:attr:`Plate.quadrature_values <skfem_narrowgap.fe.plate.Plate.quadrature_values>`:
-            what a coupled panel passes, without building the plate's full basis).
-
-        Returns
-        -------
-        scipy.sparse.csr_matrix
-            ``C``; the air load on the displacement DOFs is ``C.T @ P`` (N).
-        """
-        if basis is None:
-            return self.M
-        if not isinstance(basis, skfem.CellBasis | QuadratureValues):
-            raise TypeError(f"basis must be a scikit-fem CellBasis or QuadratureValues, got "
-                            f"{type(basis).__name__}")
-        key = id(basis)
-        if key in self._coupling_cache:
-            return self._coupling_cache[key][1]
-        C = wall_coupling_matrix(self.basis, basis)
-        self._coupling_cache[key] = (basis, C)  # the basis keeps its id
-        return C
-
-    def wall_load_vector(self, W, basis: skfem.CellBasis | None = None) -> np.ndarray:
-        """``f = int W v dA`` (m^3), frequency-independent; the load is ``omega^2 rho0 f``.
-
-        Parameters
-        ----------
-        W : float, callable or ndarray
-            Wall displacement amplitude, m (positive opens the gap; complex for a phase): a
-            number (uniform), a function ``W(x, y)``, or a DOF vector on the pressure basis
-            or, with ``basis``, on that displacement basis.
-        basis : skfem.CellBasis, optional
-            The basis of a DOF vector ``W`` (see :meth:`coupling_matrix`).
-        """
-        if basis is not None:
-            if not isinstance(W, np.ndarray):
-                raise TypeError("basis= applies to a DOF vector W (ndarray) only")
-            C = self.coupling_matrix(basis)
-            return C @ check_dofs("W", W, C.shape[1], "the given displacement basis")
-        return wall_load(self.basis, self.M, self.rigid_load_vectors[:, 0], W)
-
-    def load_vector(self, omega: complex, W, basis: skfem.CellBasis | None = None) -> np.ndarray:
-        """Right-hand side ``omega^2 rho0 int W v dA`` (N/m) for the wall motion W, see
-        :meth:`wall_load_vector`."""
-        om = check_omega(omega)
-        return om**2 * self.gas.density * self.wall_load_vector(W, basis)
-
-    # ---------------------------------------------------------------- results
-    def pressure(self, omega: complex, W, basis: skfem.CellBasis | None = None) -> GapPressure:
-        """Gap pressure for the wall motion W at angular frequency omega.
-
-        Parameters
-        ----------
-        omega : float or complex
-            Angular frequency, rad/s (``exp(i omega t)``).
-        W : float, callable or ndarray
-            Wall displacement amplitude (m, positive opens the gap), see
-            :meth:`wall_load_vector`.
-        basis : skfem.CellBasis, optional
-            Basis of a DOF vector W.
-
-        Returns
-        -------
-        GapPressure
-            Pressure DOFs (Pa, complex) with ``.force`` (N), ``.loads`` and point values.
-        """
-        om = check_omega(omega)
-        return GapPressure(self, om, self.solve(om, self.load_vector(om, W, basis)))
-
-    def force(self, omega: complex, W, basis: skfem.CellBasis | None = None) -> complex:
-        """Air force on the wall in the +W direction, ``int P dA`` (N, complex)."""
-        return self.pressure(omega, W, basis).force
-
-    def loads(self, omega: complex, W,
-              basis: skfem.CellBasis | None = None) -> tuple[complex, complex, complex]:
-        """``(F, M_alpha, M_beta) = (int P, int x P, int y P) dA`` in N, N m, N m.
-
-        ``M_alpha`` is the generalized load of the rotation W = alpha x, ``M_beta`` of
-        W = beta y (as :func:`skfem_narrowgap.reference.analytical.rigid_panel_loads`).
-        """
-        return self.pressure(omega, W, basis).loads
 
     def __repr__(self) -> str:
         h = f"{self.h0:g} m" if self.uniform else "field"

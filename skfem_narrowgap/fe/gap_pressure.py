@@ -6,41 +6,45 @@ SI units, time dependence ``exp(i omega t)``.
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
 
 import numpy as np
 import skfem
 
 from .probes import probes
 
-if TYPE_CHECKING:
-    from .gap import GapFE
-
 __all__ = ["GapPressure"]
 
 
 @dataclass(frozen=True, eq=False)
 class GapPressure:
-    """The gap pressure at one frequency: DOFs (Pa) on ``gap.basis``, and its loads."""
+    """The gap pressure at one frequency, and its loads.
 
-    gap: GapFE
+    Attributes
+    ----------
+    basis : skfem.CellBasis
+        The pressure basis of the gap.
+    omega : complex
+        Angular frequency, rad/s.
+    dofs : ndarray of complex
+        Pressure DOFs on ``basis``, Pa.
+    rigid_load_vectors : ndarray, shape (basis.N, 3)
+        ``int (1, x, y) v dA`` (m^2, m^3): the weights of the force and the two moments.
+    """
+
+    basis: skfem.CellBasis
     omega: complex
     dofs: np.ndarray
-
-    @property
-    def basis(self) -> skfem.CellBasis:
-        """The pressure basis."""
-        return self.gap.basis
+    rigid_load_vectors: np.ndarray
 
     @property
     def force(self) -> complex:
         """Air force on the wall in the +W direction, ``F = int P dA``, N."""
-        return complex(self.gap.rigid_load_vectors[:, 0] @ self.dofs)
+        return complex(self.rigid_load_vectors[:, 0] @ self.dofs)
 
     @property
     def loads(self) -> tuple[complex, complex, complex]:
         """``(F, M_alpha, M_beta) = (int P, int x P, int y P) dA``: N, N m, N m."""
-        f, ma, mb = self.gap.rigid_load_vectors.T @ self.dofs
+        f, ma, mb = self.rigid_load_vectors.T @ self.dofs
         return complex(f), complex(ma), complex(mb)
 
     def __call__(self, x, y) -> np.ndarray:

@@ -70,17 +70,10 @@ from .mesh_checks import (
 )
 from .mesh_checks import LARGE_MESH_SIZE as LARGE_MESH_SIZE
 from .mesh_checks import MESH_SCALE_FACTOR as MESH_SCALE_FACTOR
+from .mesh_errors import BoundaryNotFoundError, MeshFormatError, SubdomainNotFoundError
 from .mesh_overlaps import check_overlaps
-from .mesh_tools import (
-    BoundaryNotFoundError,
-    MeshFormatError,
-    SubdomainNotFoundError,
-    boundary_length,
-    mesh_area,
-    rectangle_mesh,
-    require_boundaries,
-    union_boundary,
-)
+from .mesh_rectangle import rectangle_mesh
+from .mesh_tools import boundary_length, mesh_area, require_boundaries, union_boundary
 
 __all__ = [
     "MeshFormatError",

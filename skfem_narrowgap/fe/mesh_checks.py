@@ -19,7 +19,7 @@ import numpy as np
 import skfem
 
 from .._checks import check_positive
-from .mesh_tools import PUBLIC_MODULE, MeshFormatError
+from .mesh_errors import PUBLIC_MODULE, MeshFormatError
 
 # check_mesh_scales and MeshWarning are documented in skfem_narrowgap.fe.mesh (its __all__)
 __all__ = [

@@ -16,7 +16,7 @@ import warnings
 import numpy as np
 
 from .mesh_checks import MeshWarning, cell_geometry, points_text
-from .mesh_tools import MeshFormatError
+from .mesh_errors import MeshFormatError
 
 __all__ = ["check_overlaps"]
 
