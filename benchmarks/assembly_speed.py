@@ -1,7 +1,7 @@
 """Assembly speed of the gap forms against scikit-fem's own Poisson assembly, 1e3..1e6 DOFs.
 
 The question: what does the narrow gap cost on top of a plain scalar problem? A frequency
-sweep of a uniform gap needs, once, everything :class:`skfem_narrowgap.fe.gap.GapFE` builds:
+sweep of a uniform gap needs, once, everything :class:`skfem_narrowgap.fe.gap.gap_fe.GapFE` builds:
 the basis, the stiffness K = int grad P . grad v and mass M = int P v, the three rigid-body
 load vectors int (1, x, y) v, the open (Dirichlet) DOFs and the free-free blocks of K and M.
 Per frequency only ``h0 B K_ff - omega^2 h0 rho0 / (n p0) M_ff`` is formed (two sparse
@@ -35,8 +35,8 @@ import numpy as np
 from skfem import Basis, ElementTriP1, asm
 from skfem.models.poisson import laplace
 
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 
 SIZES = (1_000, 10_000, 100_000, 1_000_000)
 LX = LY = 0.49  # m

@@ -55,9 +55,9 @@ import scipy.sparse as sp
 from scipy.sparse.linalg import splu, spsolve
 
 from skfem_narrowgap.coupled.loads import PointForce
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material, panel_system
 

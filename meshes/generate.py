@@ -20,7 +20,7 @@ import meshio
 import numpy as np
 from skfem.io.meshio import to_meshio
 
-from skfem_narrowgap.fe.mesh import load_mesh
+from skfem_narrowgap.fe.meshes.read import load_mesh
 
 HERE = Path(__file__).resolve().parent
 SOURCES = sorted(HERE.glob("*.geo")) + sorted((HERE.parent / "tests" / "meshes").glob("*.geo"))

@@ -51,15 +51,15 @@ _EXPORTS = {
     "RigidPanelResponse": "reference.rigid",
     "CriticalDampingError": "reference.rigid",
     # meshes
-    "load_mesh": "fe.mesh",
-    "from_meshio": "fe.mesh",
-    "rectangle_mesh": "fe.mesh",
-    "require_boundaries": "fe.mesh",
-    "union_boundary": "fe.mesh",
+    "load_mesh": "fe.meshes.read",
+    "from_meshio": "fe.meshes.read",
+    "rectangle_mesh": "fe.meshes.rectangle",
+    "require_boundaries": "fe.meshes.parts",
+    "union_boundary": "fe.meshes.parts",
     # plates
-    "Plate": "fe.plate",
-    "PlateMaterial": "fe.material",
-    "vacuum_modes": "fe.vacuum",
+    "Plate": "fe.plates.kirchhoff",
+    "PlateMaterial": "fe.plates.material",
+    "vacuum_modes": "fe.plates.vacuum",
     # any structure over a gap: the contract and its implementations
     "Structure": "structures.contract",
     "Face": "fe.face",
@@ -88,17 +88,17 @@ _EXPORTS = {
     "write_response": "io.export",
     "write_fields": "io.export",
     # the gap element
-    "GapFE": "fe.gap",
-    "RigidGapFE": "fe.rigid_fe",
+    "GapFE": "fe.gap.gap_fe",
+    "RigidGapFE": "fe.gap.rigid_wall",
     # launch loads: random vibration and acoustic noise
     "AccelerationSpectrum": "launch.spectra",
     "GEVS_COMPONENT_QUALIFICATION": "launch.spectra",
     "BandSpectrum": "launch.bands",
     "EXAMPLE_FAIRING_140DB": "launch.bands",
-    "RandomResponse": "launch.results",
-    "random_response": "launch.random_response",
+    "RandomResponse": "launch.random_result",
+    "random_response": "launch.spectral_response",
     "random_vibration": "launch.vibration",
-    "acoustic_response": "launch.noise",
+    "acoustic_response": "launch.acoustic_noise",
     "OuterRadiation": "coupled.radiation_terms",
     # parameter studies
     "Study": "study.run",
@@ -107,7 +107,7 @@ _EXPORTS = {
     "Modes": "study.tasks",
     "Harmonic": "study.tasks",
     "RigidResponse": "study.tasks",
-    "read_study": "study.files",
+    "read_study": "study.files.read",
 }
 
 if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/test_public_api.py)
@@ -120,18 +120,20 @@ if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/te
     from .coupled.radiation_terms import OuterRadiation
     from .coupled.stack import HoldDowns, PanelStack
     from .fe.face import Face
-    from .fe.gap import GapFE
-    from .fe.material import PlateMaterial
-    from .fe.mesh import from_meshio, load_mesh, rectangle_mesh, require_boundaries, union_boundary
-    from .fe.plate import Plate
-    from .fe.rigid_fe import RigidGapFE
-    from .fe.vacuum import vacuum_modes
+    from .fe.gap.gap_fe import GapFE
+    from .fe.gap.rigid_wall import RigidGapFE
+    from .fe.meshes.parts import require_boundaries, union_boundary
+    from .fe.meshes.read import from_meshio, load_mesh
+    from .fe.meshes.rectangle import rectangle_mesh
+    from .fe.plates.kirchhoff import Plate
+    from .fe.plates.material import PlateMaterial
+    from .fe.plates.vacuum import vacuum_modes
     from .io.export import write_fields, write_modes, write_response
+    from .launch.acoustic_noise import acoustic_response
     from .launch.bands import EXAMPLE_FAIRING_140DB, BandSpectrum
-    from .launch.noise import acoustic_response
-    from .launch.random_response import random_response
-    from .launch.results import RandomResponse
+    from .launch.random_result import RandomResponse
     from .launch.spectra import GEVS_COMPONENT_QUALIFICATION, AccelerationSpectrum
+    from .launch.spectral_response import random_response
     from .launch.vibration import random_vibration
     from .physics.gas import PAPER_AIR, Gas, air
     from .physics.narrow_gap import (
@@ -168,7 +170,7 @@ if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/te
     from .structures.custom import SkfemStructure
     from .structures.rigid import RigidBody
     from .structures.solid import SolidFace
-    from .study.files import read_study
+    from .study.files.read import read_study
     from .study.points import grid
     from .study.run import Study, run_study
     from .study.tasks import Harmonic, Modes, RigidResponse

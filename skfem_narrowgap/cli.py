@@ -130,7 +130,7 @@ def _reproduce(args: argparse.Namespace) -> int:
 def _study(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .study.files import read_study
+    from .study.files.read import read_study
     from .study.report import write_outputs
     from .study.run import SchedulerError
 

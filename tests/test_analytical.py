@@ -17,7 +17,6 @@ import pytest
 from skfem_narrowgap.physics.gas import PAPER_AIR
 from skfem_narrowgap.physics.narrow_gap import Model, gap_coefficients, shear_wave_number
 from skfem_narrowgap.reference.analytical import (
-    SeriesTruncationWarning,
     rigid_panel_loads,
     rigid_panel_pressure,
     rotating_panel_moment,
@@ -26,6 +25,7 @@ from skfem_narrowgap.reference.analytical import (
     translating_panel_force,
     translating_panel_pressure,
 )
+from skfem_narrowgap.reference.series import SeriesTruncationWarning
 
 GAS = PAPER_AIR
 MODELS = [m.value for m in Model]

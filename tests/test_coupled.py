@@ -22,11 +22,11 @@ from skfem import Basis, BilinearForm, ElementQuad1, ElementQuadBFS, asm
 
 from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.material import PlateMaterial
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
-from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.gap.rigid_wall import RigidGapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.fe.plates.material import PlateMaterial
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material
 from skfem_narrowgap.reference.rigid import RigidPanel

@@ -17,9 +17,10 @@ import pytest
 from skfem_narrowgap._checks import ModelValidityWarning
 from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import MeshWarning, rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.checks import MeshWarning
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.paper.flexible_panel import panel_material
 from skfem_narrowgap.physics.gas import PAPER_AIR
 

@@ -9,7 +9,7 @@ import pytest
 
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.fe.vacuum import vacuum_modes
+from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
 from skfem_narrowgap.paper.flexible_panel import (
     PANEL_BCS,

@@ -13,13 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from skfem_narrowgap.paper.data import (
-    QUOTED,
-    ROTATING_PANEL,
-    TABLE_I,
-    TABLE_II,
-    TRANSLATING_PANEL,
-)
+from skfem_narrowgap.paper.data import QUOTED, ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
 from skfem_narrowgap.paper.experiments import rotating_panel, table1, table2, translating_panel
 from skfem_narrowgap.physics.gas import PAPER_AIR
 from skfem_narrowgap.physics.narrow_gap import shear_wave_number

@@ -19,9 +19,9 @@ from skfem_narrowgap.coupled.harmonic_result import HarmonicResponse
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes_result import CoupledModes
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.io.export import write_modes, write_response
 from skfem_narrowgap.paper.flexible_panel import panel_material
 

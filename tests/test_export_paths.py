@@ -14,7 +14,7 @@ from meshio.xdmf import TimeSeriesReader
 
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.io.export import (
     write_fields,
     write_modes,

@@ -20,7 +20,7 @@ from skfem_narrowgap.coupled.reduction import VacuumReduction
 from skfem_narrowgap.fe import forms
 from skfem_narrowgap.fe.assembly import assemble_bilinear, assemble_with_values
 from skfem_narrowgap.fe.forms import plate_bending, plate_mass, wall_load
-from skfem_narrowgap.fe.vacuum import free_vacuum_modes
+from skfem_narrowgap.fe.plates.vacuum import free_vacuum_modes
 
 MATERIAL = PlateMaterial.isotropic(E=70e9, nu=0.3, thickness=2e-3, density=2700.0)
 

@@ -22,9 +22,9 @@ import numpy as np
 import pytest
 
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, QUOTED
 from skfem_narrowgap.paper.flexible_panel import (
     PANEL_BCS,

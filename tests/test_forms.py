@@ -17,7 +17,7 @@ from skfem import (
 from skfem.models.poisson import laplace, mass
 
 from skfem_narrowgap.fe import forms
-from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.physics.gas import PAPER_AIR
 from skfem_narrowgap.physics.narrow_gap import Model, gap_coefficients
 

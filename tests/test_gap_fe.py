@@ -31,13 +31,16 @@ from skfem import (
     MeshTri2,
 )
 
-import skfem_narrowgap.fe.gap as gap_module
-import skfem_narrowgap.fe.gap_matrices as gap_matrices_module
-import skfem_narrowgap.fe.probes as probes_module
-import skfem_narrowgap.fe.wall as wall_module
-from skfem_narrowgap.fe.gap import VEIJOLA, GapFE, edge_elongation
-from skfem_narrowgap.fe.mesh import BoundaryNotFoundError, load_mesh, rectangle_mesh
-from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+import skfem_narrowgap.fe.gap.gap_fe as gap_module
+import skfem_narrowgap.fe.gap.matrices as gap_matrices_module
+import skfem_narrowgap.fe.gap.wall as wall_module
+import skfem_narrowgap.fe.meshes.interpolation as probes_module
+from skfem_narrowgap.fe.gap.edges import VEIJOLA, edge_elongation
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.gap.rigid_wall import RigidGapFE
+from skfem_narrowgap.fe.meshes.errors import BoundaryNotFoundError
+from skfem_narrowgap.fe.meshes.read import load_mesh
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.physics.gas import PAPER_AIR, air
 from skfem_narrowgap.physics.narrow_gap import Model, effective_speed_of_sound, gap_coefficients
 from skfem_narrowgap.reference import analytical
@@ -678,8 +681,8 @@ def test_modal_and_direct_rigid_loads_agree_and_parameters_swap_without_reassemb
     a freshly assembled gap of the new h0 and model."""
     from skfem import ElementQuad2
 
-    from skfem_narrowgap.fe.mesh import rectangle_mesh
-    from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+    from skfem_narrowgap.fe.gap.rigid_wall import RigidGapFE
+    from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 
     mesh = rectangle_mesh(0.4, 0.3, 6, 5, "quad")
     gap = GapFE(mesh, ElementQuad2(), h0=3e-3, open=("left", "top"))

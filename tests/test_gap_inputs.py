@@ -14,8 +14,8 @@ import numpy as np
 import pytest
 
 from skfem_narrowgap._checks import ModelValidityWarning
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.physics.gas import PAPER_AIR, air
 
 MESH = rectangle_mesh(0.49, 0.49, 4, 4)

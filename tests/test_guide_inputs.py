@@ -8,7 +8,7 @@ import re
 from pathlib import Path
 
 from skfem_narrowgap.coupled.modes_result import CoupledModes
-from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
 from skfem_narrowgap.io.export import write_modes
 from skfem_narrowgap.physics.gas import PAPER_AIR, air
 

@@ -5,12 +5,7 @@ import mpmath as mp
 import numpy as np
 import pytest
 
-from skfem_narrowgap._checks import (
-    check_finite,
-    check_in_range,
-    check_nonnegative,
-    check_positive,
-)
+from skfem_narrowgap._checks import check_finite, check_in_range, check_nonnegative, check_positive
 from skfem_narrowgap.physics.gas import PAPER_AIR
 from skfem_narrowgap.physics.narrow_gap import (
     B,

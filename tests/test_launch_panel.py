@@ -22,18 +22,18 @@ from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.coupled.response import probe_outputs
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.material import PlateMaterial
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
-from skfem_narrowgap.launch.acoustic import (
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.fe.plates.material import PlateMaterial
+from skfem_narrowgap.launch.acoustic_loads import (
     acoustic_transfer,
     diffuse_directions,
     joint_acceptance,
     plane_wave_responses,
 )
+from skfem_narrowgap.launch.acoustic_noise import acoustic_response
 from skfem_narrowgap.launch.bands import BandSpectrum
-from skfem_narrowgap.launch.noise import acoustic_response
 from skfem_narrowgap.launch.spectra import G0, AccelerationSpectrum
 from skfem_narrowgap.launch.vibration import default_gaps, random_vibration
 

@@ -24,8 +24,8 @@ import math
 import numpy as np
 import pytest
 
-from skfem_narrowgap.launch.random_response import random_response
 from skfem_narrowgap.launch.spectra import G0, AccelerationSpectrum
+from skfem_narrowgap.launch.spectral_response import random_response
 
 F1, F2, ASD = 2.0, 2000.0, 0.04  # Hz, Hz, g^2/Hz
 FLAT = AccelerationSpectrum([F1, F2], [ASD, ASD], name="flat")

@@ -12,17 +12,8 @@ import numpy as np
 import pytest
 from scipy.integrate import quad
 
-from skfem_narrowgap.launch.bands import (
-    EXAMPLE_FAIRING_140DB,
-    P_REF,
-    BandSpectrum,
-    band_centre,
-)
-from skfem_narrowgap.launch.spectra import (
-    G0,
-    GEVS_COMPONENT_QUALIFICATION,
-    AccelerationSpectrum,
-)
+from skfem_narrowgap.launch.bands import EXAMPLE_FAIRING_140DB, P_REF, BandSpectrum, band_centre
+from skfem_narrowgap.launch.spectra import G0, GEVS_COMPONENT_QUALIFICATION, AccelerationSpectrum
 
 
 def loglog(f, fb, ab):

@@ -27,6 +27,18 @@ ALLOWED = {
 }
 SHARED = {"_checks", "tables"}
 
+#: the parts of ``fe`` (its folders and top modules) -> the parts of ``fe`` each may import
+FE_PARTS = {
+    "meshes": set(),
+    "assembly": set(),
+    "forms": set(),
+    "face": {"meshes", "assembly"},
+    "boundary_face": set(),
+    "gap": {"meshes", "assembly", "forms"},
+    "plates": {"meshes", "assembly", "forms", "face"},
+    "outer_air": {"meshes", "assembly", "plates"},
+}
+
 
 def _imports(path: Path) -> set[str]:
     """Package-relative dotted names imported by ``path`` (``fe.gap``, ``_checks``, ...)."""
@@ -50,7 +62,7 @@ def _imports(path: Path) -> set[str]:
 @pytest.mark.parametrize("layer", sorted(ALLOWED))
 def test_layer_imports_only_what_it_may(layer):
     bad = []
-    for path in sorted((PACKAGE / layer).glob("*.py")):
+    for path in sorted((PACKAGE / layer).rglob("*.py")):
         for mod in _imports(path):
             top = mod.split(".")[0]
             if top == layer or mod in SHARED or any(mod.startswith(s + ".") for s in SHARED):
@@ -67,7 +79,7 @@ def _readme_layers() -> dict[str, set[str]]:
     for line in readme.read_text().splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
         if len(cells) == 3 and cells[0].startswith("`skfem_narrowgap/") and \
-                cells[0].endswith("/`"):
+                cells[0].endswith("/`") and cells[0].count("/") == 2:
             layer = cells[0].strip("`").split("/")[1]
             out[layer] = {c.strip() for c in cells[2].split(",")} & set(ALLOWED)
     return out
@@ -75,6 +87,47 @@ def _readme_layers() -> dict[str, set[str]]:
 
 def test_readme_layout_agrees_with_the_layers():
     assert _readme_layers() == ALLOWED
+
+
+def _fe_part(path: Path) -> str:
+    rel = path.relative_to(PACKAGE / "fe").with_suffix("").parts
+    return rel[0]
+
+
+def test_fe_parts_import_only_what_they_may():
+    """Inside ``fe``: meshes know no gap, the gap no plate, plates no outer air."""
+    bad = []
+    for path in sorted((PACKAGE / "fe").rglob("*.py")):
+        part = _fe_part(path)
+        if part == "__init__":
+            continue
+        assert part in FE_PARTS, f"fe/{part} is not in FE_PARTS (tests/test_layers.py)"
+        for mod in _imports(path):
+            if not mod.startswith("fe."):
+                continue
+            other = mod.split(".")[1]
+            if other != part and other in FE_PARTS and other not in FE_PARTS[part]:
+                bad.append(f"fe/{path.relative_to(PACKAGE / 'fe')} imports {mod}")
+    assert not bad, bad
+
+
+def _readme_fe_parts() -> dict[str, set[str]]:
+    """The README's rows of ``fe``'s parts: ``{part: the parts of fe it may import}``."""
+    readme = PACKAGE.parent / "README.md"
+    out = {}
+    for line in readme.read_text().splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) == 3 and cells[0].startswith("`skfem_narrowgap/fe/") and \
+                cells[0] != "`skfem_narrowgap/fe/`":
+            allowed = {c.strip() for c in cells[2].split(",") if c.strip()}
+            for name in cells[0].split(","):
+                name = name.strip().strip("`").removeprefix("skfem_narrowgap/fe/")
+                out[name.removesuffix("/").removesuffix(".py")] = allowed
+    return out
+
+
+def test_readme_layout_agrees_with_the_parts_of_fe():
+    assert _readme_fe_parts() == FE_PARTS
 
 
 def _graph() -> dict[str, set[str]]:

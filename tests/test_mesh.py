@@ -8,18 +8,19 @@ import pytest
 import skfem
 from skfem.io.meshio import to_meshio
 
-from skfem_narrowgap.fe.mesh import (
+from skfem_narrowgap.fe.meshes.errors import (
     BoundaryNotFoundError,
     MeshFormatError,
     SubdomainNotFoundError,
+)
+from skfem_narrowgap.fe.meshes.parts import (
     boundary_length,
-    from_meshio,
-    load_mesh,
     mesh_area,
-    rectangle_mesh,
     require_boundaries,
     union_boundary,
 )
+from skfem_narrowgap.fe.meshes.read import from_meshio, load_mesh
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 
 ROOT = Path(__file__).resolve().parents[1]
 LIBRARY = ROOT / "meshes"

@@ -15,16 +15,11 @@ import skfem
 from meshio.xdmf import TimeSeriesWriter
 from skfem.io.meshio import to_meshio
 
-from skfem_narrowgap.fe.mesh import (
-    MeshFormatError,
-    MeshWarning,
-    boundary_length,
-    check_mesh_scales,
-    from_meshio,
-    load_mesh,
-    mesh_area,
-    rectangle_mesh,
-)
+from skfem_narrowgap.fe.meshes.checks import MeshWarning, check_mesh_scales
+from skfem_narrowgap.fe.meshes.errors import MeshFormatError
+from skfem_narrowgap.fe.meshes.parts import boundary_length, mesh_area
+from skfem_narrowgap.fe.meshes.read import from_meshio, load_mesh
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 
 LIBRARY = Path(__file__).resolve().parents[1] / "meshes"
 SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
@@ -70,7 +65,7 @@ def test_crack_of_unmerged_nodes_is_merged_with_a_warning():
 
 def test_disconnected_triangles_from_a_file_give_the_series_force(tmp_path):
     """Every triangle with its own three nodes (as some exporters write them)."""
-    from skfem_narrowgap.fe.gap import GapFE
+    from skfem_narrowgap.fe.gap.gap_fe import GapFE
     from skfem_narrowgap.physics.gas import PAPER_AIR
     from skfem_narrowgap.reference.analytical import translating_panel_force
 

@@ -15,8 +15,8 @@ from skfem import condense, solve
 
 from skfem_narrowgap import GapFE, rectangle_mesh
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.material import PlateMaterial
-from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.fe.plates.material import PlateMaterial
 from skfem_narrowgap.solvers.harmonic import sweep
 from skfem_narrowgap.solvers.linalg import ScaledLU, check_omega
 from skfem_narrowgap.solvers.nep import contour_roots, refine_eigenpair

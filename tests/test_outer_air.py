@@ -310,7 +310,7 @@ def test_continuum_end_correction_is_the_slits():
     30 h boxes: 0.84845, 4e-4). A wall 2 h thick, the two flanged exits of a channel:
     0.8286 (a 4 h channel on the finer mesh: 0.8309), 0.414 per exit, half the value the
     Robin condition takes for one edge (docs/theory.rst, "Open-edge end correction")."""
-    from skfem_narrowgap.fe.edges import edge_elongation
+    from skfem_narrowgap.fe.gap.edges import edge_elongation
 
     thin = [_slit_elongation(t) for t in (0.01, 0.005)]
     slit = 2 * thin[1] - thin[0]
@@ -367,7 +367,7 @@ def test_inviscid_flanged_exit_against_the_conformal_map():
 
 
 def test_rigid_face_radiation_refuses_bad_input():
-    from skfem_narrowgap.fe.rigid_radiation import FreeRigidFaceRadiation, RigidFaceRadiation
+    from skfem_narrowgap.fe.outer_air.rigid_panel import FreeRigidFaceRadiation, RigidFaceRadiation
 
     with pytest.raises(ValueError, match="motion must be one of"):
         RigidFaceRadiation(0.1, 0.1, "tilt")

@@ -4,9 +4,9 @@ import numpy as np
 import pytest
 from skfem import ElementQuadBFS, ElementTriArgyris, ElementTriMorley, MeshQuad, MeshTri
 
-from skfem_narrowgap.fe.material import PlateMaterial
-from skfem_narrowgap.fe.plate import Plate
-from skfem_narrowgap.fe.vacuum import vacuum_modes
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.fe.plates.material import PlateMaterial
+from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
 from skfem_narrowgap.paper.table3 import table3
 from skfem_narrowgap.reference.levy import levy_characteristic, levy_ss_free_frequencies
 

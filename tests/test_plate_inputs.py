@@ -13,9 +13,9 @@ import warnings
 import numpy as np
 import pytest
 
-from skfem_narrowgap.fe import plate as plate_module
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates import kirchhoff as plate_module
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.paper.flexible_panel import panel_material
 
 HALF = 0.5  # m: the plate is [-0.5, 0.5]^2 in 4 x 4 cells of 0.25 m

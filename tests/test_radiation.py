@@ -23,7 +23,7 @@ from scipy.special import j1, struve
 from skfem import ElementTriArgyris, MeshTri
 
 from skfem_narrowgap import PAPER_AIR, Plate, PlateMaterial, rectangle_mesh
-from skfem_narrowgap.fe.radiation import (
+from skfem_narrowgap.fe.outer_air.baffled import (
     BaffledRadiation,
     cell_potential,
     duffy_rule,

@@ -13,8 +13,8 @@ from skfem_narrowgap import CoupledPanel, GapFE, Plate, coupled_modes
 from skfem_narrowgap.coupled.loads import BaseMotion, PointForce
 from skfem_narrowgap.coupled.radiation_terms import OuterRadiation
 from skfem_narrowgap.coupled.stack import PanelStack
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.radiation import BaffledRadiation
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.outer_air.baffled import BaffledRadiation
 from skfem_narrowgap.paper.flexible_panel import panel_material
 
 LX, LY = 0.8375, 0.625
@@ -150,7 +150,7 @@ def test_an_unbaffled_face_adds_its_free_space_mass(panel_in_air):
     space (:meth:`FreePlate.face_mass_matrix`); with every mode, the same as adding the dense
     matrix to the coupled system, and a smaller load than the baffle's (a lower frequency
     shift)."""
-    from skfem_narrowgap.fe.radiation_unbaffled import FreePlate, graded_rectangle_mesh
+    from skfem_narrowgap.fe.outer_air.unbaffled import FreePlate, graded_rectangle_mesh
 
     panel, rad = panel_in_air
     plate = panel.plates[0]

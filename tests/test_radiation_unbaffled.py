@@ -22,7 +22,7 @@ import pytest
 from skfem import MeshQuad
 
 from skfem_narrowgap import PAPER_AIR
-from skfem_narrowgap.fe.radiation_unbaffled import (
+from skfem_narrowgap.fe.outer_air.unbaffled import (
     FreePlate,
     dipole_resistance,
     graded_coordinates,

@@ -18,7 +18,7 @@ from skfem import ElementQuad2
 
 from skfem_narrowgap import air, rectangle_mesh, translating_panel_force
 from skfem_narrowgap._checks import ModelValidityWarning
-from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
 from skfem_narrowgap.physics.narrow_gap import B, gap_coefficients, polytropic_constant
 from skfem_narrowgap.physics.parameters import check_validity, gap_validity_warnings
 from skfem_narrowgap.physics.rarefaction import (

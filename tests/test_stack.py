@@ -15,8 +15,8 @@ import skfem
 from skfem_narrowgap import CoupledPanel, GapFE, Plate, coupled_modes
 from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
 from skfem_narrowgap.coupled.stack import HoldDowns, PanelStack
-from skfem_narrowgap.fe.material import PlateMaterial
-from skfem_narrowgap.fe.mesh import rectangle_mesh
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.material import PlateMaterial
 from skfem_narrowgap.paper.flexible_panel import panel_material
 from skfem_narrowgap.reference.analytical import translating_panel_force
 

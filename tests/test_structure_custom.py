@@ -1,7 +1,7 @@
 r"""A structure written in scikit-fem (:class:`~skfem_narrowgap.structures.custom.SkfemStructure`)
 over a narrow gap: a tensioned membrane against its Bessel modes, a Morley plate written by
-hand against :class:`~skfem_narrowgap.fe.plate.Plate`, the solvers on the membrane against
-results derived independently, the example ``docs/examples/membrane.py``, and the messages
+hand against :class:`~skfem_narrowgap.fe.plates.kirchhoff.Plate`, the solvers on the membrane
+against results derived independently, the example ``docs/examples/membrane.py``, and the messages
 for bad input.
 
 The membrane over a gap with an open rim has an exact property used throughout: when the
@@ -44,7 +44,7 @@ from skfem_narrowgap import (
     rectangle_mesh,
 )
 from skfem_narrowgap.coupled.loads import BaseMotion
-from skfem_narrowgap.fe.vacuum import free_vacuum_modes
+from skfem_narrowgap.fe.plates.vacuum import free_vacuum_modes
 from skfem_narrowgap.launch import random_vibration
 from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
 from skfem_narrowgap.physics.narrow_gap import gap_coefficients

@@ -39,11 +39,11 @@ from skfem.models.elasticity import lame_parameters, linear_elasticity
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.material import PlateMaterial
-from skfem_narrowgap.fe.mesh import rectangle_mesh
-from skfem_narrowgap.fe.plate import Plate
-from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.gap.rigid_wall import RigidGapFE
+from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.fe.plates.material import PlateMaterial
 from skfem_narrowgap.structures.contract import check_structure
 from skfem_narrowgap.structures.solid import SolidFace
 

@@ -11,8 +11,8 @@ from skfem.helpers import dot, grad
 
 from skfem_narrowgap import CoupledPanel, GapFE, Modes, Study, coupled_modes, grid
 from skfem_narrowgap.coupled.loads import OuterPressure
+from skfem_narrowgap.launch.acoustic_noise import acoustic_response
 from skfem_narrowgap.launch.bands import BandSpectrum
-from skfem_narrowgap.launch.noise import acoustic_response
 from skfem_narrowgap.structures import SkfemStructure
 
 A, T, MU = 0.15, 3000.0, 0.35  # radius (m), tension (N/m), mass per area (kg/m^2)

@@ -29,10 +29,10 @@ from skfem_narrowgap import (
     rectangle_mesh,
 )
 from skfem_narrowgap.cli import EXIT_POINTS_FAILED, main
-from skfem_narrowgap.fe.mesh import load_mesh
+from skfem_narrowgap.fe.meshes.read import load_mesh
 from skfem_narrowgap.paper.flexible_panel import panel_system
-from skfem_narrowgap.study.file_keys import StudyFileError
-from skfem_narrowgap.study.files import read_study
+from skfem_narrowgap.study.files.keys import StudyFileError
+from skfem_narrowgap.study.files.read import read_study
 
 ROOT = Path(__file__).resolve().parents[1]
 EXAMPLES = ROOT / "docs" / "examples"

@@ -11,9 +11,9 @@ modes, their damping and the panel's response to a force?
 The outline is meshed in Gmsh (``meshes/flexible_panel_tri.geo``: 526 unstructured triangles)
 with the physical curves ``left``, ``right`` (the short, supported sides), ``bottom`` and
 ``top`` (the long, free sides), read through meshio with
-:func:`~skfem_narrowgap.fe.mesh.load_mesh`. The same triangles carry the plate (Morley elements,
-the non-conforming Kirchhoff triangle, whose DOFs are w at the vertices and the normal slope
-at the edge midpoints) and the gap pressure (P1).
+:func:`~skfem_narrowgap.fe.meshes.read.load_mesh`. The same triangles carry the plate (Morley
+elements, the non-conforming Kirchhoff triangle, whose DOFs are w at the vertices and the normal
+slope at the edge midpoints) and the gap pressure (P1).
 
 The mathematics. With the plate DOFs U (w in m, +w opens the gap) and the pressure DOFs P
 (Pa), the coupled system of the paper's eq. (35), in the complex-symmetric form of
@@ -47,7 +47,7 @@ The receptance peaks sit at the eigenfrequencies and move with them.
 Results (module level): ``mesh``, ``plate``, ``vacuum_hz`` (Hz, the plate's first modes in
 vacuum), ``systems`` and ``modes`` (dicts ``"open"`` / ``"closed"`` ->
 :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` /
-:class:`~skfem_narrowgap.coupled.modes.CoupledModes`),
+:class:`~skfem_narrowgap.coupled.modes_result.CoupledModes`),
 ``frequencies`` (Hz), ``receptance`` (dict -> complex H in m/N at ``force_point``) and
 ``centre_pressure`` (dict -> complex Pa/N at the centre). ``visualize()`` draws the closed
 case's mode shapes and both receptances.
@@ -60,10 +60,10 @@ import numpy as np
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.panel import CoupledPanel
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import load_mesh
-from skfem_narrowgap.fe.plate import Plate
-from skfem_narrowgap.fe.vacuum import vacuum_modes
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.read import load_mesh
+from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material
 from skfem_narrowgap.physics.gas import PAPER_AIR
 

@@ -33,8 +33,8 @@ from pathlib import Path
 import numpy as np
 from skfem import ElementTriP2
 
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.mesh import load_mesh
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.meshes.read import load_mesh
 from skfem_narrowgap.physics.gas import PAPER_AIR
 from skfem_narrowgap.physics.narrow_gap import shear_wave_number
 

@@ -65,8 +65,8 @@ falls by 3 % instead.
 
 A caution on "the first mode". A coupled mode is named here by its shape: the vacuum mode
 with the largest share of its plate motion (``vacuum_share`` of
-:class:`~skfem_narrowgap.coupled.modes.CoupledModes`). Under coupling this strong a branch of roots
-can change shape along the way: the gas-spring mode below 1.2 kPa, followed back up in
+:class:`~skfem_narrowgap.coupled.modes_result.CoupledModes`). Under coupling this strong a branch
+of roots can change shape along the way: the gas-spring mode below 1.2 kPa, followed back up in
 pressure, is not the fundamental of the pad but turns into a mode of another vacuum shape.
 Read the curves as "the root shaped like the first plate mode", and look at the mode shapes
 when two branches come close.
@@ -87,7 +87,7 @@ from pathlib import Path
 import numpy as np
 
 from skfem_narrowgap.coupled.modes_result import OverdampedModeError
-from skfem_narrowgap.fe.vacuum import vacuum_modes
+from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, first_mode, panel_system
 from skfem_narrowgap.physics.gas import air
 from skfem_narrowgap.physics.parameters import KNUDSEN_LIMIT, check_validity

@@ -50,7 +50,7 @@ Results (module level): ``membrane`` (the structure), ``vacuum_hz`` and ``bessel
 ``modes`` (:class:`~skfem_narrowgap.coupled.modes_result.CoupledModes`), ``dispersion_roots``
 (complex rad/s, the scalar equation's root for each coupled mode), ``frequencies`` and
 ``receptance`` (Hz; m/N at ``force_point``), ``vibration`` (the
-:class:`~skfem_narrowgap.launch.results.RandomResponse`).
+:class:`~skfem_narrowgap.launch.random_result.RandomResponse`).
 """
 
 from pathlib import Path
@@ -62,7 +62,7 @@ from skfem import Basis, BilinearForm, ElementTriP1, MeshTri
 from skfem.helpers import dot, grad
 
 from skfem_narrowgap import CoupledPanel, GapFE, PointForce, air, coupled_modes
-from skfem_narrowgap.fe.vacuum import free_vacuum_modes
+from skfem_narrowgap.fe.plates.vacuum import free_vacuum_modes
 from skfem_narrowgap.launch import random_vibration
 from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
 from skfem_narrowgap.physics.narrow_gap import gap_coefficients

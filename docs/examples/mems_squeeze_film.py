@@ -27,7 +27,7 @@ s ~ 1 (30 kHz) on, the film's inertia, which the Reynolds equation drops, appear
 negative stiffness (an added mass) in the viscothermal model, and near 300 kHz the film
 resonates (inertia against the gas spring): there the Reynolds damping is wrong by a factor
 three. At 1 MHz the reduced frequency k = 0.18 leaves the model's validity range, which
-:func:`~skfem_narrowgap.check_validity` reports.
+:func:`~skfem_narrowgap.physics.parameters.check_validity` reports.
 
 Rarefaction. At 1 atm the 10 um film has Kn = 0.0066; as the pressure falls towards 1 Pa the
 no-slip Reynolds model keeps the damping at its continuum value (the viscosity does not
@@ -54,8 +54,8 @@ from skfem_narrowgap import (
     rectangle_mesh,
     shear_wave_number,
 )
-from skfem_narrowgap.fe.gap import GapFE
-from skfem_narrowgap.fe.rigid_fe import RigidGapFE
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
+from skfem_narrowgap.fe.gap.rigid_wall import RigidGapFE
 
 side = 500e-6  # m
 h0 = 10e-6  # m

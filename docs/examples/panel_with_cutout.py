@@ -31,7 +31,7 @@ import numpy as np
 from skfem import ElementQuad2, MeshQuad
 
 from skfem_narrowgap import PAPER_AIR, translating_panel_force
-from skfem_narrowgap.fe.gap import GapFE
+from skfem_narrowgap.fe.gap.gap_fe import GapFE
 
 lx, ly = 0.5, 0.4  # half-lengths of the panel, m
 hole_center, hole_radius = np.array([0.3, 0.2]), 0.04  # m

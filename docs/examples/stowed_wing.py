@@ -14,7 +14,7 @@ The model. Each panel is the flexible panel of section 4.4 of the paper (1.675 m
 2.35 kg; :func:`~skfem_narrowgap.paper.flexible_panel.panel_material`) on a 6 x 6 BFS mesh,
 held at its corners (rigid hold-downs, w = 0 relative to the base), with a structural loss
 factor of 0.02 (a damping ratio of 1 % in vacuum). The three gaps are
-:class:`~skfem_narrowgap.fe.gap.GapFE` in the paper's air, open at all edges
+:class:`~skfem_narrowgap.fe.gap.gap_fe.GapFE` in the paper's air, open at all edges
 (:class:`~skfem_narrowgap.coupled.stack.PanelStack`). The random responses come from the
 harmonic response sampled adaptively until every RMS has converged to 1 %
 (:mod:`skfem_narrowgap.launch`); the noise is integrated over 20 Hz - 2 kHz, which the mesh
@@ -36,8 +36,8 @@ import warnings
 from pathlib import Path
 
 from skfem_narrowgap import GapFE, HoldDowns, PanelStack, Plate, coupled_modes, rectangle_mesh
+from skfem_narrowgap.launch.acoustic_noise import acoustic_response
 from skfem_narrowgap.launch.bands import EXAMPLE_FAIRING_140DB
-from skfem_narrowgap.launch.noise import acoustic_response
 from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
 from skfem_narrowgap.launch.vibration import random_vibration
 from skfem_narrowgap.paper.flexible_panel import panel_material

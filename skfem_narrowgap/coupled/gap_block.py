@@ -22,7 +22,7 @@ import copy
 import numpy as np
 import scipy.sparse as sp
 
-from ..fe.gap import GapFE
+from ..fe.gap.gap_fe import GapFE
 from ..solvers.operator import Field, Term, constant
 from .blocks import BlockBase
 from .gap_reduction import GapReduction

@@ -8,7 +8,7 @@ Time dependence ``exp(i omega t)``; a free vibration ``exp(i omega t)`` decays f
 the gap functions B(s) and n(s sigma). The solver:
 
 1. **Starting values** from a reduction onto the structures' vacuum modes :math:`\Phi`
-   (:func:`~skfem_narrowgap.fe.vacuum.vacuum_modes`, mass-normalised), exact in the gap
+   (:func:`~skfem_narrowgap.fe.plates.vacuum.vacuum_modes`, mass-normalised), exact in the gap
    (and in every block with a reduction of its own, :mod:`~skfem_narrowgap.coupled.blocks`):
    :math:`T_r(\omega) = \Lambda - \omega^2 I - Z(\omega)` with the modal air load
    :math:`Z = (\hat C \Phi)^T G(\omega)^{-1} \hat C \Phi`, evaluated for a uniform gap from
@@ -66,13 +66,7 @@ from scipy.linalg import eigh
 from scipy.sparse.linalg import eigsh
 
 from ..solvers.arnoldi import subspace_eigenpairs
-from ..solvers.nep import (
-    THETA_MAX,
-    contour_roots,
-    mac,
-    merge_roots,
-    refine_eigenpair,
-)
+from ..solvers.nep import THETA_MAX, contour_roots, mac, merge_roots, refine_eigenpair
 from ..solvers.progress import Progress, ProgressLike
 from .modes_result import CoupledModes
 from .reduction import DENSE_STRUCTURE_LIMIT, VacuumReduction

@@ -1,9 +1,9 @@
 r"""Plates coupled to a narrow gap (paper section 4.3, eqs. 35-36): harmonic response.
 
 Time dependence ``exp(i omega t)``, SI units. Each plate has its Kirchhoff matrices
-:math:`K_s, M_s` (:class:`~skfem_narrowgap.fe.plate.Plate`) acting on its DOFs :math:`U` (w in m,
-positive in +z); the gap (:class:`~skfem_narrowgap.fe.gap.GapFE`) has the pressure DOFs
-:math:`P` (Pa). The gap opening is :math:`W = \sum_i \sigma_i w_i` with :math:`\sigma = +1` for
+:math:`K_s, M_s` (:class:`~skfem_narrowgap.fe.plates.kirchhoff.Plate`) acting on its DOFs :math:`U`
+(w in m, positive in +z); the gap (:class:`~skfem_narrowgap.fe.gap.gap_fe.GapFE`) has the pressure
+DOFs :math:`P` (Pa). The gap opening is :math:`W = \sum_i \sigma_i w_i` with :math:`\sigma = +1` for
 a plate above the gap (its +w opens the gap: one plate over a fixed wall) and :math:`\sigma =
 -1` for a plate below it (stacked panels); the gap pressure pushes plate i with
 :math:`\sigma_i C_i^T P` in its +w direction, :math:`C_i = \int_{gap} \phi^P w_i \, dA`
@@ -11,7 +11,7 @@ a plate above the gap (its +w opens the gap: one plate over a fixed wall) and :m
 mesh, so plate and gap meshes may differ and the gap may cover part of a plate only). With
 the gap matrix
 :math:`A(\omega) = h_0 B (K_a + R) - \omega^2 h_0 \rho_0 / (n p_0) M_a` of
-:mod:`skfem_narrowgap.fe.gap`:
+:mod:`skfem_narrowgap.fe.gap.gap_fe`:
 
 .. math::
 
@@ -52,8 +52,8 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from ..fe.gap import GapFE
-from ..fe.mesh import MeshWarning
+from ..fe.gap.gap_fe import GapFE
+from ..fe.meshes.checks import MeshWarning
 from ..solvers.progress import ProgressLike
 from ..structures.contract import Structure, check_structure
 from . import response
@@ -79,11 +79,12 @@ class CoupledPanel(CoupledSystem):
     ----------
     plate : Structure
         The structure above the gap (its +w, in m, opens the gap), e.g. a panel over a fixed
-        wall: a :class:`~skfem_narrowgap.fe.plate.Plate` or any structure of the contract.
+        wall: a :class:`~skfem_narrowgap.fe.plates.kirchhoff.Plate` or any structure of the
+        contract.
     plate_bcs : dict or array_like of int or None
         Its supports: ``{boundary name: condition}`` in the structure's own conditions (a
         Plate: ``"clamped" | "simply_supported" | "free"``, see :meth:`Plate.dofs_for
-        <skfem_narrowgap.fe.plate.Plate.dofs_for>`) or DOF indices to fix, or None (free:
+        <skfem_narrowgap.fe.plates.kirchhoff.Plate.dofs_for>`) or DOF indices to fix, or None (free:
         give it springs).
     gap : GapFE
         The gap model (mesh, pressure element, h0 in m, gas, model option, open edges). Its
@@ -148,7 +149,7 @@ class CoupledPanel(CoupledSystem):
         When the gap matrices are shared (no Veijola end correction) so is everything else:
         only the complex scalars change, the cheap way to sweep gap widths or models. The
         copy keeps the :attr:`fingerprint` (the DOFs mean the same); validity warnings for
-        the new gap (:class:`~skfem_narrowgap.ModelValidityWarning`) point at the line
+        the new gap (:class:`~skfem_narrowgap._checks.ModelValidityWarning`) point at the line
         calling this method.
         """
         n_gaps = len(self.gaps)
@@ -208,7 +209,7 @@ class CoupledPanel(CoupledSystem):
         plate_points : array_like or sequence, optional
             Points (m) where w is returned: an array of shape (2, k) (row 0 the x, row 1 the
             y; nested lists too) or a list of tuples ``(x, y)``
-            (:func:`~skfem_narrowgap.fe.points.as_points`: a (2, 2) array is two rows,
+            (:func:`~skfem_narrowgap.fe.meshes.location.as_points`: a (2, 2) array is two rows,
             ``[(x0, y0), (x1, y1)]`` two points); for a stack a sequence with one such set
             (or None) per plate. Each point must lie on its plate.
         pressure_points : array_like or sequence of tuple, optional

@@ -1,7 +1,7 @@
 r"""The outer air of a plate face as split-form terms of the coupled operator.
 
 Time dependence ``exp(i omega t)``, SI units. The baffled radiation load of
-:class:`~skfem_narrowgap.fe.radiation.BaffledRadiation`,
+:class:`~skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation`,
 :math:`D(\omega) = -\omega^2 \rho_0 G(k) / 2\pi` (dense, N/m), enters the plate rows as
 :math:`K - \omega^2 M + D(\omega)`. Two steps keep the operator sparse and split:
 
@@ -9,7 +9,8 @@ Time dependence ``exp(i omega t)``, SI units. The baffled radiation load of
    (M-orthonormal on its free DOFs): :math:`D \approx L\, (\Psi^T D \Psi)\, L^T`,
    :math:`L = M \Psi`, exact for motions in the span of :math:`\Psi` (all modes: exact), and
    :math:`\Psi^T D \Psi = -\omega^2 E(\omega)` with the power series of the kernel
-   :math:`e^{-ikr}/r` (:meth:`~skfem_narrowgap.fe.radiation.BaffledRadiation.series_matrices`),
+   :math:`e^{-ikr}/r`
+   (:meth:`~skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation.series_matrices`),
 
    .. math:: E(\omega) = \sum_{n=0}^{N} e_n(\omega) E_n, \qquad
       e_n = \frac{(-i\omega/c_0)^n}{n!}, \qquad
@@ -17,7 +18,7 @@ Time dependence ``exp(i omega t)``, SI units. The baffled radiation load of
 
    (kg; :math:`\tilde A_0` the static matrix, :math:`\tilde A_n = \int\int \phi_i r^{n-1}
    \phi_j` the distance moments; N = ``n_terms``, truncation bound
-   :meth:`~skfem_narrowgap.fe.radiation.BaffledRadiation.series_error_bound`).
+   :meth:`~skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation.series_error_bound`).
 2. **Auxiliary unknowns** :math:`y = \omega L^T u` (m per plate, field ``"radiation i"``):
 
    .. math::
@@ -47,9 +48,9 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import eigh
 
-from ..fe.radiation import BaffledRadiation, PowerCoefficient
-from ..fe.radiation_unbaffled import FreePlate
-from ..fe.vacuum import free_vacuum_modes
+from ..fe.outer_air.baffled import BaffledRadiation, PowerCoefficient
+from ..fe.outer_air.unbaffled import FreePlate
+from ..fe.plates.vacuum import free_vacuum_modes
 from ..physics.gas import PAPER_AIR, Gas
 from ..solvers.operator import Field, Term
 from .blocks import BlockBase
@@ -77,8 +78,8 @@ class OuterRadiation:
     free_face : FreePlate, optional
         Instead of the baffle, the face of a plate in free space: the added mass of one face
         from :meth:`FreePlate.face_mass_matrix
-        <skfem_narrowgap.fe.radiation_unbaffled.FreePlate.face_mass_matrix>` (a
-        :class:`~skfem_narrowgap.fe.radiation_unbaffled.FreePlate` on the plate's outline;
+        <skfem_narrowgap.fe.outer_air.unbaffled.FreePlate.face_mass_matrix>` (a
+        :class:`~skfem_narrowgap.fe.outer_air.unbaffled.FreePlate` on the plate's outline;
         its gas is used), the single term :math:`E_0` (``n_terms`` is ignored): the
         radiation damping of an unbaffled face, a dipole's :math:`(ka)^4`, is left out.
     """

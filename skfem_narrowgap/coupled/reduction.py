@@ -1,16 +1,16 @@
 r"""The vacuum-mode reduction of a coupled panel: :math:`T_r(\omega) = \Lambda - \omega^2 I -
 Z(\omega)`, exact in the gap (a large one: converged to :data:`KRYLOV_TOL` where evaluated).
 
-The structures' vacuum modes :math:`\Phi` (:func:`~skfem_narrowgap.fe.vacuum.free_vacuum_modes`,
-mass-normalised, :math:`\Lambda = \mathrm{diag}(\omega_{vac}^2)`, from the K and M terms),
-the other terms on the structures' rows projected (:math:`f_k(\omega) \Phi^T A_k \Phi`: a
-loss factor), and each block's unknowns eliminated exactly by the block's own reduction
-(:meth:`~skfem_narrowgap.coupled.blocks.Block.reduction`): a gap's modal air load
-:math:`Z = Q^T G(\omega)^{-1} Q`, :math:`Q = \hat C \Phi`
-(:class:`~skfem_narrowgap.coupled.gap_reduction.GapReduction`: for a uniform gap from its
-acoustic modes or a Krylov reduction,
-:class:`~skfem_narrowgap.coupled.gap_reduction.FastAirLoad`; otherwise one sparse LU of G per
-omega), a radiating face's projected load. A block without a
+The structures' vacuum modes :math:`\Phi`
+(:func:`~skfem_narrowgap.fe.plates.vacuum.free_vacuum_modes`, mass-normalised, :math:`\Lambda =
+\mathrm{diag}(\omega_{vac}^2)`, from the K and M terms), the other terms on the structures' rows
+projected (:math:`f_k(\omega) \Phi^T A_k \Phi`: a loss factor), and each block's unknowns
+eliminated exactly by the block's own reduction
+(:meth:`~skfem_narrowgap.coupled.blocks.Block.reduction`): a gap's modal air load :math:`Z = Q^T
+G(\omega)^{-1} Q`, :math:`Q = \hat C \Phi`
+(:class:`~skfem_narrowgap.coupled.gap_reduction.GapReduction`: for a uniform gap from its acoustic
+modes or a Krylov reduction, :class:`~skfem_narrowgap.coupled.gap_reduction.FastAirLoad`; otherwise
+one sparse LU of G per omega), a radiating face's projected load. A block without a
 reduction of its own makes the search eliminate all the blocks' unknowns together by one
 sparse LU per omega (:class:`JointElimination`), exact as well.
 Time dependence ``exp(i omega t)``, omega in rad/s; Z in N/m per unit modal amplitude.
@@ -22,7 +22,7 @@ import numpy as np
 import scipy.sparse as sp
 from scipy.linalg import eigh
 
-from ..fe.vacuum import DENSE_LIMIT, free_vacuum_modes
+from ..fe.plates.vacuum import DENSE_LIMIT, free_vacuum_modes
 from ..solvers.linalg import ScaledLU
 from .gap_reduction import GapReduction
 from .system import CoupledSystem

@@ -17,7 +17,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._checks import as_number_array, check_positive
-from ..fe.points import probe_matrix
+from ..fe.meshes.location import probe_matrix
 from ..physics.parameters import gap_validity_warnings
 from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
@@ -128,7 +128,7 @@ def probe_outputs(panel: CoupledSystem, plate_points, pressure_points
     probes' values of each plate's rigid translation (for absolute displacements).
 
     Points are arrays of shape (2, k) (row 0 the x, row 1 the y, m) or lists of tuples
-    ``(x, y)`` (:func:`~skfem_narrowgap.fe.points.as_points`); each must lie on its mesh.
+    ``(x, y)`` (:func:`~skfem_narrowgap.fe.meshes.location.as_points`); each must lie on its mesh.
     """
     out, rigid = {}, {}
     for i, pr in enumerate(_plate_probes(panel, plate_points)):

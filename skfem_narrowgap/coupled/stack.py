@@ -4,7 +4,7 @@ at hold-down points.
 SI units, time dependence ``exp(i omega t)``; w positive in +z, away from the wall. The plates
 are numbered from the wall outwards (plate 0 the innermost). With a wall, gap j lies between
 plate j - 1 (the wall for j = 0) and plate j; without one, gap j lies between plate j and
-plate j + 1. Each gap is its own :class:`~skfem_narrowgap.fe.gap.GapFE` (width, mesh, gas,
+plate j + 1. Each gap is its own :class:`~skfem_narrowgap.fe.gap.gap_fe.GapFE` (width, mesh, gas,
 open edges); its opening is :math:`W_j = w_{above} - w_{below}` (the wall does not move
 relative to the base), and its pressure pushes the plate above in +z and the plate below in
 -z: the equations of :mod:`skfem_narrowgap.coupled.panel` with one pressure field per gap,
@@ -34,11 +34,12 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._checks import as_number_array
-from ..fe.gap import GapFE
-from ..fe.points import as_points
+from ..fe.gap.gap_fe import GapFE
+from ..fe.meshes.location import as_points
 from ..structures.contract import Structure, check_structure
 from .layout import fixed_dofs
-from .panel import CoupledPanel, outer_air_list
+from .panel import CoupledPanel
+from .system import outer_air_list
 
 __all__ = ["HoldDowns", "PanelStack"]
 
@@ -51,7 +52,7 @@ class HoldDowns:
     ----------
     points : sequence of (x, y) or array_like of shape (2, k)
         The hold-down points (m), in the forms of
-        :func:`~skfem_narrowgap.fe.points.as_points` (a list of tuples ``(x, y)``, or an
+        :func:`~skfem_narrowgap.fe.meshes.location.as_points` (a list of tuples ``(x, y)``, or an
         array whose rows are x and y); each must lie on every plate.
     stiffness : None, float or sequence of float
         None: rigid (w = 0 at every plate, relative to the base). A number (N/m): a spring

@@ -24,8 +24,8 @@ import scipy.sparse as sp
 
 from .._copying import SharedCopy
 from ..fe.face import hash_layout
-from ..fe.gap import GapFE
-from ..fe.mesh import check_mesh_scales
+from ..fe.gap.gap_fe import GapFE
+from ..fe.meshes.checks import check_mesh_scales
 from ..solvers.linalg import ScaledLU, check_omega
 from ..solvers.operator import DofMap, Field, SplitOperator, Term, constant, minus_omega_squared
 from ..structures.contract import Structure
@@ -105,7 +105,7 @@ class CoupledSystem(SharedCopy):
     -----
     MeshWarning
         A plate mesh and the gap mesh differ in size by more than a factor 10
-        (:func:`~skfem_narrowgap.fe.mesh.check_mesh_scales`: one in mm, the other in m?).
+        (:func:`~skfem_narrowgap.fe.meshes.read.check_mesh_scales`: one in mm, the other in m?).
 
     Notes
     -----

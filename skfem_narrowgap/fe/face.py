@@ -31,7 +31,7 @@ import skfem
 from skfem import Basis
 
 from .assembly import QuadratureValues
-from .points import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
+from .meshes.location import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
 
 __all__ = ["Face", "quadrature_values", "hash_layout", "portable_element", "rebuilt_element"]
 
@@ -170,13 +170,13 @@ class Face:
     # ------------------------------------------------------------------ what the gap sees
     def coupling(self, gap) -> sp.csr_matrix:
         """``C = int phi^P w dA`` (m^2), shape (gap pressure DOFs, structure DOFs), for a
-        :class:`~skfem_narrowgap.fe.gap.GapFE` (``gap.coupling_matrix`` of the face's
+        :class:`~skfem_narrowgap.fe.gap.gap_fe.GapFE` (``gap.coupling_matrix`` of the face's
         values: the richer quadrature on a shared mesh, else probes at the gap's points)."""
         return sp.csr_matrix(self.restrict(gap.coupling_matrix(self.values)))
 
     def probes(self, points, name: str = "points", where: str = "the face") -> sp.csr_matrix:
         """Matrix (k, ndofs): ``w`` (m) at ``points`` (m; the forms of
-        :func:`~skfem_narrowgap.fe.points.as_points`); a point off the face is an error
+        :func:`~skfem_narrowgap.fe.meshes.location.as_points`); a point off the face is an error
         naming ``name`` and ``where``."""
         return sp.csr_matrix(self.restrict(probe_matrix(self.dof_basis, points, name, where)))
 
@@ -279,9 +279,9 @@ class Face:
         """The structure DOF that is ``w`` at the face vertex nearest the point ``xy`` (m): a
         point support or a hold-down acts on it. A point off the face raises ValueError
         (naming ``name`` and ``where``); one farther than
-        :data:`~skfem_narrowgap.fe.points.SNAP_WARNING_FRACTION` of the local cell size (the
-        mean length of the edges at the vertex) from it warns
-        (:class:`~skfem_narrowgap.fe.points.PointSnapWarning`, at ``stacklevel``)."""
+        :data:`~skfem_narrowgap.fe.meshes.location.SNAP_WARNING_FRACTION` of the local cell size
+        (the mean length of the edges at the vertex) from it warns
+        (:class:`~skfem_narrowgap.fe.meshes.location.PointSnapWarning`, at ``stacklevel``)."""
         xy = np.asarray(xy, dtype=float)
         mesh = self.mesh
         locate_points(mesh, xy[:, None], name, where)

@@ -38,10 +38,10 @@ import skfem
 from meshio.xdmf import TimeSeriesWriter
 
 from ..coupled.harmonic_result import HarmonicResponse
-from ..coupled.modes import CoupledModes
+from ..coupled.modes_result import CoupledModes
 from ..coupled.stack import PanelStack
 from ..coupled.system import CoupledSystem
-from ..fe.gap import GapFE
+from ..fe.gap.gap_fe import GapFE
 from ..structures.contract import Structure, check_structure
 
 __all__ = [

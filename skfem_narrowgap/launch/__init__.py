@@ -2,19 +2,19 @@
 
 Spectra (:mod:`~skfem_narrowgap.launch.spectra`, :mod:`~skfem_narrowgap.launch.bands`),
 adaptive frequency sampling (:mod:`~skfem_narrowgap.launch.sampling`), random response from
-transfer functions (:mod:`~skfem_narrowgap.launch.random_response`,
-:mod:`~skfem_narrowgap.launch.results`), a panel under base random vibration
+transfer functions (:mod:`~skfem_narrowgap.launch.spectral_response`,
+:mod:`~skfem_narrowgap.launch.random_result`), a panel under base random vibration
 (:mod:`~skfem_narrowgap.launch.vibration`) and under acoustic noise
-(:mod:`~skfem_narrowgap.launch.acoustic`, :mod:`~skfem_narrowgap.launch.noise`). SI units,
-``exp(i omega t)``.
+(:mod:`~skfem_narrowgap.launch.acoustic_loads`, :mod:`~skfem_narrowgap.launch.acoustic_noise`). SI
+units, ``exp(i omega t)``.
 """
 
+from .acoustic_noise import acoustic_response
 from .bands import EXAMPLE_FAIRING_140DB, BandSpectrum
-from .noise import acoustic_response
-from .random_response import random_response
-from .results import RandomResponse
+from .random_result import RandomResponse
 from .sampling import SamplingWarning, integrate_adaptive
 from .spectra import GEVS_COMPONENT_QUALIFICATION, AccelerationSpectrum
+from .spectral_response import random_response
 from .vibration import random_vibration
 
 __all__ = ["AccelerationSpectrum", "BandSpectrum", "EXAMPLE_FAIRING_140DB",

@@ -24,11 +24,11 @@ from collections.abc import Mapping
 import numpy as np
 
 from ..coupled.loads import BaseMotion
-from ..fe.points import as_points
+from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
-from .random_response import random_response
-from .results import RandomResponse
+from .random_result import RandomResponse
 from .spectra import AccelerationSpectrum
+from .spectral_response import random_response
 
 __all__ = ["plate_point_sets", "base_transfer", "default_gaps", "default_gap_widths",
            "random_vibration", "panel_random_response"]
@@ -184,7 +184,7 @@ def random_vibration(panel, asd: AccelerationSpectrum, *, points, pressure_point
     method, rom_tol
         ``method`` and ``tol`` of the harmonic response per batch of frequencies; a gap
         closure below ``10 rom_tol`` of the plates' motion counts as zero
-        (``relative_floor`` of :func:`~skfem_narrowgap.launch.random_response.random_response`).
+        (``relative_floor`` of :func:`~skfem_narrowgap.launch.spectral_response.random_response`).
 
     Returns
     -------
@@ -216,7 +216,7 @@ def _same_points(sets: list, a: str, b: str) -> bool | None:
 
 def panel_random_response(panel, transfer, spectrum, sets: list, *, gaps, gap_widths,
                           velocity: bool, acceleration: bool, **options) -> RandomResponse:
-    """:func:`~skfem_narrowgap.launch.random_response.random_response` of a panel's
+    """:func:`~skfem_narrowgap.launch.spectral_response.random_response` of a panel's
     ``transfer`` (with its ``units``) at the plates' point ``sets``: every output but
     ``"base"``, the plates' velocities and accelerations if asked for, and the gaps (default
     :func:`default_gaps` where both sides have points, and the same points, with their

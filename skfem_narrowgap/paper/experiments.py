@@ -162,11 +162,11 @@ def fe_gap_load_factory(kind: str, n_elements: int = 16, element: str = "Q2",
     """Gap loads of the finite element gap for :func:`translating_panel`/:func:`rotating_panel`.
 
     The experiment's rectangle is meshed with ``n_elements`` x ``n_elements`` quadrilaterals
-    (``element`` "Q1" or "Q2"), all edges open; one :class:`~skfem_narrowgap.fe.gap.GapFE` is
+    (``element`` "Q1" or "Q2"), all edges open; one :class:`~skfem_narrowgap.fe.gap.gap_fe.GapFE` is
     assembled (and its acoustic modes computed) once and shared by every gap width and model
-    option through :meth:`~skfem_narrowgap.fe.gap.GapFE.with_parameters`. With
+    option through :meth:`~skfem_narrowgap.fe.gap.gap_fe.GapFE.with_parameters`. With
     ``end_correction`` the open edges are lengthened by Veijola's elongation (a Robin
-    condition, :func:`~skfem_narrowgap.fe.edges.edge_elongation`), which depends on h0:
+    condition, :func:`~skfem_narrowgap.fe.gap.edges.edge_elongation`), which depends on h0:
     the gap is then assembled again for each gap width.
 
     Parameters
@@ -185,10 +185,10 @@ def fe_gap_load_factory(kind: str, n_elements: int = 16, element: str = "Q2",
     """
     from skfem import ElementQuad1, ElementQuad2
 
-    from ..fe.edges import VEIJOLA
-    from ..fe.gap import GapFE
-    from ..fe.mesh import rectangle_mesh
-    from ..fe.rigid_fe import RigidGapFE
+    from ..fe.gap.edges import VEIJOLA
+    from ..fe.gap.gap_fe import GapFE
+    from ..fe.gap.rigid_wall import RigidGapFE
+    from ..fe.meshes.rectangle import rectangle_mesh
 
     elements = {"Q1": ElementQuad1, "Q2": ElementQuad2}
     if element not in elements:

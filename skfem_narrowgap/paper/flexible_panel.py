@@ -26,11 +26,11 @@ import numpy as np
 from ..coupled.modes import coupled_modes
 from ..coupled.modes_result import OverdampedModeError
 from ..coupled.panel import CoupledPanel
-from ..fe.gap import GapFE
-from ..fe.material import PlateMaterial
-from ..fe.mesh import rectangle_mesh
-from ..fe.plate import Plate
-from ..fe.vacuum import vacuum_modes
+from ..fe.gap.gap_fe import GapFE
+from ..fe.meshes.rectangle import rectangle_mesh
+from ..fe.plates.kirchhoff import Plate
+from ..fe.plates.material import PlateMaterial
+from ..fe.plates.vacuum import vacuum_modes
 from ..physics.gas import PAPER_AIR, Gas, air
 from ..physics.narrow_gap import Model
 from .data import FLEXIBLE_PANEL, QUOTED

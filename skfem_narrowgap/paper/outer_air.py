@@ -5,16 +5,16 @@ panels of sections 3.1 and 3.2 (:data:`MODELS`):
 
 * ``"paper"``: the paper's model, the series gap load with ``p = 0`` at the open edges;
 * ``"radiation"``: plus the radiation of the panel's outer face into a baffled half space
-  (:class:`~skfem_narrowgap.fe.radiation.BaffledRadiation` on a plate mesh of the panel,
+  (:class:`~skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation` on a plate mesh of the panel,
   reduced to the rigid mode, :func:`panel_radiation`);
 * ``"radiation_unbaffled"``: instead, the outer face of the panel in free space, without a
   baffle (:func:`panel_free_radiation`): half the added mass of the free plate
-  (:class:`~skfem_narrowgap.fe.radiation_unbaffled.FreePlate`, incompressible potential
+  (:class:`~skfem_narrowgap.fe.outer_air.unbaffled.FreePlate`, incompressible potential
   flow, both faces wetted; each face carries exactly half) and half its dipole (heave) or
   lateral-quadrupole (rotation) radiation resistance;
 * ``"end_correction"``: the finite element gap with the open edges lengthened by Veijola's
   elongation ``dl = 0.8488 (1 + 2.676 Kn^0.659) h0``
-  (:func:`~skfem_narrowgap.fe.edges.edge_elongation`; a Robin condition
+  (:func:`~skfem_narrowgap.fe.gap.edges.edge_elongation`; a Robin condition
   ``P + dl dP/dn = 0``);
 * ``"both"``: the baffled face and the end correction;
 * ``"both_unbaffled"``: the unbaffled face and the end correction.
@@ -48,7 +48,7 @@ import warnings
 from collections.abc import Callable
 
 from .._checks import ModelValidityWarning
-from ..fe.rigid_radiation import FreeRigidFaceRadiation, RigidFaceRadiation
+from ..fe.outer_air.rigid_panel import FreeRigidFaceRadiation, RigidFaceRadiation
 from ..physics.gas import PAPER_AIR, Gas
 from ..physics.narrow_gap import Model
 from ..reference.rigid import CriticalDampingError, RigidPanel
@@ -94,7 +94,7 @@ def panel_radiation(kind: str, n_elements: int = RADIATION_ELEMENTS,
                     n_terms: int = SERIES_TERMS, gas: Gas = PAPER_AIR) -> RigidFaceRadiation:
     """The baffled radiation of the outer face of the paper's translating (``kind =
     "translating"``, heave) or rotating (``"rotating"``, rotation about ``x = 0``) panel
-    (:class:`~skfem_narrowgap.fe.rigid_radiation.RigidFaceRadiation` on its face)."""
+    (:class:`~skfem_narrowgap.fe.outer_air.rigid_panel.RigidFaceRadiation` on its face)."""
     e = _experiment(kind)
     return RigidFaceRadiation(e.lx, e.ly, _MOTION[kind], n_elements, n_terms, gas)
 
@@ -102,7 +102,7 @@ def panel_radiation(kind: str, n_elements: int = RADIATION_ELEMENTS,
 def panel_free_radiation(kind: str, n_elements: tuple[int, int] = FREE_PLATE_ELEMENTS,
                          gas: Gas = PAPER_AIR) -> FreeRigidFaceRadiation:
     """The outer face of the paper's translating or rotating panel in free space
-    (:class:`~skfem_narrowgap.fe.rigid_radiation.FreeRigidFaceRadiation` on its face)."""
+    (:class:`~skfem_narrowgap.fe.outer_air.rigid_panel.FreeRigidFaceRadiation` on its face)."""
     e = _experiment(kind)
     return FreeRigidFaceRadiation(e.lx, e.ly, _MOTION[kind], n_elements, gas)
 
@@ -158,7 +158,7 @@ def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
         resonance), ``xi_<m>_pct`` (complex eigenvalue; None if overdamped) and
         ``f_<m>_diff_pct`` (against the measured frequency).
     """
-    from ..fe.edges import edge_elongation
+    from ..fe.gap.edges import edge_elongation
 
     _experiment(kind)
     measured = TABLE_I if kind == "translating" else TABLE_II

@@ -1,16 +1,16 @@
 """Table III of the paper: vacuum eigenfrequencies of the flexible solar panel (eq. 37).
 
-The finite element plate (:class:`~skfem_narrowgap.fe.plate.Plate`, BFS elements) beside the
-exact Levy solution (:mod:`skfem_narrowgap.reference.levy`) and the paper's Blevins and B2000
+The finite element plate (:class:`~skfem_narrowgap.fe.plates.kirchhoff.Plate`, BFS elements) beside
+the exact Levy solution (:mod:`skfem_narrowgap.reference.levy`) and the paper's Blevins and B2000
 values. Frequencies in Hz.
 """
 
 from __future__ import annotations
 
-from ..fe.material import PlateMaterial
-from ..fe.mesh import rectangle_mesh
-from ..fe.plate import Plate
-from ..fe.vacuum import vacuum_modes
+from ..fe.meshes.rectangle import rectangle_mesh
+from ..fe.plates.kirchhoff import Plate
+from ..fe.plates.material import PlateMaterial
+from ..fe.plates.vacuum import vacuum_modes
 from ..reference.levy import levy_ss_free_frequencies
 from .data import FLEXIBLE_PANEL, TABLE_III
 

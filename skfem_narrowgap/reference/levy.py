@@ -37,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.optimize import brentq
 
-from skfem_narrowgap._checks import check_in_range, check_nonnegative, check_positive
+from .._checks import check_in_range, check_nonnegative, check_positive
 
 __all__ = ["levy_ss_free_frequencies", "levy_characteristic"]
 

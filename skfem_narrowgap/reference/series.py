@@ -50,7 +50,7 @@ a rigorous bound of the remaining tail is below ``tol`` times the partial sum (s
 :func:`~skfem_narrowgap.reference.analytical.translating_panel_force` and
 :func:`~skfem_narrowgap.reference.analytical.translating_panel_pressure`); a cap on the
 number of terms, if hit first, gives a
-:class:`~skfem_narrowgap.reference.analytical.SeriesTruncationWarning` with the numbers.
+:class:`~skfem_narrowgap.reference.series.SeriesTruncationWarning` with the numbers.
 
 Layout. The functions of D (Taylor series for ``|D^2| < 1``, ``exp(-2D)`` forms otherwise),
 the mode coefficients ``c_q`` and the tail bounds, and the two series cores on co-ordinates

@@ -1,5 +1,5 @@
 """Structures over a narrow gap: the contract (:class:`Structure`, the face :class:`Face`)
-and its implementations besides the package's :class:`~skfem_narrowgap.fe.plate.Plate`: a
+and its implementations besides the package's :class:`~skfem_narrowgap.fe.plates.kirchhoff.Plate`: a
 user's own scikit-fem forms, the face of a 3-D elastic solid, a rigid body on springs."""
 
 from ..fe.face import Face

@@ -3,8 +3,8 @@ r"""The structure contract: what any structure gives a coupled system over a nar
 A coupled system (:class:`~skfem_narrowgap.coupled.panel.CoupledPanel`,
 :class:`~skfem_narrowgap.coupled.stack.PanelStack`) and every solver on it (complex modes,
 harmonic and reduced sweeps, random vibration, acoustic loads, studies) use a structure only
-through :class:`Structure`; the package's :class:`~skfem_narrowgap.fe.plate.Plate`, a user's
-own scikit-fem forms (:class:`~skfem_narrowgap.structures.custom.SkfemStructure`), the face
+through :class:`Structure`; the package's :class:`~skfem_narrowgap.fe.plates.kirchhoff.Plate`, a
+user's own scikit-fem forms (:class:`~skfem_narrowgap.structures.custom.SkfemStructure`), the face
 of a 3-D elastic solid (:class:`~skfem_narrowgap.structures.solid.SolidFace`) and a rigid
 body on springs (:class:`~skfem_narrowgap.structures.rigid.RigidBody`) all implement it.
 
@@ -21,7 +21,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fe.face import Face
-from ..fe.points import as_points
+from ..fe.meshes.location import as_points
 
 __all__ = ["Structure", "AssembledStructure", "check_structure", "REQUIRED"]
 

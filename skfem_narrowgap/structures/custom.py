@@ -153,7 +153,8 @@ class SkfemStructure(AssembledStructure):
         element) (class
         Notes) and ``w = 0`` at the face vertex nearest each point (m) of
         ``point_supports`` (a point off the mesh raises; one farther than half the local
-        cell size from the vertex warns, :class:`~skfem_narrowgap.fe.points.PointSnapWarning`).
+        cell size from the vertex warns,
+        :class:`~skfem_narrowgap.fe.meshes.location.PointSnapWarning`).
         """
         if not isinstance(conditions, dict):
             raise TypeError(f"conditions must be a dict {{boundary name: condition}}, got "

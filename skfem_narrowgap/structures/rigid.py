@@ -2,7 +2,7 @@ r"""A rigid body on springs as a structure: a proof mass, a rigid panel, a pisto
 
 The body's face moves as ``w(x, y) = w_0 + alpha (x - x_c) + beta (y - y_c)`` (m; heave
 ``w_0`` in m, rotations ``alpha``, ``beta`` in rad, positive when they open the gap at
-``x > x_c``, ``y > y_c``: the convention of :class:`~skfem_narrowgap.fe.rigid_fe.RigidGapFE`
+``x > x_c``, ``y > y_c``: the convention of :class:`~skfem_narrowgap.fe.gap.rigid_wall.RigidGapFE`
 about the point ``(x_c, y_c)``), time dependence ``exp(i omega t)``, SI units. Its DOFs are
 ``(w_0,)`` or ``(w_0, alpha, beta)``; K and M are diagonal (N/m and N m/rad; kg and kg m^2).
 
@@ -10,7 +10,7 @@ The face is a P1 (triangles) or Q1 (quadrilaterals) field on a 2-D mesh of the f
 mesh itself will do): these elements reproduce the linear ``w`` exactly, so the trace from
 the body's DOFs to the face's nodal values, ``w_i = w_0 + alpha (x_i - x_c) + beta (y_i -
 y_c)``, is exact, and the body couples to a gap exactly as the rigid shapes of
-:class:`~skfem_narrowgap.fe.rigid_fe.RigidGapFE` do.
+:class:`~skfem_narrowgap.fe.gap.rigid_wall.RigidGapFE` do.
 """
 
 from __future__ import annotations

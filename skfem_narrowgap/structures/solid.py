@@ -284,7 +284,8 @@ class SolidFace(AssembledStructure):
         """The DOFs to eliminate: ``{boundary name: "clamped" | "simply_supported" | "w" |
         "free"}`` (class Notes) and ``u_z = 0`` at the face vertex nearest each point (m)
         of ``point_supports`` (a point off the face raises; one farther than half the local
-        cell size from the vertex warns, :class:`~skfem_narrowgap.fe.points.PointSnapWarning`).
+        cell size from the vertex warns,
+        :class:`~skfem_narrowgap.fe.meshes.location.PointSnapWarning`).
         """
         if not isinstance(conditions, dict):
             raise TypeError(f"conditions must be a dict {{boundary name: condition}}, got "

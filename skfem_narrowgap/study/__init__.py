@@ -7,11 +7,11 @@
 * :mod:`~skfem_narrowgap.study.run`: :class:`Study` and :func:`run_study` (serial, a spawned
   process pool, Dask or any executor; progress; failures);
 * :mod:`~skfem_narrowgap.study.table`: the tidy table (CSV, JSON);
-* :mod:`~skfem_narrowgap.study.builder`: the panel a study file describes;
-* :mod:`~skfem_narrowgap.study.file_keys`: the keys of a study file and the checks of
+* :mod:`~skfem_narrowgap.study.files.builder`: the panel a study file describes;
+* :mod:`~skfem_narrowgap.study.files.keys`: the keys of a study file and the checks of
   their values;
-* :mod:`~skfem_narrowgap.study.file_compute`: its ``[compute]`` table as a task;
-* :mod:`~skfem_narrowgap.study.files`: study files (TOML), read into a study;
+* :mod:`~skfem_narrowgap.study.files.compute`: its ``[compute]`` table as a task;
+* :mod:`~skfem_narrowgap.study.files.read`: study files (TOML), read into a study;
 * :mod:`~skfem_narrowgap.study.report`: the report and plots of ``narrowgap study``.
 
 SI units throughout, time dependence ``exp(i omega t)``.

@@ -30,8 +30,9 @@ on a flat screen, :math:`\mathrm{curl}_\Gamma \mu \cdot \mathrm{curl}_\Gamma \nu
 their gradients are constant per cell, so the matrix is
 :math:`W = (G_x^T S_0 G_x + G_y^T S_0 G_y) / (4\pi)` with the cell-to-cell potential
 :math:`(S_0)_{ef} = \int_e\int_f dA\, dA / |x - y|` (m\ :sup:`3`, the piecewise-constant
-:func:`~skfem_narrowgap.fe.radiation.static_rayleigh_matrix`: its singular and nearly singular
-cell pairs integrated as for the baffled face) and :math:`(G_c)_{ej} = \partial_c\phi_j|_e`.
+:func:`~skfem_narrowgap.fe.outer_air.baffled.static_rayleigh_matrix`: its singular and nearly
+singular cell pairs integrated as for the baffled face) and :math:`(G_c)_{ej} =
+\partial_c\phi_j|_e`.
 
 Pressure :math:`p = -i\omega\rho_0\phi`, so the force on the plate in ``+z`` is
 :math:`\int (p^- - p^+) dA = i\omega\rho_0 \int \mu\, dA`: with :math:`W\mu = -b`,
@@ -76,11 +77,11 @@ import skfem
 from skfem import Basis, ElementTriP0, ElementTriP1, MeshTri1
 from skfem.quadrature import get_quadrature
 
-from .._checks import check_positive
-from ..physics.gas import PAPER_AIR, Gas
-from .assembly import QuadratureValues, assemble_with_values
-from .plate import Plate
-from .radiation import static_rayleigh_matrix
+from ..._checks import check_positive
+from ...physics.gas import PAPER_AIR, Gas
+from ..assembly import QuadratureValues, assemble_with_values
+from ..plates.kirchhoff import Plate
+from .baffled import static_rayleigh_matrix
 
 __all__ = ["graded_coordinates", "graded_rectangle_mesh", "graded_disc_mesh",
            "hypersingular_matrix", "FreePlate", "richardson", "dipole_resistance",
@@ -131,7 +132,7 @@ def hypersingular_matrix(mesh: MeshTri1, intorder: int = 4) -> tuple[np.ndarray,
 
     ``intorder``: the quadrature order of the cell pairs that share no vertex (the cell
     itself and its vertex neighbours are integrated as in
-    :func:`~skfem_narrowgap.fe.radiation.static_rayleigh_matrix`).
+    :func:`~skfem_narrowgap.fe.outer_air.baffled.static_rayleigh_matrix`).
     """
     if not isinstance(mesh, MeshTri1):
         raise TypeError(f"mesh must be a linear triangle mesh (skfem.MeshTri1), got "
@@ -212,7 +213,7 @@ class FreePlate:
         the jump, :math:`\phi_j` the plate's, evaluated at this mesh's quadrature points),
         dense, symmetric positive semi-definite: the face load is
         :math:`D(\omega) = -\omega^2 M_f` at low frequency (the sign of
-        :class:`~skfem_narrowgap.fe.radiation.BaffledRadiation`), half the free plate's."""
+        :class:`~skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation`), half the free plate's."""
         qv = plate.quadrature_values if isinstance(plate, Plate) else plate
         if not isinstance(qv, QuadratureValues):
             raise TypeError(f"plate must be a Plate or QuadratureValues, got "

@@ -2,14 +2,14 @@
 
 :func:`read_study` reads and checks a file (:mod:`tomllib`) and returns a
 :class:`StudyFile`, whose ``study`` is a :class:`~skfem_narrowgap.study.run.Study` over a
-:class:`~skfem_narrowgap.study.builder.PanelBuilder`. Every number is in SI units, the unit in
+:class:`~skfem_narrowgap.study.files.builder.PanelBuilder`. Every number is in SI units, the unit in
 the key's name. A key marked *sweepable* takes one value or a list of values; the points are
 every combination of the lists (``[study] grid = "product"``) or the lists side by side
 (``"zip"``). The format, key by key, is in the user guide ("Parameter studies"). A mistake
-raises :class:`~skfem_narrowgap.study.file_keys.StudyFileError` (a ``ValueError``) naming
+raises :class:`~skfem_narrowgap.study.files.keys.StudyFileError` (a ``ValueError``) naming
 the file, the key, its value and what is valid. The keys and their checks are in
-:mod:`~skfem_narrowgap.study.file_keys`, the ``[compute]`` table in
-:mod:`~skfem_narrowgap.study.file_compute`.
+:mod:`~skfem_narrowgap.study.files.keys`, the ``[compute]`` table in
+:mod:`~skfem_narrowgap.study.files.compute`.
 """
 
 from __future__ import annotations
@@ -19,10 +19,12 @@ from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
 
-from ..fe.mesh import load_mesh
+from ...fe.meshes.read import load_mesh
+from ..points import grid, zipped
+from ..run import Study
 from .builder import PanelBuilder
-from .file_compute import compute_task
-from .file_keys import (
+from .compute import compute_task
+from .keys import (
     COMPUTE,
     DEFAULT_PRESSURE_PA,
     DEFAULT_TEMPERATURE_K,
@@ -31,12 +33,10 @@ from .file_keys import (
     KeyChecker,
     StudyFileError,
 )
-from .points import grid, zipped
-from .run import Study
 
 __all__ = ["StudyFile", "read_study"]
 
-#: The edges of a ``rectangle_m`` mesh (:func:`~skfem_narrowgap.fe.mesh.rectangle_mesh`).
+#: The edges of a ``rectangle_m`` mesh (:func:`~skfem_narrowgap.fe.meshes.read.rectangle_mesh`).
 RECTANGLE_EDGES = ("bottom", "left", "perimeter", "right", "top")
 
 
@@ -49,7 +49,8 @@ class StudyFile:
     path : pathlib.Path
         The TOML file.
     study : Study
-        The study it describes (build: a :class:`~skfem_narrowgap.study.builder.PanelBuilder`).
+        The study it describes (build: a
+        :class:`~skfem_narrowgap.study.files.builder.PanelBuilder`).
     swept : list of str
         The swept parameters (more than one value), in file order.
     fixed : dict

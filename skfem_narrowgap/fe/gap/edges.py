@@ -14,9 +14,9 @@ from dataclasses import dataclass
 import numpy as np
 import skfem
 
-from .._checks import check_positive
-from ..physics.gas import PAPER_AIR, Gas
-from .mesh import require_boundaries
+from ..._checks import check_positive
+from ...physics.gas import PAPER_AIR, Gas
+from ..meshes.parts import require_boundaries
 
 __all__ = ["VEIJOLA", "edge_elongation", "EdgeSet", "classify_edges"]
 

@@ -9,7 +9,7 @@ import numbers
 import numpy as np
 import skfem
 
-from .._checks import check_finite, check_positive
+from ..._checks import check_finite, check_positive
 
 __all__ = ["rectangle_mesh"]
 

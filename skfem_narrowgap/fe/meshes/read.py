@@ -34,10 +34,10 @@ with which meshio ends the process on an empty, garbage or wrong-format file -- 
 compares the sizes of a plate mesh and a gap mesh.
 
 The work is shared by four modules: this one reads the files and converts the meshio data;
-:mod:`~skfem_narrowgap.fe.mesh_checks` checks nodes and cells (planar, cell types, areas,
+:mod:`~skfem_narrowgap.fe.meshes.checks` checks nodes and cells (planar, cell types, areas,
 coincident nodes, duplicates, size) and compares mesh scales;
-:mod:`~skfem_narrowgap.fe.mesh_overlaps` finds overlapping cells and disconnected parts;
-:mod:`~skfem_narrowgap.fe.mesh_tools` holds the mesh library (:func:`rectangle_mesh`, areas,
+:mod:`~skfem_narrowgap.fe.meshes.overlaps` finds overlapping cells and disconnected parts;
+:mod:`~skfem_narrowgap.fe.meshes.parts` holds the mesh library (:func:`rectangle_mesh`, areas,
 lengths, boundary names) and the errors. Every public name is exported (``__all__``) and
 documented here.
 """
@@ -56,39 +56,21 @@ import numpy as np
 import skfem
 from skfem.io.meshio import from_meshio as _skfem_from_meshio
 
-from .mesh_checks import (
+from .checks import (
     FACE_TYPES,
-    MeshWarning,
     check_areas,
     check_duplicates,
     check_face_type,
-    check_mesh_scales,
     check_planar,
     check_size,
     merge_coincident,
     unique_rows,
 )
-from .mesh_checks import LARGE_MESH_SIZE as LARGE_MESH_SIZE
-from .mesh_checks import MESH_SCALE_FACTOR as MESH_SCALE_FACTOR
-from .mesh_errors import BoundaryNotFoundError, MeshFormatError, SubdomainNotFoundError
-from .mesh_overlaps import check_overlaps
-from .mesh_rectangle import rectangle_mesh
-from .mesh_tools import boundary_length, mesh_area, require_boundaries, union_boundary
+from .errors import MeshFormatError
+from .overlaps import check_overlaps
+from .parts import require_boundaries
 
-__all__ = [
-    "MeshFormatError",
-    "MeshWarning",
-    "BoundaryNotFoundError",
-    "SubdomainNotFoundError",
-    "load_mesh",
-    "from_meshio",
-    "require_boundaries",
-    "union_boundary",
-    "rectangle_mesh",
-    "mesh_area",
-    "boundary_length",
-    "check_mesh_scales",
-]
+__all__ = ["load_mesh", "from_meshio"]
 
 _GMSH_DIM_NAMES = {0: "point", 1: "curve", 2: "surface", 3: "volume"}
 

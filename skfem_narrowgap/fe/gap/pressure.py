@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 import skfem
 
-from .probes import probes
+from ..meshes.interpolation import probes
 
 __all__ = ["GapPressure"]
 

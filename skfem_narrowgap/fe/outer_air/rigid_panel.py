@@ -13,13 +13,13 @@ import math
 
 import numpy as np
 
-from .._checks import check_positive
-from ..physics.gas import PAPER_AIR, Gas
-from .material import PlateMaterial
-from .mesh import rectangle_mesh
-from .plate import Plate
-from .radiation import BaffledRadiation
-from .radiation_unbaffled import (
+from ..._checks import check_positive
+from ...physics.gas import PAPER_AIR, Gas
+from ..meshes.rectangle import rectangle_mesh
+from ..plates.kirchhoff import Plate
+from ..plates.material import PlateMaterial
+from .baffled import BaffledRadiation
+from .unbaffled import (
     FreePlate,
     dipole_resistance,
     graded_rectangle_mesh,
@@ -41,7 +41,7 @@ def _check_motion(motion: str) -> None:
 class RigidFaceRadiation:
     r"""The baffled radiation of a rigid panel's outer face as a polynomial in omega.
 
-    The plate's :meth:`~skfem_narrowgap.fe.radiation.BaffledRadiation.series_matrices`
+    The plate's :meth:`~skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation.series_matrices`
     ``A_n`` and coefficients ``f_n(omega)`` are reduced once to the scalars
     ``r^T A_n r``; the load is then
     :math:`L(\omega) = -r^T D(\omega) r = -\sum_n f_n(\omega)\, r^T A_n r`, a polynomial in
@@ -105,7 +105,7 @@ class RigidFaceRadiation:
 
     def direct_load(self, omega: complex) -> complex:
         """The same from the full matrix :meth:`BaffledRadiation.matrix
-        <skfem_narrowgap.fe.radiation.BaffledRadiation.matrix>` (no series), for checks."""
+        <skfem_narrowgap.fe.outer_air.baffled.BaffledRadiation.matrix>` (no series), for checks."""
         r = self.mode
         return complex(-(r @ self.radiation.matrix(omega) @ r))
 
@@ -123,8 +123,8 @@ class FreeRigidFaceRadiation:
     r"""The outer face of a rigid rectangular panel in free space (no baffle): a polynomial in
     omega.
 
-    The plate of the panel (:class:`~skfem_narrowgap.fe.radiation_unbaffled.FreePlate` on
-    :func:`~skfem_narrowgap.fe.radiation_unbaffled.graded_rectangle_mesh`, two meshes
+    The plate of the panel (:class:`~skfem_narrowgap.fe.outer_air.unbaffled.FreePlate` on
+    :func:`~skfem_narrowgap.fe.outer_air.unbaffled.graded_rectangle_mesh`, two meshes
     extrapolated) in unbounded air, moving in the rigid mode (``v = 1`` heave, ``v = x``
     rotation about ``x = 0``), has the added mass (or inertia) ``M`` of both faces; the
     potential is odd across the plate, so the outer face carries ``M / 2`` and half the
@@ -137,8 +137,8 @@ class FreeRigidFaceRadiation:
         R = \frac{\omega^4 M^2}{12\pi\rho_0 c_0^3} \;\text{(heave)}, \quad
         R = \frac{\omega^6 M^2}{60\pi\rho_0 c_0^5} \;\text{(rotation)}
 
-    (:func:`~skfem_narrowgap.fe.radiation_unbaffled.dipole_resistance`, moment ``M/rho_0``;
-    :func:`~skfem_narrowgap.fe.radiation_unbaffled.lateral_quadrupole_resistance`), valid at
+    (:func:`~skfem_narrowgap.fe.outer_air.unbaffled.dipole_resistance`, moment ``M/rho_0``;
+    :func:`~skfem_narrowgap.fe.outer_air.unbaffled.lateral_quadrupole_resistance`), valid at
     complex omega. Neglected: the mass's own change with frequency, relative order
     ``(k l)^2`` (6e-3 at 8.5 Hz for the paper's translating panel).
 

@@ -12,10 +12,10 @@ import scipy.sparse as sp
 from scipy.linalg import eigh
 from scipy.sparse.linalg import LinearOperator, eigsh
 
-from ..solvers.linalg import ScaledLU
+from ...solvers.linalg import ScaledLU
 
 if TYPE_CHECKING:
-    from .plate import Plate
+    from .kirchhoff import Plate
 
 __all__ = ["vacuum_modes", "free_vacuum_modes", "DENSE_LIMIT"]
 

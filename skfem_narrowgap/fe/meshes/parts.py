@@ -10,7 +10,7 @@ from collections.abc import Iterable
 import numpy as np
 import skfem
 
-from .mesh_errors import BoundaryNotFoundError, SubdomainNotFoundError, available_parts
+from .errors import BoundaryNotFoundError, SubdomainNotFoundError, available_parts
 
 __all__ = ["require_boundaries", "union_boundary", "boundary_length", "mesh_area"]
 

@@ -34,8 +34,8 @@ The velocity impedance is :math:`Z = D / (i \omega)` (N s/m): for a rigid piston
 Integration. :math:`G(k) = S + R(k)`: the static part :math:`S` (kernel :math:`1/r`,
 singular) and the smooth part (kernel :math:`(e^{-ikr} - 1)/r`, bounded, :math:`\to -ik` at
 :math:`r = 0`). Both use the plate's own quadrature for the outer integral
-(:attr:`Plate.quadrature_values <skfem_narrowgap.fe.plate.Plate.quadrature_values>`), so any
-element (BFS, Morley, Argyris) on any linear mesh works. The inner integral of :math:`S`
+(:attr:`Plate.quadrature_values <skfem_narrowgap.fe.plates.kirchhoff.Plate.quadrature_values>`), so
+any element (BFS, Morley, Argyris) on any linear mesh works. The inner integral of :math:`S`
 
 * on the same cell: a Duffy (polar) rule per outer quadrature point :math:`\xi_p` -- the
   reference cell is split into the triangles :math:`(\xi_p, a_k, a_{k+1})` over its edges,
@@ -69,10 +69,10 @@ import skfem
 from skfem import Basis
 from skfem.quadrature import get_quadrature
 
-from ..physics.gas import PAPER_AIR, Gas
-from ..solvers.linalg import check_omega
-from .assembly import QuadratureValues
-from .plate import Plate
+from ...physics.gas import PAPER_AIR, Gas
+from ...solvers.linalg import check_omega
+from ..assembly import QuadratureValues
+from ..plates.kirchhoff import Plate
 
 __all__ = ["CHUNK_POINTS", "BaffledRadiation", "duffy_rule", "composite_rule",
            "static_rayleigh_matrix", "smooth_rayleigh_matrix", "distance_moment_matrix",
@@ -244,7 +244,7 @@ def static_rayleigh_matrix(qv: QuadratureValues, *, duffy_order: int = 8,
                            near_subdivision: int = 4, near_order: int = 4) -> np.ndarray:
     r"""The static part :math:`S_{ij} = \int\int \phi_i(x) \phi_j(y) / |x - y| \, dA dA`
     (m\ :sup:`3`), dense, real symmetric, on the DOFs of ``qv`` (a plate's
-    :attr:`~skfem_narrowgap.fe.plate.Plate.quadrature_values`).
+    :attr:`~skfem_narrowgap.fe.plates.kirchhoff.Plate.quadrature_values`).
 
     Same cell: the Duffy rule (:func:`duffy_rule`, ``duffy_order`` points per direction and
     triangle) at each outer quadrature point; cells sharing a vertex: the composite rule
@@ -342,7 +342,8 @@ class BaffledRadiation:
     Parameters
     ----------
     plate : Plate or QuadratureValues
-        The plate (its :attr:`~skfem_narrowgap.fe.plate.Plate.quadrature_values` are used).
+        The plate (its :attr:`~skfem_narrowgap.fe.plates.kirchhoff.Plate.quadrature_values` are
+        used).
     gas : Gas
         The outer air (density rho_0, kg/m^3, and speed of sound c_0, m/s).
 

@@ -231,7 +231,7 @@ def acoustic_transfer(panel, plate_points, pressure_points=None, *, plate: int =
                       field: str = "diffuse", c0: float | None = None,
                       progress: ProgressLike = None):
     """The transfer callable of ``panel`` per Pa of acoustic pressure on plate ``plate``'s
-    outer face, for :func:`~skfem_narrowgap.launch.random_response.random_response`.
+    outer face, for :func:`~skfem_narrowgap.launch.spectral_response.random_response`.
 
     Parameters
     ----------

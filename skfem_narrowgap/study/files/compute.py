@@ -2,7 +2,7 @@
 panel's characteristics (:mod:`~skfem_narrowgap.study.tasks`).
 
 SI units (the unit in the key's name), time dependence ``exp(i omega t)``. Every mistake is a
-:class:`~skfem_narrowgap.study.file_keys.StudyFileError` naming the key, its value and what
+:class:`~skfem_narrowgap.study.files.keys.StudyFileError` naming the key, its value and what
 is valid.
 """
 
@@ -10,9 +10,9 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..coupled.loads import BaseMotion, OuterPressure, PointForce
-from .file_keys import KeyChecker
-from .tasks import Harmonic, Modes, RigidResponse
+from ...coupled.loads import BaseMotion, OuterPressure, PointForce
+from ..tasks import Harmonic, Modes, RigidResponse
+from .keys import KeyChecker
 
 __all__ = ["COMPUTE_KEYS", "LOAD_KEYS", "compute_task"]
 

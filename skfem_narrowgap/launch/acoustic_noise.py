@@ -1,7 +1,7 @@
 """Acoustic noise on a coupled panel: the random response to one-third octave band levels on
 a plate's outer face, as a diffuse field or a plane wave at normal incidence.
 
-SI units, ``exp(i omega t)``. The loads are those of :mod:`~skfem_narrowgap.launch.acoustic`;
+SI units, ``exp(i omega t)``. The loads are those of :mod:`~skfem_narrowgap.launch.acoustic_loads`;
 the outputs and gap closures those of :func:`~skfem_narrowgap.launch.vibration.random_vibration`
 (the base does not move: a plate's displacement is its gap's closure against the wall).
 """
@@ -11,9 +11,9 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..solvers.progress import ProgressLike
-from .acoustic import acoustic_transfer
+from .acoustic_loads import acoustic_transfer
 from .bands import BandSpectrum
-from .results import RandomResponse
+from .random_result import RandomResponse
 from .vibration import panel_random_response, plate_point_sets
 
 __all__ = ["acoustic_response"]

@@ -11,11 +11,11 @@ import scipy.sparse as sp
 import skfem
 from skfem import asm
 
-from ..solvers.linalg import check_omega
-from . import forms
-from .assembly import QuadratureValues
-from .gap_pressure import GapPressure
-from .probes import quadrature_coupling, same_mesh
+from ...solvers.linalg import check_omega
+from .. import forms
+from ..assembly import QuadratureValues
+from ..meshes.interpolation import quadrature_coupling, same_mesh
+from .pressure import GapPressure
 
 __all__ = ["WallMotion", "wall_coupling_matrix", "wall_load", "check_dofs"]
 
@@ -96,8 +96,9 @@ class WallMotion:
             integrated at the gap's quadrature points, W evaluated by point probes).
             Default the pressure basis itself (C = M).
             Or the :class:`~skfem_narrowgap.fe.assembly.QuadratureValues` of such a basis
-            (:attr:`Plate.quadrature_values <skfem_narrowgap.fe.plate.Plate.quadrature_values>`:
-            what a coupled panel passes, without building the plate's full basis).
+            (:attr:`Plate.quadrature_values
+            <skfem_narrowgap.fe.plates.kirchhoff.Plate.quadrature_values>`: what a coupled panel
+            passes, without building the plate's full basis).
 
         Returns
         -------

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import check_finite, check_in_range, check_nonnegative, check_positive
+from ..._checks import check_finite, check_in_range, check_nonnegative, check_positive
 
 __all__ = ["PlateMaterial"]
 

@@ -1,12 +1,13 @@
 """Overlap checks of a gap mesh: cells stacked or folded over each other, boundary edges that
 cross (overlapping cells, or a non-conforming mesh: a hanging node, an internal crack meshed
 differently on its two sides) and parts lying on one another raise
-:class:`~skfem_narrowgap.fe.mesh.MeshFormatError`; several disconnected parts warn
-(:class:`~skfem_narrowgap.fe.mesh.MeshWarning`).
+:class:`~skfem_narrowgap.fe.meshes.MeshFormatError`; several disconnected parts warn
+(:class:`~skfem_narrowgap.fe.meshes.read.MeshWarning`).
 
-Part of :mod:`skfem_narrowgap.fe.mesh`, whose :func:`~skfem_narrowgap.fe.mesh.load_mesh` and
-:func:`~skfem_narrowgap.fe.mesh.from_meshio` run :func:`check_overlaps` after the checks of
-:mod:`skfem_narrowgap.fe.mesh_checks`. Coordinates in m.
+Part of :mod:`skfem_narrowgap.fe.meshes.read`, whose
+:func:`~skfem_narrowgap.fe.meshes.read.load_mesh` and
+:func:`~skfem_narrowgap.fe.meshes.read.from_meshio` run :func:`check_overlaps` after the checks of
+:mod:`skfem_narrowgap.fe.meshes.checks`. Coordinates in m.
 """
 
 from __future__ import annotations
@@ -15,8 +16,8 @@ import warnings
 
 import numpy as np
 
-from .mesh_checks import MeshWarning, cell_geometry, points_text
-from .mesh_errors import MeshFormatError
+from .checks import MeshWarning, cell_geometry, points_text
+from .errors import MeshFormatError
 
 __all__ = ["check_overlaps"]
 

@@ -16,11 +16,11 @@ import scipy.sparse as sp
 import skfem
 from skfem import asm
 
-from ..physics.gas import Gas
-from ..physics.narrow_gap import Model
-from . import forms
+from ...physics.gas import Gas
+from ...physics.narrow_gap import Model
+from .. import forms
 from .edges import VEIJOLA, edge_elongation
-from .gap_width import gap_width_at
+from .width import gap_width_at
 
 __all__ = ["GapMatrices", "edge_bases", "assemble_fixed", "assemble_varying", "acoustic_modes"]
 

@@ -2,7 +2,7 @@
 a rigid panel on springs over it.
 
 :class:`PanelBuilder` is the ``build`` function of the studies that
-:func:`~skfem_narrowgap.study.files.read_study` makes. It carries the fixed values of the
+:func:`~skfem_narrowgap.study.files.read.read_study` makes. It carries the fixed values of the
 file and the bytes of its mesh files (so that a worker on another machine needs no shared
 file system), takes the swept parameters of a point, and returns the model. Each worker
 process keeps the meshes it has read and the panels it has assembled: points that differ
@@ -18,15 +18,16 @@ import tempfile
 from collections import OrderedDict
 from dataclasses import dataclass, field
 
-from ..coupled.panel import CoupledPanel
-from ..fe.gap import GapFE
-from ..fe.material import PlateMaterial
-from ..fe.mesh import load_mesh, rectangle_mesh
-from ..fe.plate import Plate
-from ..fe.rigid_fe import RigidGapFE
-from ..physics.gas import PAPER_AIR, air
-from ..reference.rigid import RigidPanel
-from .points import canonical_json
+from ...coupled.panel import CoupledPanel
+from ...fe.gap.gap_fe import GapFE
+from ...fe.gap.rigid_wall import RigidGapFE
+from ...fe.meshes.read import load_mesh
+from ...fe.meshes.rectangle import rectangle_mesh
+from ...fe.plates.kirchhoff import Plate
+from ...fe.plates.material import PlateMaterial
+from ...physics.gas import PAPER_AIR, air
+from ...reference.rigid import RigidPanel
+from ..points import canonical_json
 
 __all__ = ["PanelBuilder", "GAP_PARAMETERS", "mesh_digest"]
 

@@ -5,7 +5,7 @@ one value or a list of values (the table columns of a study), with their unit an
 range. :class:`KeyChecker` checks the values of one file: every mistake is a
 :class:`StudyFileError` of one line, ``FILE: KEY = VALUE is not valid: WHAT IS VALID``. Every
 number is in SI units, the unit in the key's name. The sections are turned into a study by
-:func:`~skfem_narrowgap.study.files.read_study`.
+:func:`~skfem_narrowgap.study.files.read.read_study`.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import math
 from pathlib import Path
 from typing import NamedTuple
 
-from ..physics.narrow_gap import Model
+from ...physics.narrow_gap import Model
 
 __all__ = ["StudyFileError", "Sweepable", "KeyChecker", "SECTIONS", "SWEEPABLE", "SUPPORTS",
            "COMPUTE", "MODELS", "DEFAULT_PRESSURE_PA", "DEFAULT_TEMPERATURE_K"]

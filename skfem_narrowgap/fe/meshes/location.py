@@ -10,8 +10,8 @@ import scipy.sparse as sp
 from skfem import MeshQuad1, MeshTri1
 from skfem.mesh.mesh_2d_2 import Mesh2D2
 
-from .._checks import as_number_array, check_finite
-from .probes import values_in_cells
+from ..._checks import as_number_array, check_finite
+from .interpolation import values_in_cells
 
 __all__ = ["POINT_TOLERANCE", "SNAP_WARNING_FRACTION", "PointSnapWarning", "as_points",
            "locate_points", "probe_matrix"]

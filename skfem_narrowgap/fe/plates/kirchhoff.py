@@ -16,11 +16,11 @@ and a point farther than half the local cell size from every vertex warns
 Points (m) are given, everywhere (:meth:`Plate.probes`, the ``plate_points`` and
 ``pressure_points`` of a harmonic response), as an array of shape (2, k) -- row 0 the x, row 1
 the y of k points, also as nested lists ``[[x0, x1, ...], [y0, y1, ...]]`` -- or as a list (or
-tuple) of k tuples ``(x, y)``: :func:`~skfem_narrowgap.fe.points.as_points`. The type
+tuple) of k tuples ``(x, y)``: :func:`~skfem_narrowgap.fe.meshes.location.as_points`. The type
 decides, not the shape: a (2, 2) array or ``[[x0, x1], [y0, y1]]`` is two rows, ``[(x0, y0),
 (x1, y1)]`` is two points. A point counts as on a mesh when it lies in a cell or is closer to
-the mesh's boundary than :data:`~skfem_narrowgap.fe.points.POINT_TOLERANCE` times the mesh's
-median edge length (round-off).
+the mesh's boundary than :data:`~skfem_narrowgap.fe.meshes.location.POINT_TOLERANCE` times the
+mesh's median edge length (round-off).
 
 Elements: :class:`~skfem.ElementQuadBFS` (Bogner-Fox-Schmit, conforming on axis-parallel
 rectangles; vertex DOFs ``u, u_x, u_y, u_xy``), :class:`~skfem.ElementTriMorley`
@@ -50,24 +50,15 @@ from skfem import (
 )
 from skfem.quadrature import get_quadrature
 
-from .._checks import (
-    as_number_array,
-    check_finite,
-    check_positive,
-)
-from .._copying import SharedCopy
-from .assembly import QuadratureValues, assemble_bilinear, assemble_with_values
-from .face import Face
-from .forms import curvature, plate_bending, plate_mass
+from ..._checks import as_number_array, check_finite, check_positive
+from ..._copying import SharedCopy
+from ..assembly import QuadratureValues, assemble_bilinear, assemble_with_values
+from ..face import Face
+from ..forms import plate_bending, plate_mass
+from ..meshes.location import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
 from .material import PlateMaterial
-from .points import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
 
-__all__ = [
-    "Plate",
-    "curvature",
-    "plate_bending",
-    "plate_mass",
-]
+__all__ = ["Plate"]
 
 CONDITIONS = ("clamped", "simply_supported", "free")
 
@@ -351,8 +342,8 @@ class Plate(SharedCopy):
         ----------
         points : array_like or sequence of tuple
             An array of shape (2, n_points) (row 0 the x, row 1 the y; nested lists too) or a
-            list of tuples ``(x, y)`` (:func:`~skfem_narrowgap.fe.points.as_points`: a (2, 2)
-            array is two rows, ``[(x0, y0), (x1, y1)]`` two points).
+            list of tuples ``(x, y)`` (:func:`~skfem_narrowgap.fe.meshes.location.as_points`: a (2,
+            2) array is two rows, ``[(x0, y0), (x1, y1)]`` two points).
         name : str
             The argument's name in the error messages.
 
@@ -365,8 +356,8 @@ class Plate(SharedCopy):
         ------
         ValueError
             A point lies off the plate (the message gives the point and its distance to the
-            mesh; a point within :data:`~skfem_narrowgap.fe.points.POINT_TOLERANCE` times the
-            median edge length of the boundary counts as on it), or ``points`` has another
+            mesh; a point within :data:`~skfem_narrowgap.fe.meshes.location.POINT_TOLERANCE` times
+            the median edge length of the boundary counts as on it), or ``points`` has another
             shape.
         """
         return probe_matrix(self.dof_basis, points, name, "the plate mesh")

@@ -22,7 +22,7 @@ A rotation about the line ``x = x_axis`` (parallel to y) is ``W = alpha (x - x_a
 The three right-hand sides ``omega^2 rho0 int phi_j v dA`` are frequency-independent. Two
 ways to solve (``method``): ``"direct"``, one sparse factorization and three
 back-substitutions per frequency; ``"modal"``, the gap's acoustic modes
-(:meth:`~skfem_narrowgap.fe.gap.GapFE.modes`), after which
+(:meth:`~skfem_narrowgap.fe.gap.gap_fe.GapFE.modes`), after which
 
     Z(omega) = omega^2 rho0 sum_k b_k b_k^T / (a_K lambda_k - omega^2 a_M),
     b_k = phi_k^T (int phi_j v dA),
@@ -37,14 +37,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..solvers.linalg import check_omega as _check_omega
-from .gap import GapFE
+from ...solvers.linalg import check_omega as _check_omega
+from .gap_fe import GapFE
 
 __all__ = ["RigidGapFE"]
 
 
 class RigidGapFE:
-    """Rigid-body loads of a :class:`~skfem_narrowgap.fe.gap.GapFE` (heave, two rotations).
+    """Rigid-body loads of a :class:`~skfem_narrowgap.fe.gap.gap_fe.GapFE` (heave, two rotations).
 
     Parameters
     ----------

@@ -9,8 +9,8 @@ import numbers
 import numpy as np
 import skfem
 
-from .._checks import check_positive
-from .mesh import mesh_area
+from ..._checks import check_positive
+from ..meshes.parts import mesh_area
 
 __all__ = ["parse_gap_width", "gap_width_at", "half_width"]
 

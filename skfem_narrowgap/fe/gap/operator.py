@@ -13,9 +13,9 @@ import numpy as np
 import scipy.sparse as sp
 import skfem
 
-from ..solvers.linalg import check_omega
-from ..solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
-from .gap_matrices import acoustic_modes
+from ...solvers.linalg import check_omega
+from ...solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
+from .matrices import acoustic_modes
 
 __all__ = ["SplitFormGap"]
 

@@ -10,7 +10,7 @@ from the complex transfer functions before squaring:
   of the gap between two panels: its 3-sigma value against the gap width).
 
 An input made of uncorrelated components (a diffuse acoustic field as plane waves,
-:mod:`~skfem_narrowgap.launch.acoustic`) gives transfer arrays with a last axis over the
+:mod:`~skfem_narrowgap.launch.acoustic_loads`) gives transfer arrays with a last axis over the
 components, each scaled by the square root of its weight: the response PSD is
 :math:`S \sum_q |H_q|^2`. The integral is adaptive (:mod:`~skfem_narrowgap.launch.sampling`).
 """
@@ -23,7 +23,7 @@ import numpy as np
 
 from .._checks import check_in_range, check_positive
 from ..solvers.progress import ProgressLike
-from .results import RandomResponse
+from .random_result import RandomResponse
 from .sampling import integrate_adaptive
 
 __all__ = ["random_response"]

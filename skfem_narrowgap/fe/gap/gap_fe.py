@@ -18,19 +18,19 @@ scalars. Dividing by ``h0 B`` gives eq. (13)/(33) of the paper,
 
 Edges, by boundary name (``mesh.boundaries``), are open (``P = 0``, the paper's case),
 closed (``dP/dn = 0``; every boundary facet not named) or open with an end correction
-(``P + dl dP/dn = 0``, the Robin term R): :mod:`~skfem_narrowgap.fe.edges`.
+(``P + dl dP/dn = 0``, the Robin term R): :mod:`~skfem_narrowgap.fe.gap.edges`.
 
 The coupled plate--gap model (paper eq. 35) is :mod:`skfem_narrowgap.coupled.panel`.
 
 A gap ``h0(x, y)`` that varies (a tilted or curved panel) makes B and n vary pointwise
-(:mod:`skfem_narrowgap.fe.gap_matrices`: assembled once where h0 factors out, per frequency
+(:mod:`skfem_narrowgap.fe.gap.matrices`: assembled once where h0 factors out, per frequency
 otherwise); the pointwise B and n assume a slowly varying gap, ``|grad h0| << 1``.
 
-The class's parts live beside it: the edges (:mod:`~skfem_narrowgap.fe.edges`), the gap
-width (:mod:`~skfem_narrowgap.fe.gap_width`), the matrices
-(:mod:`~skfem_narrowgap.fe.gap_matrices`), the split-form operator the solvers use
-(:mod:`~skfem_narrowgap.fe.gap_operator`), the wall motion (:mod:`~skfem_narrowgap.fe.wall`)
-and the pressure result (:mod:`~skfem_narrowgap.fe.gap_pressure`).
+The class's parts live beside it: the edges (:mod:`~skfem_narrowgap.fe.gap.edges`), the gap
+width (:mod:`~skfem_narrowgap.fe.gap.width`), the matrices
+(:mod:`~skfem_narrowgap.fe.gap.matrices`), the split-form operator the solvers use
+(:mod:`~skfem_narrowgap.fe.gap.operator`), the wall motion (:mod:`~skfem_narrowgap.fe.gap.wall`)
+and the pressure result (:mod:`~skfem_narrowgap.fe.gap.pressure`).
 """
 
 from __future__ import annotations
@@ -45,21 +45,20 @@ import scipy.sparse as sp
 import skfem
 from skfem import Basis
 
-from .._checks import ModelValidityWarning, check_positive, warn_validity
-from .._copying import SharedCopy
-from ..physics.gas import PAPER_AIR, Gas
-from ..physics.narrow_gap import Model, gap_coefficients
-from ..physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
-from ..physics.rarefaction import Rarefaction
-from ..solvers.linalg import ScaledLU, check_omega
-from .edges import VEIJOLA, classify_edges, edge_elongation
-from .gap_matrices import assemble_fixed, assemble_varying, edge_bases
-from .gap_operator import SplitFormGap
-from .gap_pressure import GapPressure
-from .gap_width import gap_width_at, half_width, parse_gap_width
+from ..._checks import ModelValidityWarning, check_positive, warn_validity
+from ..._copying import SharedCopy
+from ...physics.gas import PAPER_AIR, Gas
+from ...physics.narrow_gap import Model, gap_coefficients
+from ...physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
+from ...physics.rarefaction import Rarefaction
+from ...solvers.linalg import ScaledLU, check_omega
+from .edges import VEIJOLA, classify_edges
+from .matrices import assemble_fixed, assemble_varying, edge_bases
+from .operator import SplitFormGap
 from .wall import WallMotion
+from .width import gap_width_at, half_width, parse_gap_width
 
-__all__ = ["GapFE", "GapPressure", "edge_elongation", "VEIJOLA"]
+__all__ = ["GapFE"]
 
 
 def _check_rarefaction(rarefaction, model: Model) -> Rarefaction | None:
@@ -77,8 +76,8 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
     ----------
     mesh : skfem.Mesh
         2-D mesh of the gap (triangles or quadrilaterals, coordinates in m) with named
-        boundaries, e.g. from :func:`skfem_narrowgap.fe.mesh.load_mesh` or
-        :func:`~skfem_narrowgap.fe.mesh.rectangle_mesh`.
+        boundaries, e.g. from :func:`skfem_narrowgap.fe.meshes.read.load_mesh` or
+        :func:`~skfem_narrowgap.fe.meshes.read.rectangle_mesh`.
     element : skfem.Element, optional
         Scalar H1 element for the pressure (ElementTriP1/P2, ElementQuad1/2, ...); default
         the mesh's own (P1 / Q1 on linear meshes).
@@ -144,8 +143,8 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
     Examples
     --------
     >>> import numpy as np
-    >>> from skfem_narrowgap.fe.gap import GapFE
-    >>> from skfem_narrowgap.fe.mesh import rectangle_mesh
+    >>> from skfem_narrowgap.fe.gap.gap_fe import GapFE
+    >>> from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
     >>> gap = GapFE(rectangle_mesh(0.49, 0.49, 8, 8), h0=3e-3, open=("left", "right"))
     >>> F = gap.force(2 * np.pi * 20.0, 1e-3)  # N, heave of 1 mm at 20 Hz
     >>> F.real > 0 and F.imag < 0  # added mass and damping
@@ -304,7 +303,7 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
         self._lu_cache = None
 
     def check_narrowness(self, stacklevel: int = 1) -> None:
-        """Warn (:class:`~skfem_narrowgap.ModelValidityWarning`) when the narrowness
+        """Warn (:class:`~skfem_narrowgap._checks.ModelValidityWarning`) when the narrowness
         g = h0 / l exceeds the model's limit (paper eq. 4), and when the Knudsen number
         (mean free path / smallest h0) exceeds 0.01 (no-slip walls;
         :func:`~skfem_narrowgap.physics.parameters.gap_validity_warnings`).
