@@ -63,30 +63,30 @@ def _plates_of(ld, n_plates: int) -> range:
     return range(int(i), int(i) + 1)
 
 
-def load_vector(panel: CoupledSystem, loads: list, omega: complex) -> np.ndarray:
+def load_vector(system: CoupledSystem, loads: list, omega: complex) -> np.ndarray:
     """The free-DOF right-hand side of ``loads`` (checked by :func:`load_list`) at omega."""
-    return split_rhs(panel, loads)(omega)
+    return split_rhs(system, loads)(omega)
 
 
-def _plate_loads(panel: CoupledSystem, loads: list) -> np.ndarray:
+def _plate_loads(system: CoupledSystem, loads: list) -> np.ndarray:
     """The loads' plate rows at omega = 1 (a base motion's inertia: times omega^2)."""
-    plates = [np.zeros(pl.ndofs, dtype=complex) for pl in panel.plates]
+    plates = [np.zeros(pl.ndofs, dtype=complex) for pl in system.plates]
     for ld in loads:
-        for i in _plates_of(ld, len(panel.plates)):
-            plates[i] += ld.vector(panel, i, 1.0)
-    return panel.join(plates)
+        for i in _plates_of(ld, len(system.plates)):
+            plates[i] += ld.vector(system, i, 1.0)
+    return system.join(plates)
 
 
-def split_rhs(panel: CoupledSystem, loads: list) -> SplitVector:
+def split_rhs(system: CoupledSystem, loads: list) -> SplitVector:
     """The loads as a split vector: fixed, or omega^2 times a fixed one (base motion), plus
     the blocks' right-hand sides of a base motion (a radiating face sees the absolute motion:
     ``omega e_n(omega)`` times fixed vectors, :mod:`~skfem_narrowgap.coupled.radiation_terms`)."""
-    b = _plate_loads(panel, loads)
+    b = _plate_loads(system, loads)
     if not isinstance(loads[0], BaseMotion):
         return SplitVector.fixed(b)
     vectors, coefficients = [b], [omega_squared]
-    for blk in panel.blocks:
-        for vec, coefficient in blk.base_vectors(panel):
+    for blk in system.blocks:
+        for vec, coefficient in blk.base_vectors(system):
             vectors.append(loads[0].amplitude * vec)
             coefficients.append(coefficient)
     return SplitVector(tuple(vectors), tuple(coefficients))
@@ -104,8 +104,8 @@ def _is_point_set(points) -> bool:
         return False
 
 
-def _plate_probes(panel: CoupledSystem, plate_points) -> list:
-    npl = len(panel.plates)
+def _plate_probes(system: CoupledSystem, plate_points) -> list:
+    npl = len(system.plates)
     if plate_points is None:
         return [None] * npl
     if npl == 1 and not (isinstance(plate_points, list | tuple) and len(plate_points) == 1
@@ -118,11 +118,11 @@ def _plate_probes(panel: CoupledSystem, plate_points) -> list:
                          f"list of tuples (x, y)) or None per plate ({npl}), got "
                          f"{plate_points!r}")
     names = ["plate_points"] if npl == 1 else [f"plate_points[{i}]" for i in range(npl)]
-    return [None if pts is None else panel.plates[i].normal_displacement(pts, name=names[i])
+    return [None if pts is None else system.plates[i].normal_displacement(pts, name=names[i])
             for i, pts in enumerate(plate_points)]
 
 
-def probe_outputs(panel: CoupledSystem, plate_points, pressure_points
+def probe_outputs(system: CoupledSystem, plate_points, pressure_points
                   ) -> tuple[dict[str, sp.csr_matrix], dict[str, np.ndarray]]:
     """Probe matrices on the unknowns, ``"w i"`` (plate i) and ``"p"`` (pressure), and the
     probes' values of each plate's rigid translation (for absolute displacements).
@@ -131,19 +131,19 @@ def probe_outputs(panel: CoupledSystem, plate_points, pressure_points
     ``(x, y)`` (:func:`~skfem_narrowgap.fe.meshes.location.as_points`); each must lie on its mesh.
     """
     out, rigid = {}, {}
-    for i, pr in enumerate(_plate_probes(panel, plate_points)):
+    for i, pr in enumerate(_plate_probes(system, plate_points)):
         if pr is not None:
-            out[f"w {i}"] = (pr @ panel.dofs.restriction(f"plate {i}")).tocsr()
-            rigid[f"w {i}"] = pr @ panel.rigid_modes[i]
-    n_gaps = len(panel.gaps)
+            out[f"w {i}"] = (pr @ system.dofs.restriction(f"plate {i}")).tocsr()
+            rigid[f"w {i}"] = pr @ system.rigid_modes[i]
+    n_gaps = len(system.gaps)
     per_gap = _per_gap_points(pressure_points, n_gaps)
     probes = []
     for j, pts in enumerate(per_gap):
         if pts is not None:
             name = "pressure_points" if n_gaps == 1 else f"pressure_points[{j}]"
             where = "the gap mesh" if n_gaps == 1 else f"the mesh of gap {j}"
-            probe = probe_matrix(panel.gaps[j].basis, pts, name, where)
-            probes.append(probe @ panel.dofs.restriction(panel.pressure_field(j)))
+            probe = probe_matrix(system.gaps[j].basis, pts, name, where)
+            probes.append(probe @ system.dofs.restriction(system.pressure_field(j)))
     if probes:
         out["p"] = sp.vstack(probes).tocsr()
     return out, rigid
@@ -169,7 +169,7 @@ ROM_MIN_FREQUENCIES = 8
 METHODS = ("auto", "rom", "direct")
 
 
-def harmonic_response(panel: CoupledSystem, frequency_hz, load, *, plate_points=None,
+def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points=None,
                       pressure_points=None, fields: bool = True,
                       progress: ProgressLike = None, method: str = "auto",
                       tol: float = DEFAULT_TOL, hold_down_forces: bool = False,
@@ -186,72 +186,72 @@ def harmonic_response(panel: CoupledSystem, frequency_hz, load, *, plate_points=
         raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
                          f"{f.shape}")
     f = np.asarray(check_positive("frequency_hz", f, "Hz"), dtype=float)
-    panel.check_plates_unchanged()
-    loads = load_list(load, len(panel.plates))
-    outputs, rigid_w = probe_outputs(panel, plate_points, pressure_points)
+    system.check_plates_unchanged()
+    loads = load_list(load, len(system.plates))
+    outputs, rigid_w = probe_outputs(system, plate_points, pressure_points)
     forces, rigid_supports = {}, False
     if hold_down_forces:
-        if panel.hold_downs is None:
+        if system.hold_downs is None:
             raise ValueError(f"hold_down_forces=True needs a PanelStack with hold_downs, got "
-                             f"a {type(panel).__name__}")
-        forces, rigid_supports = panel.hold_down_outputs()
+                             f"a {type(system).__name__}")
+        forces, rigid_supports = system.hold_down_outputs()
         for name, parts in forces.items():
             outputs.update({f"h{key} {name}": A for key, A in parts.items()})
-    for gap in panel.gaps:  # narrowness and Knudsen number: warned when the gap was built
+    for gap in system.gaps:  # narrowness and Knudsen number: warned when the gap was built
         h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
         gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
                               g_max=np.inf, knudsen_max=np.inf)
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     if method == "auto":
-        method = ("rom" if panel.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
+        method = ("rom" if system.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
                   else "direct")
     if method == "rom":
-        result = reduced_sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads),
+        result = reduced_sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
                                outputs=outputs, tol=tol, keep_states=fields,
                                progress=progress, label="harmonic response (reduced)")
     else:
-        result = sweep(panel.operator, 2 * np.pi * f, split_rhs(panel, loads),
+        result = sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
                        outputs=outputs, keep_states=fields, progress=progress,
                        label="harmonic response")
     base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
     U = P = None
     if fields:
-        plates, P = panel.split(result.states.T)
-        U = [(u + base * r[:, None]).T for u, r in zip(plates, panel.rigid_modes, strict=True)]
+        plates, P = system.split(result.states.T)
+        U = [(u + base * r[:, None]).T for u, r in zip(plates, system.rigid_modes, strict=True)]
         P = P.T
     w = []
-    for i in range(len(panel.plates)):
+    for i in range(len(system.plates)):
         key = f"w {i}"
         wi = result.outputs.get(key, np.zeros((f.size, 0), dtype=complex))
         if key in rigid_w:  # absolute displacement: relative plus base
             wi = wi + base * rigid_w[key]
         w.append(wi)
     p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
-    held = _hold_down_forces(panel, loads, forces, rigid_supports, result.outputs, f) \
+    held = _hold_down_forces(system, loads, forces, rigid_supports, result.outputs, f) \
         if hold_down_forces else None
     amp = loads[0].amplitude if len(loads) == 1 else 1.0
     return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp),
-                            panel_fingerprint=panel.fingerprint,
+                            panel_fingerprint=system.fingerprint,
                             error_estimate=result.error_estimate, method=method,
                             factorizations=result.factorizations, roundoff=result.roundoff,
                             hold_down_forces=held)
 
 
-def _hold_down_forces(panel, loads: list, forces: dict, rigid: bool, y: dict,
+def _hold_down_forces(system, loads: list, forces: dict, rigid: bool, y: dict,
                       f: np.ndarray) -> dict[str, np.ndarray]:
     """The hold-down forces (N, (n_f, n_points)) from the sweep's outputs ``y``:
     ``(1 + i eta) y_K - y_C - omega^2 y_M``, less the load on the supported DOFs for rigid
     hold-downs (:meth:`PanelStack.hold_down_outputs`)."""
     om2 = (2 * np.pi * f)[:, None] ** 2
-    stiff = complex(1.0, panel.loss_factor)
+    stiff = complex(1.0, system.loss_factor)
     out = {}
     for i, name in enumerate(forces):
         F = stiff * y[f"hK {name}"] - y[f"hC {name}"] - om2 * y[f"hM {name}"]
         if rigid:  # plate i: the load vector's supported rows (a base motion: omega^2 b)
-            b = sum((ld.vector(panel, i, 1.0) for ld in loads if i in _plates_of(ld, len(
-                panel.plates))), np.zeros(panel.plates[i].ndofs, dtype=complex))
-            b = b[panel.hold_down_dofs[i]][None, :]
+            b = sum((ld.vector(system, i, 1.0) for ld in loads if i in _plates_of(ld, len(
+                system.plates))), np.zeros(system.plates[i].ndofs, dtype=complex))
+            b = b[system.hold_down_dofs[i]][None, :]
             F = F - (om2 * b if isinstance(loads[0], BaseMotion) else b)
         out[name] = F
     return out

@@ -105,7 +105,7 @@ class CoupledSystem(SharedCopy):
     -----
     MeshWarning
         A plate mesh and the gap mesh differ in size by more than a factor 10
-        (:func:`~skfem_narrowgap.fe.meshes.read.check_mesh_scales`: one in mm, the other in m?).
+        (:func:`~skfem_narrowgap.fe.meshes.checks.check_mesh_scales`: one in mm, the other in m?).
 
     Notes
     -----

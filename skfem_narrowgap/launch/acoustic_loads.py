@@ -117,14 +117,16 @@ def _plane_wave_sums(x: np.ndarray, weighted: np.ndarray, kappa: np.ndarray) -> 
     return out
 
 
-def plane_wave_responses(panel, frequency_hz: float, kappa: np.ndarray, probes, *,
+def plane_wave_responses(system, frequency_hz: float, kappa: np.ndarray, probes, *,
                          plate: int = 0) -> np.ndarray:
     """Responses of the outputs ``probes`` to unit plane-wave pressures on the outer face of
     plate ``plate`` at one frequency, by reciprocity (module docstring).
 
     Parameters
     ----------
-    panel : CoupledPanel
+    system : CoupledSystem
+        A coupled system: a :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` or a
+        :class:`~skfem_narrowgap.coupled.stack.PanelStack`.
     frequency_hz : float
         Frequency, Hz.
     kappa : ndarray, shape (2, m)
@@ -139,42 +141,42 @@ def plane_wave_responses(panel, frequency_hz: float, kappa: np.ndarray, probes, 
     ndarray, shape (K, m)
         Output per Pa (m/Pa, Pa/Pa), ``exp(i omega t)``.
     """
-    lu = panel.factorize(2 * np.pi * float(frequency_hz))
+    lu = system.factorize(2 * np.pi * float(frequency_hz))
     Z = lu.solve(np.asarray(probes.T.todense(), dtype=complex), trans="T")  # T^T z = c
-    plates, _ = panel.split(Z)
-    pl = panel.plates[plate]
+    plates, _ = system.split(Z)
+    pl = system.plates[plate]
     x, dx = face_quadrature(pl)
     weighted = _at_quadrature(pl, np.asarray(plates[plate])) * dx[:, None]
-    return -panel.sides[plate] * _plane_wave_sums(x, weighted, np.asarray(kappa, float))
+    return -system.sides[plate] * _plane_wave_sums(x, weighted, np.asarray(kappa, float))
 
 
 def _diameter(x: np.ndarray) -> float:
     return float(np.hypot(*(x.max(axis=1) - x.min(axis=1))))
 
 
-def _check_field_and_plate(panel, field: str, plate) -> None:
+def _check_field_and_plate(system, field: str, plate) -> None:
     """Raise ValueError unless ``field`` is one of :data:`FIELDS` and ``plate`` indexes one of
     the panel's plates."""
     if field not in FIELDS:
         raise ValueError(f"field must be one of {FIELDS}, got {field!r}")
     if isinstance(plate, bool) or not isinstance(plate, int | np.integer) \
-            or not 0 <= plate < len(panel.plates):
-        raise ValueError(f"plate must be an index in [0, {len(panel.plates) - 1}], got "
+            or not 0 <= plate < len(system.plates):
+        raise ValueError(f"plate must be an index in [0, {len(system.plates) - 1}], got "
                          f"{plate!r}")
 
 
-def _outside_speed_of_sound(panel, c0: float | None) -> float:
+def _outside_speed_of_sound(system, c0: float | None) -> float:
     """The outside air's speed of sound, m/s: ``c0``, or by default the (first) gap gas's, in
     vacuum :data:`~skfem_narrowgap.physics.gas.PAPER_AIR`'s."""
     if c0 is None:
-        c0 = panel.gaps[0].gas.speed_of_sound if panel.gaps else PAPER_AIR.speed_of_sound
+        c0 = system.gaps[0].gas.speed_of_sound if system.gaps else PAPER_AIR.speed_of_sound
     return float(check_positive("c0", c0, "m/s"))
 
 
-def _stacked_probes(panel, plate_points, pressure_points):
+def _stacked_probes(system, plate_points, pressure_points):
     """The output names, their probes stacked into one CSR matrix (K, number of unknowns), and
     the row offsets of each name's block (len(names) + 1)."""
-    probes, _ = probe_outputs(panel, plate_points, pressure_points)
+    probes, _ = probe_outputs(system, plate_points, pressure_points)
     names = list(probes)
     if not names:
         raise ValueError("give plate_points or pressure_points: there is nothing to report")
@@ -206,7 +208,7 @@ def _under_resolution_message(f_max: float, f_resolved: float, plate: int, c0: f
             "or limit the band")
 
 
-def _weighted_responses(panel, fi: float, C, plate: int, field: str, c0: float,
+def _weighted_responses(system, fi: float, C, plate: int, field: str, c0: float,
                         diameter: float) -> np.ndarray:
     """The outputs ``C`` at frequency ``fi`` (Hz) per plane wave of the field, each times the
     square root of its weight: (K, m)."""
@@ -214,7 +216,7 @@ def _weighted_responses(panel, fi: float, C, plate: int, field: str, c0: float,
         s, w = np.zeros((2, 1)), np.ones(1)
     else:
         s, w = diffuse_directions(2 * np.pi * fi / c0 * diameter)
-    y = plane_wave_responses(panel, fi, 2 * np.pi * fi / c0 * s, C, plate=plate)
+    y = plane_wave_responses(system, fi, 2 * np.pi * fi / c0 * s, C, plate=plate)
     return y * np.sqrt(w)
 
 
@@ -227,15 +229,17 @@ def _padded_responses(rows: list[np.ndarray], n_outputs: int) -> np.ndarray:
     return Y
 
 
-def acoustic_transfer(panel, plate_points, pressure_points=None, *, plate: int = 0,
+def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int = 0,
                       field: str = "diffuse", c0: float | None = None,
                       progress: ProgressLike = None):
-    """The transfer callable of ``panel`` per Pa of acoustic pressure on plate ``plate``'s
+    """The transfer callable of ``system`` per Pa of acoustic pressure on plate ``plate``'s
     outer face, for :func:`~skfem_narrowgap.launch.spectral_response.random_response`.
 
     Parameters
     ----------
-    panel : CoupledPanel
+    system : CoupledSystem
+        A coupled system: a :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` or a
+        :class:`~skfem_narrowgap.coupled.stack.PanelStack`.
     plate_points : list of (2, k) arrays or None
         Per plate, the points (m) where w is wanted.
     pressure_points : array_like, optional
@@ -258,10 +262,10 @@ def acoustic_transfer(panel, plate_points, pressure_points=None, *, plate: int =
         Pa/Pa, the last axis over the plane waves (each times the square root of its
         weight); ``transfer.units`` the unit of each output.
     """
-    _check_field_and_plate(panel, field, plate)
-    c0 = _outside_speed_of_sound(panel, c0)
-    names, C, cuts = _stacked_probes(panel, plate_points, pressure_points)
-    x_face, dx_face = face_quadrature(panel.plates[plate])
+    _check_field_and_plate(system, field, plate)
+    c0 = _outside_speed_of_sound(system, c0)
+    names, C, cuts = _stacked_probes(system, plate_points, pressure_points)
+    x_face, dx_face = face_quadrature(system.plates[plate])
     diameter = _diameter(x_face)
     f_resolved = _resolved_frequency(dx_face, c0)
     units = _output_units(names)
@@ -274,7 +278,7 @@ def acoustic_transfer(panel, plate_points, pressure_points=None, *, plate: int =
         bar = Progress(progress, "acoustic transfer", total=f.size, unit="Hz")
         rows = []
         for i, fi in enumerate(f):
-            rows.append(_weighted_responses(panel, fi, C, plate, field, c0, diameter))
+            rows.append(_weighted_responses(system, fi, C, plate, field, c0, diameter))
             bar(i + 1, f.size, float(fi))
         Y = _padded_responses(rows, C.shape[0])
         out = {n: Y[:, cuts[j]:cuts[j + 1]] for j, n in enumerate(names)}

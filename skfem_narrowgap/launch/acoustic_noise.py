@@ -19,7 +19,7 @@ from .vibration import panel_random_response, plate_point_sets
 __all__ = ["acoustic_response"]
 
 
-def acoustic_response(panel, spl: BandSpectrum, *, points, pressure_points=None,
+def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None,
                       plate: int = 0, field: str = "diffuse", c0: float | None = None,
                       gaps: Mapping[str, tuple[str, str]] | None = None,
                       gap_widths: Mapping[str, float] | None = None,
@@ -27,12 +27,14 @@ def acoustic_response(panel, spl: BandSpectrum, *, points, pressure_points=None,
                       band: tuple[float, float] | None = None, tol: float = 1e-3,
                       points_per_decade: int = 24, max_samples: int = 20000,
                       progress: ProgressLike = None) -> RandomResponse:
-    """The random response of ``panel`` to the sound pressure levels ``spl`` on the outer
+    """The random response of ``system`` to the sound pressure levels ``spl`` on the outer
     face of plate ``plate``.
 
     Parameters
     ----------
-    panel : CoupledPanel
+    system : CoupledSystem
+        A coupled system: a :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` or a
+        :class:`~skfem_narrowgap.coupled.stack.PanelStack`.
     spl : BandSpectrum
         One-third octave band levels (dB re 20 uPa) of the pressure on the face.
     points, pressure_points, gaps, gap_widths, velocity, acceleration, band
@@ -54,10 +56,10 @@ def acoustic_response(panel, spl: BandSpectrum, *, points, pressure_points=None,
     """
     if not isinstance(spl, BandSpectrum):
         raise TypeError(f"spl must be a BandSpectrum, got {type(spl).__name__}")
-    sets = plate_point_sets(panel, points)
-    transfer = acoustic_transfer(panel, sets, pressure_points, plate=plate, field=field,
+    sets = plate_point_sets(system, points)
+    transfer = acoustic_transfer(system, sets, pressure_points, plate=plate, field=field,
                                  c0=c0)
-    return panel_random_response(panel, transfer, spl, sets, gaps=gaps, gap_widths=gap_widths,
+    return panel_random_response(system, transfer, spl, sets, gaps=gaps, gap_widths=gap_widths,
                                  velocity=velocity, acceleration=acceleration, band=band,
                                  tol=tol, points_per_decade=points_per_decade,
                                  max_samples=max_samples, progress=progress)

@@ -34,9 +34,9 @@ __all__ = ["plate_point_sets", "base_transfer", "default_gaps", "default_gap_wid
            "random_vibration", "panel_random_response"]
 
 
-def plate_point_sets(panel, points) -> list[np.ndarray | None]:
+def plate_point_sets(system, points) -> list[np.ndarray | None]:
     """One (2, k) array (or None) per plate: ``points`` for every plate, or one set each."""
-    n = len(panel.plates)
+    n = len(system.plates)
     per_plate = (isinstance(points, list | tuple) and len(points) == n and n > 1
                  and all(p is None or not isinstance(p, tuple) for p in points))
     sets = list(points) if per_plate else [points] * n
@@ -44,14 +44,14 @@ def plate_point_sets(panel, points) -> list[np.ndarray | None]:
             for i, p in enumerate(sets)]
 
 
-def default_gaps(panel) -> dict[str, tuple[str, str]]:
+def default_gaps(system) -> dict[str, tuple[str, str]]:
     """The panel's gaps as relative displacements ``{"gap j": (above, below)}``, the opening
     ``w_above - w_below`` from ``panel.gap_plates`` (``"base"`` where the wall bounds a gap):
     one plate over the wall ``{"gap 0": ("w 0", "base")}``, two stacked plates ``{"gap 0":
     ("w 0", "w 1")}``, a stack on a wall ``{"gap 0": ("w 0", "base"), "gap 1": ("w 1",
     "w 0"), ...}``."""
     out = {}
-    for j, touching in enumerate(panel.gap_plates):
+    for j, touching in enumerate(system.gap_plates):
         above = [i for i, s in touching if s > 0]
         below = [i for i, s in touching if s < 0]
         out[f"gap {j}"] = (f"w {above[0]}" if above else "base",
@@ -59,26 +59,28 @@ def default_gaps(panel) -> dict[str, tuple[str, str]]:
     return out
 
 
-def default_gap_widths(panel, gaps: Mapping[str, tuple[str, str]]) -> dict[str, float]:
+def default_gap_widths(system, gaps: Mapping[str, tuple[str, str]]) -> dict[str, float]:
     """The uniform width h0 (m) of each default gap ``"gap j"`` of ``gaps`` (none for a gap
     whose width varies)."""
     widths = {}
     for name in gaps:
         j = int(name.split()[1]) if name.startswith("gap ") else -1
-        h0 = panel.gaps[j].h0 if 0 <= j < len(panel.gaps) else None
+        h0 = system.gaps[j].h0 if 0 <= j < len(system.gaps) else None
         if isinstance(h0, float | int) and not isinstance(h0, bool):
             widths[name] = float(h0)
     return widths
 
 
-def base_transfer(panel, plate_points, pressure_points=None, *, springs: bool = True,
+def base_transfer(system, plate_points, pressure_points=None, *, springs: bool = True,
                   method: str = "auto", rom_tol: float = 1e-8):
-    """The transfer callable of ``panel`` per unit base acceleration (module docstring).
+    """The transfer callable of ``system`` per unit base acceleration (module docstring).
 
     Parameters
     ----------
-    panel : CoupledPanel
-        Plates, gap and supports; the base motion drives the wall, supports and springs.
+    system : CoupledSystem
+        A coupled system: a :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` or a
+        :class:`~skfem_narrowgap.coupled.stack.PanelStack`.
+        The base motion drives the wall, supports and springs.
     plate_points : list of (2, k) arrays or None
         Per plate, the points (m) where w is wanted, or None.
     pressure_points : array_like, optional
@@ -100,14 +102,14 @@ def base_transfer(panel, plate_points, pressure_points=None, *, springs: bool = 
     """
     spring = []
     probe_sets = []
-    for i, pl in enumerate(panel.plates):
+    for i, pl in enumerate(system.plates):
         pts = plate_points[i]
         xy, stiff = pl.base_springs() if springs else (np.zeros((2, 0)), np.zeros(0))
         spring.append((0 if pts is None else pts.shape[1], stiff))
         both = xy if pts is None else np.hstack([pts, xy])
         probe_sets.append(both if both.shape[1] else None)
-    held = panel.hold_downs is not None
-    loss = panel.loss_factor  # a stack's springs carry (1 + i eta) k
+    held = system.hold_downs is not None
+    loss = system.loss_factor  # a stack's springs carry (1 + i eta) k
     units = {f"w {i}": "m" for i, p in enumerate(plate_points) if p is not None}
     first = next((p for p in plate_points if p is not None), None)
     if first is not None:
@@ -116,12 +118,12 @@ def base_transfer(panel, plate_points, pressure_points=None, *, springs: bool = 
         units["p"] = "Pa"
     units.update({f"F springs {i}": "N" for i, (_, s) in enumerate(spring) if s.size})
     if held:  # a stack's hold-downs (PanelStack): their names from the panel
-        units.update({f"F hold-down {n}": "N" for n in panel.hold_down_outputs()[0]})
+        units.update({f"F hold-down {n}": "N" for n in system.hold_down_outputs()[0]})
 
     def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
         f = np.asarray(frequency_hz, dtype=float)
         extra = {"hold_down_forces": True} if held else {}
-        r = panel.harmonic_response(f, BaseMotion(1.0), plate_points=probe_sets,
+        r = system.harmonic_response(f, BaseMotion(1.0), plate_points=probe_sets,
                                     pressure_points=pressure_points, fields=False,
                                     method=method, tol=rom_tol, **extra)
         per_accel = -1.0 / (2 * np.pi * f) ** 2
@@ -145,7 +147,7 @@ def base_transfer(panel, plate_points, pressure_points=None, *, springs: bool = 
     return transfer
 
 
-def random_vibration(panel, asd: AccelerationSpectrum, *, points, pressure_points=None,
+def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_points=None,
                      gaps: Mapping[str, tuple[str, str]] | None = None,
                      gap_widths: Mapping[str, float] | None = None,
                      velocity: bool = False, acceleration: bool = False,
@@ -153,12 +155,14 @@ def random_vibration(panel, asd: AccelerationSpectrum, *, points, pressure_point
                      tol: float = 1e-3, points_per_decade: int = 24,
                      max_samples: int = 20000, method: str = "auto", rom_tol: float = 1e-8,
                      progress: ProgressLike = None) -> RandomResponse:
-    """The random response of ``panel`` to the base acceleration spectrum ``asd``.
+    """The random response of ``system`` to the base acceleration spectrum ``asd``.
 
     Parameters
     ----------
-    panel : CoupledPanel
-        The panel; its base motion moves wall, supports and springs together.
+    system : CoupledSystem
+        A coupled system: a :class:`~skfem_narrowgap.coupled.panel.CoupledPanel` or a
+        :class:`~skfem_narrowgap.coupled.stack.PanelStack`.
+        Its base motion moves wall, supports and springs together.
     asd : AccelerationSpectrum
         The base acceleration spectral density (g^2/Hz table).
     points : array_like or sequence
@@ -195,10 +199,10 @@ def random_vibration(panel, asd: AccelerationSpectrum, *, points, pressure_point
     """
     if not isinstance(asd, AccelerationSpectrum):
         raise TypeError(f"asd must be an AccelerationSpectrum, got {type(asd).__name__}")
-    sets = plate_point_sets(panel, points)
-    transfer = base_transfer(panel, sets, pressure_points, springs=springs, method=method,
+    sets = plate_point_sets(system, points)
+    transfer = base_transfer(system, sets, pressure_points, springs=springs, method=method,
                              rom_tol=rom_tol)
-    return panel_random_response(panel, transfer, asd, sets, gaps=gaps, gap_widths=gap_widths,
+    return panel_random_response(system, transfer, asd, sets, gaps=gaps, gap_widths=gap_widths,
                                  velocity=velocity, acceleration=acceleration, band=band,
                                  tol=tol, relative_floor=min(1e-3, max(1e-9, 10 * rom_tol)),
                                  points_per_decade=points_per_decade,
@@ -214,7 +218,7 @@ def _same_points(sets: list, a: str, b: str) -> bool | None:
     return pa.shape == pb.shape and bool(np.allclose(pa, pb, rtol=0, atol=1e-12))
 
 
-def panel_random_response(panel, transfer, spectrum, sets: list, *, gaps, gap_widths,
+def panel_random_response(system, transfer, spectrum, sets: list, *, gaps, gap_widths,
                           velocity: bool, acceleration: bool, **options) -> RandomResponse:
     """:func:`~skfem_narrowgap.launch.spectral_response.random_response` of a panel's
     ``transfer`` (with its ``units``) at the plates' point ``sets``: every output but
@@ -230,10 +234,10 @@ def panel_random_response(panel, transfer, spectrum, sets: list, *, gaps, gap_wi
     """
     units = transfer.units
     if gaps is None:
-        gaps = {n: ab for n, ab in default_gaps(panel).items()
+        gaps = {n: ab for n, ab in default_gaps(system).items()
                 if all(x in units for x in ab) and _same_points(sets, *ab) is not False}
         if gap_widths is None:
-            gap_widths = default_gap_widths(panel, gaps)
+            gap_widths = default_gap_widths(system, gaps)
     for name, (a, b) in dict(gaps).items():
         if a in units and b in units and _same_points(sets, a, b) is False:
             raise ValueError(f"gaps[{name!r}] = ({a!r}, {b!r}) relates displacements at "

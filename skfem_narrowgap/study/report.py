@@ -58,15 +58,8 @@ def _ranges(points: list[int]) -> str:
     return ", ".join(out)
 
 
-def write_report(result: StudyResult, path: Path, fixed: dict | None = None,
-                 plots: list[Path] | None = None, plot_note: str = "") -> Path:
-    """Write the markdown report of ``result`` to ``path`` (module docstring); returns it.
-
-    SI units, time dependence ``exp(i omega t)``; damping ratios ``Im omega / |omega|`` in
-    percent. ``fixed``: the values every point shares (listed); ``plots``: PNG files to link;
-    ``plot_note``: why there are none.
-    """
-    study, table = result.study, result.table
+def _header_md(result: StudyResult, fixed: dict | None) -> list[str]:
+    study = result.study
     n = len(result.records)
     done = sum(r["status"] == "done" for r in result.records)
     lines = [f"# Study: {study.name}", "",
@@ -79,52 +72,75 @@ def write_report(result: StudyResult, path: Path, fixed: dict | None = None,
         lines += ["## Fixed values", "", "| key | value |", "|---|---|"]
         lines += [f"| {k} | {v!r} |" for k, v in fixed.items() if v is not None]
         lines.append("")
-    kind = _kind(result)
-    params = study.parameter_names
-    lines += ["## Results", ""]
-    if kind in FIRST_ROW_COLUMNS:
-        fcol, xcol, where, ftitle, xtitle = FIRST_ROW_COLUMNS[kind]
-        first = table.where(**where) if where else table
-        head = ["point", *params, *(t.replace("|", "\\|") for t in (ftitle, xtitle))]
-        lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-        seen = set()
-        for row in first.rows():
+    return lines
+
+
+def _results_md(result: StudyResult) -> list[str]:
+    """The results section: a point's first mode (or rigid characteristics) per row."""
+    table, kind, params = result.table, _kind(result), result.study.parameter_names
+    lines = ["## Results", ""]
+    if kind not in FIRST_ROW_COLUMNS:
+        return lines + [f"{len(table)} rows in table.csv (columns: {', '.join(table.names)}).",
+                        ""]
+    fcol, xcol, where, ftitle, xtitle = FIRST_ROW_COLUMNS[kind]
+    first = table.where(**where) if where else table
+    head = ["point", *params, *(t.replace("|", "\\|") for t in (ftitle, xtitle))]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    seen = set()
+    for row in first.rows():
+        seen.add(row["point"])
+        xi = row[xcol]
+        lines.append("| " + " | ".join(
+            [str(row["point"]), *[format_value(row[p]) for p in params],
+             format_value(row[fcol], ".6g"),
+             format_value(None if xi is None else 100 * xi, ".4g")]) + " |")
+    for row in table.rows():  # failed points, and done points without a first row
+        if row["point"] not in seen:
             seen.add(row["point"])
-            xi = row[xcol]
-            lines.append("| " + " | ".join(
-                [str(row["point"]), *[format_value(row[p]) for p in params],
-                 format_value(row[fcol], ".6g"),
-                 format_value(None if xi is None else 100 * xi, ".4g")]) + " |")
-        for row in table.rows():  # failed points, and done points without a first row
-            if row["point"] not in seen:
-                seen.add(row["point"])
-                state = "failed" if row["status"] == "failed" else "-"
-                lines.append("| " + " | ".join([str(row["point"]),
-                                                *[format_value(row[p]) for p in params],
-                                                state, state]) + " |")
-    else:
-        lines.append(f"{len(table)} rows in table.csv (columns: {', '.join(table.names)}).")
-    lines.append("")
+            state = "failed" if row["status"] == "failed" else "-"
+            lines.append("| " + " | ".join([str(row["point"]),
+                                            *[format_value(row[p]) for p in params],
+                                            state, state]) + " |")
+    return lines + [""]
+
+
+def _failures_md(result: StudyResult) -> list[str]:
     failures = result.failures
-    if failures:
-        lines += ["## Failed points", "",
-                  "A re-run of the same study into this directory computes these again "
-                  "(and only these).", ""]
-        for f in failures:
-            lines.append(f"* point {f['point']} `{f['params']}` (key {f['key']}): "
-                         f"{f['error_type']}: {f['error']}"
-                         + (f"; traceback in failed/{f['key']}.json"
-                            if result.directory is not None else ""))
-        lines.append("")
+    if not failures:
+        return []
+    lines = ["## Failed points", "",
+             "A re-run of the same study into this directory computes these again "
+             "(and only these).", ""]
+    for f in failures:
+        lines.append(f"* point {f['point']} `{f['params']}` (key {f['key']}): "
+                     f"{f['error_type']}: {f['error']}"
+                     + (f"; traceback in failed/{f['key']}.json"
+                        if result.directory is not None else ""))
+    return lines + [""]
+
+
+def _warnings_md(result: StudyResult) -> list[str]:
     warns: dict[str, list[int]] = {}  # message -> the points that gave it
     for i, r in enumerate(result.records):
         for w in r.get("warnings") or []:
             warns.setdefault(w, []).append(i)
-    if warns:
-        lines += ["## Warnings", ""]
-        lines += [f"* point{'s' if len(at) > 1 else ''} {_ranges(at)}: {w}"
-                  for w, at in warns.items()]
-        lines.append("")
+    if not warns:
+        return []
+    return (["## Warnings", ""]
+            + [f"* point{'s' if len(at) > 1 else ''} {_ranges(at)}: {w}"
+               for w, at in warns.items()] + [""])
+
+
+def write_report(result: StudyResult, path: Path, fixed: dict | None = None,
+                 plots: list[Path] | None = None, plot_note: str = "") -> Path:
+    """Write the markdown report of ``result`` to ``path`` (module docstring); returns it.
+
+    SI units, time dependence ``exp(i omega t)``; damping ratios ``Im omega / |omega|`` in
+    percent. ``fixed``: the values every point shares (listed); ``plots``: PNG files to link;
+    ``plot_note``: why there are none.
+    """
+    lines = (_header_md(result, fixed) + _results_md(result) + _failures_md(result)
+             + _warnings_md(result))
     if plots:
         lines += ["## Plots", ""] + [f"![{p.stem}]({p.name})" for p in plots] + [""]
     elif plot_note:
@@ -135,6 +151,72 @@ def write_report(result: StudyResult, path: Path, fixed: dict | None = None,
 
 def _numeric(values) -> bool:
     return all(isinstance(v, int | float) and not isinstance(v, bool) for v in values)
+
+
+def _response_plot(plt, result: StudyResult, directory: Path) -> list[Path]:
+    """A harmonic study: ``|w|`` per unit load at plate 0, point 0, one line a point."""
+    table = result.table
+    cols = [n for n in table.names if n.startswith("transfer_w0_p0_abs_")]
+    if not cols:
+        return []
+    fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
+    for i, p in enumerate(result.study.points):
+        sub = table.where(point=i, status="done")
+        if len(sub):
+            ax.semilogy(sub.column("frequency_hz"), sub.column(cols[0]),
+                        label=", ".join(f"{k} = {v}" for k, v in p.items()))
+    unit = cols[0].removeprefix("transfer_w0_p0_abs_").replace("_per_", "/")
+    ax.set_xlabel("frequency f (Hz)")
+    ax.set_ylabel(f"|w| per unit load at plate 0, point 0 ({unit})")
+    ax.grid(True, which="both", lw=0.3)
+    if len(result.study.points) <= 12:
+        ax.legend(fontsize=8)
+    fig.suptitle(result.study.name)
+    path = directory / "response.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return [path]
+
+
+def _first_mode_plot(plt, result: StudyResult, first, x: str, directory: Path) -> Path:
+    """The first mode's frequency and damping against the swept parameter ``x``, one line per
+    combination of the other parameters."""
+    fcol, xcol, _, ftitle, xtitle = FIRST_ROW_COLUMNS[_kind(result)]
+    others = [p for p in result.study.parameter_names if p != x]
+    groups: dict[tuple, list[int]] = {}
+    for j, row in enumerate(first.rows()):
+        groups.setdefault(tuple(row[p] for p in others), []).append(j)
+    if len(groups) > 1 and all(len(g) == 1 for g in groups.values()):
+        others = []  # the parameters vary together (a zipped list): one line
+        groups = {(): list(range(len(first)))}
+    xs_all = [p[x] for p in result.study.points]
+    numeric = _numeric(xs_all)
+    cats = list(dict.fromkeys(xs_all))
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    xvals = first.column(x)
+    fv, xv = first.column(fcol), first.column(xcol)
+    for g, idx in groups.items():
+        xs = [xvals[j] if numeric else cats.index(xvals[j]) for j in idx]
+        order = sorted(range(len(idx)), key=lambda k: xs[k])
+        label = ", ".join(f"{p} = {v}" for p, v in zip(others, g, strict=True)) or None
+        a1.plot([xs[k] for k in order], [fv[idx[k]] for k in order], "o-", ms=4, label=label)
+        a2.plot([xs[k] for k in order], [100 * xv[idx[k]] for k in order], "o-", ms=4,
+                label=label)
+    for ax, title in ((a1, ftitle), (a2, xtitle)):
+        ax.set_xlabel(x)
+        ax.set_ylabel(title)
+        ax.grid(True, which="both", lw=0.3)
+        if numeric and min(xs_all) > 0 and max(xs_all) / min(xs_all) > 20:
+            ax.set_xscale("log")
+        if not numeric:
+            ax.set_xticks(range(len(cats)), [str(c) for c in cats])
+        if len(groups) > 1 and len(groups) <= 12:
+            ax.legend(fontsize=8)
+    fig.suptitle(f"{result.study.name}: first mode against {x}")
+    path = directory / f"first_mode_vs_{x}.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
 
 
 def write_plots(result: StudyResult, directory: Path) -> list[Path]:
@@ -150,72 +232,16 @@ def write_plots(result: StudyResult, directory: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    table, kind, files = result.table, _kind(result), []
+    kind = _kind(result)
     if kind == "harmonic":
-        cols = [n for n in table.names if n.startswith("transfer_w0_p0_abs_")]
-        if not cols:
-            return files
-        fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-        for i, p in enumerate(result.study.points):
-            sub = table.where(point=i, status="done")
-            if len(sub):
-                ax.semilogy(sub.column("frequency_hz"), sub.column(cols[0]),
-                            label=", ".join(f"{k} = {v}" for k, v in p.items()))
-        unit = cols[0].removeprefix("transfer_w0_p0_abs_").replace("_per_", "/")
-        ax.set_xlabel("frequency f (Hz)")
-        ax.set_ylabel(f"|w| per unit load at plate 0, point 0 ({unit})")
-        ax.grid(True, which="both", lw=0.3)
-        if len(result.study.points) <= 12:
-            ax.legend(fontsize=8)
-        fig.suptitle(result.study.name)
-        files.append(directory / "response.png")
-        fig.savefig(files[-1], dpi=110)
-        plt.close(fig)
-        return files
+        return _response_plot(plt, result, directory)
     if kind not in FIRST_ROW_COLUMNS:
-        return files
-    fcol, xcol, where, ftitle, xtitle = FIRST_ROW_COLUMNS[kind]
-    first = table.where(status="done", **where)
+        return []
+    where = FIRST_ROW_COLUMNS[kind][2]
+    first = result.table.where(status="done", **where)
     if not len(first):
-        return files
-    params = result.study.parameter_names
-    for x in _swept(result):
-        others = [p for p in params if p != x]
-        groups: dict[tuple, list[int]] = {}
-        for j, row in enumerate(first.rows()):
-            groups.setdefault(tuple(row[p] for p in others), []).append(j)
-        if len(groups) > 1 and all(len(g) == 1 for g in groups.values()):
-            others = []  # the parameters vary together (a zipped list): one line
-            groups = {(): list(range(len(first)))}
-        xs_all = [p[x] for p in result.study.points]
-        numeric = _numeric(xs_all)
-        cats = list(dict.fromkeys(xs_all))
-        fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
-        xvals = first.column(x)
-        fv, xv = first.column(fcol), first.column(xcol)
-        for g, idx in groups.items():
-            xs = [xvals[j] if numeric else cats.index(xvals[j]) for j in idx]
-            order = sorted(range(len(idx)), key=lambda k: xs[k])
-            label = ", ".join(f"{p} = {v}" for p, v in zip(others, g, strict=True)) or None
-            a1.plot([xs[k] for k in order], [fv[idx[k]] for k in order], "o-", ms=4,
-                    label=label)
-            a2.plot([xs[k] for k in order], [100 * xv[idx[k]] for k in order], "o-", ms=4,
-                    label=label)
-        for ax, title in ((a1, ftitle), (a2, xtitle)):
-            ax.set_xlabel(x)
-            ax.set_ylabel(title)
-            ax.grid(True, which="both", lw=0.3)
-            if numeric and min(xs_all) > 0 and max(xs_all) / min(xs_all) > 20:
-                ax.set_xscale("log")
-            if not numeric:
-                ax.set_xticks(range(len(cats)), [str(c) for c in cats])
-            if len(groups) > 1 and len(groups) <= 12:
-                ax.legend(fontsize=8)
-        fig.suptitle(f"{result.study.name}: first mode against {x}")
-        files.append(directory / f"first_mode_vs_{x}.png")
-        fig.savefig(files[-1], dpi=110)
-        plt.close(fig)
-    return files
+        return []
+    return [_first_mode_plot(plt, result, first, x, directory) for x in _swept(result)]
 
 
 def write_outputs(result: StudyResult, directory=None, fixed: dict | None = None,

@@ -77,7 +77,7 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
     mesh : skfem.Mesh
         2-D mesh of the gap (triangles or quadrilaterals, coordinates in m) with named
         boundaries, e.g. from :func:`skfem_narrowgap.fe.meshes.read.load_mesh` or
-        :func:`~skfem_narrowgap.fe.meshes.read.rectangle_mesh`.
+        :func:`~skfem_narrowgap.fe.meshes.rectangle.rectangle_mesh`.
     element : skfem.Element, optional
         Scalar H1 element for the pressure (ElementTriP1/P2, ElementQuad1/2, ...); default
         the mesh's own (P1 / Q1 on linear meshes).
@@ -270,7 +270,6 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
     def __setstate__(self, state: dict) -> None:
         """Restore a pickled gap: the bases on the same quadrature, empty caches."""
         state = dict(state)
-        state.setdefault("rarefaction", None)  # pickled before the option existed
         element = state.pop("element")
         quadrature = state.pop("quadrature")
         self.__dict__.update(state)

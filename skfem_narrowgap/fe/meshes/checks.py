@@ -1,14 +1,11 @@
 """Validity checks of a gap mesh, cell by cell and node by node: plane coordinates, one usable
 2-D cell type, nonzero areas and convex quadrilaterals, coincident nodes (merged, with a
 warning), duplicate cells, a mesh too large to be in metres; and the comparison of the sizes
-of a plate mesh and a gap mesh (:func:`~skfem_narrowgap.fe.meshes.read.check_mesh_scales`).
+of a plate mesh and a gap mesh (:func:`~skfem_narrowgap.fe.meshes.checks.check_mesh_scales`).
 
-Part of :mod:`skfem_narrowgap.fe.meshes.read`, whose
 :func:`~skfem_narrowgap.fe.meshes.read.load_mesh` and
-:func:`~skfem_narrowgap.fe.meshes.read.from_meshio` run these checks and which exports and
-documents the public names (:func:`~skfem_narrowgap.fe.meshes.read.check_mesh_scales`,
-:class:`~skfem_narrowgap.fe.meshes.read.MeshWarning`); overlapping cells and disconnected parts are
-checked in :mod:`skfem_narrowgap.fe.meshes.overlaps`. Coordinates in m.
+:func:`~skfem_narrowgap.fe.meshes.read.from_meshio` run these checks; overlapping cells and
+disconnected parts are checked in :mod:`~skfem_narrowgap.fe.meshes.overlaps`. Coordinates in m.
 """
 
 from __future__ import annotations
@@ -210,7 +207,7 @@ def merge_coincident(xy: np.ndarray, used: np.ndarray, raw: np.ndarray, edges: n
                      ) -> tuple[np.ndarray, np.ndarray, int, float]:
     """Merge the coincident nodes of the cells ``raw`` (first ``ncorner`` columns: the corners)
     and of the edges ``edges`` (indices into ``xy``; invalid ones are kept), with a
-    :class:`~skfem_narrowgap.fe.meshes.read.MeshWarning` pointing ``stacklevel`` frames up.
+    :class:`~skfem_narrowgap.fe.meshes.MeshWarning` pointing ``stacklevel`` frames up.
 
     Returns ``(raw, edges, merged, tol)``: the renumbered cells and edges, the number of points
     merged away and the tolerance (m): 1e-8 of the shortest edge between corners of a cell.

@@ -2,12 +2,11 @@
 cross (overlapping cells, or a non-conforming mesh: a hanging node, an internal crack meshed
 differently on its two sides) and parts lying on one another raise
 :class:`~skfem_narrowgap.fe.meshes.MeshFormatError`; several disconnected parts warn
-(:class:`~skfem_narrowgap.fe.meshes.read.MeshWarning`).
+(:class:`~skfem_narrowgap.fe.meshes.MeshWarning`).
 
-Part of :mod:`skfem_narrowgap.fe.meshes.read`, whose
 :func:`~skfem_narrowgap.fe.meshes.read.load_mesh` and
-:func:`~skfem_narrowgap.fe.meshes.read.from_meshio` run :func:`check_overlaps` after the checks of
-:mod:`skfem_narrowgap.fe.meshes.checks`. Coordinates in m.
+:func:`~skfem_narrowgap.fe.meshes.read.from_meshio` run :func:`check_overlaps` after the checks
+of :mod:`~skfem_narrowgap.fe.meshes.checks`. Coordinates in m.
 """
 
 from __future__ import annotations

@@ -1,4 +1,4 @@
-"""Gap meshes: import 2-D meshes with named boundaries into scikit-fem, and build rectangles.
+"""Gap meshes read from files: 2-D meshes with named boundaries, into scikit-fem, checked.
 
 The gap between a panel and the wall is a plane 2-D domain (the panel outline, coordinates in
 m) meshed with triangles or quadrilaterals.  Its edges carry names (``mesh.boundaries[name]``,
@@ -8,8 +8,8 @@ VTU, ...); Gmsh physical groups become the names.  The conversion itself is scik
 :func:`skfem.io.meshio.from_meshio`; this module cleans the meshio data first and checks it:
 
 * points with z = const are projected to the x-y plane; a tilted or curved surface, a volume
-  mesh, mixed or unsupported 2-D cell types and an empty mesh raise :class:`MeshFormatError`,
-  whose message lists what the file holds;
+  mesh, mixed or unsupported 2-D cell types and an empty mesh raise
+  :class:`~skfem_narrowgap.fe.meshes.MeshFormatError`, whose message lists what the file holds;
 * Gmsh 2.2 physical groups are matched by (dimension, tag) -- Gmsh numbers them per dimension,
   and scikit-fem's own 2.2 parser matches the tag only (``Physical Surface(1)`` then takes the
   name of ``Physical Curve(1)``); scikit-fem's ``gmsh:bounding_entities`` pseudo-subdomain
@@ -18,11 +18,13 @@ VTU, ...); Gmsh physical groups become the names.  The conversion itself is scik
   listed twice (Gmsh 2.2 writes an element once per physical group) are merged;
 * coincident nodes -- closer than 1e-8 of the shortest cell edge; an internal crack, where
   cells meet without sharing nodes, would disconnect the pressure field -- are merged, with a
-  :class:`MeshWarning` (a ``UserWarning``) naming the file and the number merged;
+  :class:`~skfem_narrowgap.fe.meshes.MeshWarning` (a ``UserWarning``) naming the file and the
+  number merged;
 * other duplicate cells (the same nodes), overlapping cells (an edge of three cells, cells
   folded over their common edge, boundary edges crossing, one part lying on another) and
-  non-conforming meshes (a node on another cell's edge) raise :class:`MeshFormatError`;
-  several disconnected parts, and a mesh larger than 100 m (in mm?), warn;
+  non-conforming meshes (a node on another cell's edge) raise
+  :class:`~skfem_narrowgap.fe.meshes.MeshFormatError`; several disconnected parts, and a mesh
+  larger than 100 m (in mm?), warn;
 * boundaries of quadratic meshes (``line3`` edges, which scikit-fem 12 ignores) are kept;
 * every named edge must be an edge of the mesh, every element must have a nonzero area
   relative to its own size (so meshes far from the origin and strongly graded ones pass),
@@ -30,16 +32,13 @@ VTU, ...); Gmsh physical groups become the names.  The conversion itself is scik
 
 :func:`load_mesh` turns every failure of meshio's readers -- including the ``sys.exit(1)``
 with which meshio ends the process on an empty, garbage or wrong-format file -- into a
-:class:`MeshFormatError` naming the file and the format tried. :func:`check_mesh_scales`
-compares the sizes of a plate mesh and a gap mesh.
+:class:`~skfem_narrowgap.fe.meshes.MeshFormatError` naming the file and the format tried.
+:func:`~skfem_narrowgap.fe.meshes.checks.check_mesh_scales` compares the sizes of a plate mesh and
+a gap mesh.
 
-The work is shared by four modules: this one reads the files and converts the meshio data;
-:mod:`~skfem_narrowgap.fe.meshes.checks` checks nodes and cells (planar, cell types, areas,
-coincident nodes, duplicates, size) and compares mesh scales;
-:mod:`~skfem_narrowgap.fe.meshes.overlaps` finds overlapping cells and disconnected parts;
-:mod:`~skfem_narrowgap.fe.meshes.parts` holds the mesh library (:func:`rectangle_mesh`, areas,
-lengths, boundary names) and the errors. Every public name is exported (``__all__``) and
-documented here.
+The checks are those of :mod:`~skfem_narrowgap.fe.meshes.checks` (nodes and cells: planar,
+cell types, areas, coincident nodes, duplicates, size; mesh scales) and
+:mod:`~skfem_narrowgap.fe.meshes.overlaps` (overlapping cells, disconnected parts).
 """
 
 from __future__ import annotations

@@ -36,8 +36,9 @@ from .keys import (
 
 __all__ = ["StudyFile", "read_study"]
 
-#: The edges of a ``rectangle_m`` mesh (:func:`~skfem_narrowgap.fe.meshes.read.rectangle_mesh`).
-RECTANGLE_EDGES = ("bottom", "left", "perimeter", "right", "top")
+#: The edges of a ``rectangle_m`` mesh
+(:func:`~skfem_narrowgap.fe.meshes.rectangle.rectangle_mesh`). RECTANGLE_EDGES = ("bottom", "left",
+"perimeter", "right", "top")
 
 
 @dataclass
