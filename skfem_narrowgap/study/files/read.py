@@ -37,8 +37,8 @@ from .keys import (
 __all__ = ["StudyFile", "read_study"]
 
 #: The edges of a ``rectangle_m`` mesh
-(:func:`~skfem_narrowgap.fe.meshes.rectangle.rectangle_mesh`). RECTANGLE_EDGES = ("bottom", "left",
-"perimeter", "right", "top")
+#: (:func:`~skfem_narrowgap.fe.meshes.rectangle.rectangle_mesh`).
+RECTANGLE_EDGES = ("bottom", "left", "perimeter", "right", "top")
 
 
 @dataclass
