@@ -68,6 +68,7 @@ from scipy.sparse.linalg import eigsh
 from ..solvers.arnoldi import subspace_eigenpairs
 from ..solvers.nep import THETA_MAX, contour_roots, mac, merge_roots, refine_eigenpair
 from ..solvers.progress import Progress, ProgressLike
+from ..solvers.threads import with_solver_threads
 from .modes_result import CoupledModes
 from .reduction import DENSE_STRUCTURE_LIMIT, VacuumReduction
 from .system import CoupledSystem
@@ -338,6 +339,7 @@ def _collect(system: CoupledSystem, roots: list[_Root], tol: float) -> CoupledMo
     )
 
 
+@with_solver_threads
 def coupled_modes(system: CoupledSystem, n_modes: int = 1, *, target_hz: float | None = None,
                   n_vacuum: int | None = None, tol: float = 1e-10, maxiter: int = 20,
                   progress: ProgressLike = None) -> CoupledModes:

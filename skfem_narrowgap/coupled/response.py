@@ -23,6 +23,7 @@ from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
 from ..solvers.rom import DEFAULT_TOL, reduced_sweep
+from ..solvers.threads import with_solver_threads
 from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
 
@@ -169,6 +170,7 @@ ROM_MIN_FREQUENCIES = 8
 METHODS = ("auto", "rom", "direct")
 
 
+@with_solver_threads
 def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points=None,
                       pressure_points=None, fields: bool = True,
                       progress: ProgressLike = None, method: str = "auto",

@@ -49,6 +49,7 @@ from .._checks import check_positive
 from ..coupled.response import probe_outputs
 from ..physics.gas import PAPER_AIR
 from ..solvers.progress import Progress, ProgressLike
+from ..solvers.threads import with_solver_threads
 
 __all__ = ["diffuse_directions", "face_quadrature", "plane_wave_responses",
            "acoustic_transfer", "joint_acceptance", "FIELDS", "AcousticResolutionWarning"]
@@ -229,6 +230,7 @@ def _padded_responses(rows: list[np.ndarray], n_outputs: int) -> np.ndarray:
     return Y
 
 
+@with_solver_threads
 def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int = 0,
                       field: str = "diffuse", c0: float | None = None,
                       progress: ProgressLike = None):

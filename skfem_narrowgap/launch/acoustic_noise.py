@@ -11,6 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..solvers.progress import ProgressLike
+from ..solvers.threads import with_solver_threads
 from .acoustic_loads import acoustic_transfer
 from .bands import BandSpectrum
 from .random_result import RandomResponse
@@ -19,6 +20,7 @@ from .vibration import panel_random_response, plate_point_sets
 __all__ = ["acoustic_response"]
 
 
+@with_solver_threads
 def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None,
                       plate: int = 0, field: str = "diffuse", c0: float | None = None,
                       gaps: Mapping[str, tuple[str, str]] | None = None,

@@ -23,6 +23,7 @@ import numpy as np
 
 from .._checks import check_in_range, check_positive
 from ..solvers.progress import ProgressLike
+from ..solvers.threads import with_solver_threads
 from .random_result import RandomResponse
 from .sampling import integrate_adaptive
 
@@ -53,6 +54,7 @@ def _names(keys: Sequence, what: str, known) -> list[str]:
     return keys
 
 
+@with_solver_threads
 def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], spectrum, *,
                     band: tuple[float, float] | None = None,
                     outputs: Sequence[str] | None = None, velocity: Sequence[str] = (),

@@ -26,6 +26,7 @@ import numpy as np
 from ..coupled.loads import BaseMotion
 from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
+from ..solvers.threads import with_solver_threads
 from .random_result import RandomResponse
 from .spectra import AccelerationSpectrum
 from .spectral_response import random_response
@@ -147,6 +148,7 @@ def base_transfer(system, plate_points, pressure_points=None, *, springs: bool =
     return transfer
 
 
+@with_solver_threads
 def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_points=None,
                      gaps: Mapping[str, tuple[str, str]] | None = None,
                      gap_widths: Mapping[str, float] | None = None,

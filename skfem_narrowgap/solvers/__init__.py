@@ -15,6 +15,7 @@ from .operator import (
     minus_omega_squared,
 )
 from .rom import reduced_sweep
+from .threads import set_blas_threads
 
 __all__ = ["DofMap", "Field", "Remainder", "ScaledLU", "SplitOperator", "SplitVector", "Sweep",
-           "Term", "constant", "minus_omega_squared", "reduced_sweep", "sweep"]
+           "Term", "constant", "minus_omega_squared", "reduced_sweep", "set_blas_threads", "sweep"]

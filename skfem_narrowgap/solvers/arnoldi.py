@@ -15,6 +15,7 @@ import scipy.sparse as sp
 from .linalg import STENCIL, ScaledLU, stencil_slope, stencil_step
 from .nep import rounding_bound
 from .operator import SplitOperator
+from .threads import with_solver_threads
 
 __all__ = ["subspace_eigenpairs", "ShiftedBasis", "RESIDUAL_TOL", "STAGNATION_TOL"]
 
@@ -170,6 +171,7 @@ class ShiftedBasis:
         return r, float(np.linalg.norm(r) / (self.frob * np.linalg.norm(u))), x / np.linalg.norm(x)
 
 
+@with_solver_threads
 def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.ndarray]],
                         tol: float, maxiter: int = 60, sigma: complex | None = None
                         ) -> list[tuple[complex, np.ndarray, int, float]]:

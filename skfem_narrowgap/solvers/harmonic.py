@@ -16,6 +16,7 @@ import scipy.sparse as sp
 
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
+from .threads import with_solver_threads
 
 __all__ = ["Sweep", "sweep"]
 
@@ -65,6 +66,7 @@ class Sweep:
     roundoff: np.ndarray | None = None
 
 
+@with_solver_threads
 def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
           outputs: Mapping[str, sp.spmatrix] | None = None, keep_states: bool = True,
           check_residual: bool = False, progress: ProgressLike = None,

@@ -24,6 +24,7 @@ import scipy.linalg as sla
 
 from .linalg import derivative
 from .operator import SplitOperator
+from .threads import with_solver_threads
 
 __all__ = ["contour_roots", "merge_roots", "rayleigh_root", "rounding_bound",
            "refine_eigenpair", "mac", "THETA_MIN", "THETA_MAX",
@@ -46,6 +47,7 @@ CONTOUR_POINTS = 64
 RANK_TOL = 1e-4
 
 
+@with_solver_threads
 def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi: float,
                   depth: int = 0) -> list[tuple[complex, np.ndarray]]:
     """All roots of det T(omega) = 0 with ``r_lo <= |omega| < r_hi`` in the sector of
@@ -97,6 +99,7 @@ def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi:
     return out
 
 
+@with_solver_threads
 def rayleigh_root(operator: SplitOperator, x: np.ndarray, om: complex) -> complex:
     """The root of x^T T(omega) x = 0 next to ``om`` (scalar Newton)."""
     forms = operator.quadratic_forms(x)
@@ -124,6 +127,7 @@ def rounding_bound(operator: SplitOperator, om: complex, x: np.ndarray) -> float
     return float(np.finfo(float).eps * num / (slope * abs(om))) if slope > 0 else np.inf
 
 
+@with_solver_threads
 def refine_eigenpair(operator: SplitOperator, om: complex, x: np.ndarray, tol: float,
                      maxiter: int, lock: np.ndarray | None = None
                      ) -> tuple[complex, np.ndarray, int, float]:

@@ -32,6 +32,8 @@ from pathlib import Path
 import numpy as np
 import scipy.sparse as sp
 
+from .threads import refresh_libraries
+
 __all__ = ["PardisoFactor", "pardiso_available", "PardisoError", "SYMMETRY_TOL",
            "backend_from_environment"]
 
@@ -65,6 +67,7 @@ def _library():
                 continue
             lib.pardiso.restype = None
             _LIB = lib
+            refresh_libraries()  # MKL's threads under the solvers' limit too
             break
         else:
             raise ImportError("MKL PARDISO needs the mkl runtime: pip install "

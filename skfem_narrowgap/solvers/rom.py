@@ -60,6 +60,7 @@ from .harmonic import Sweep
 from .linalg import ScaledLU
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
+from .threads import with_solver_threads
 
 __all__ = ["taylor_coefficients", "evaluate", "ReducedBasis", "estimate", "reduced_sweep",
            "DEFAULT_TOL"]
@@ -303,6 +304,7 @@ def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
         est[i] = operator.residual_norm(om[i], X[:, i], bi)
 
 
+@with_solver_threads
 def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
                   outputs: Mapping[str, sp.spmatrix] | None = None, tol: float = DEFAULT_TOL,
                   keep_states: bool = True, max_points: int = 12, moments: int = MOMENTS,

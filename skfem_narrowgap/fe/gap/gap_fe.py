@@ -52,6 +52,7 @@ from ...physics.narrow_gap import Model, gap_coefficients
 from ...physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
 from ...physics.rarefaction import Rarefaction
 from ...solvers.linalg import ScaledLU, check_omega
+from ...solvers.threads import with_solver_threads
 from .edges import VEIJOLA, classify_edges
 from .matrices import assemble_fixed, assemble_varying, edge_bases
 from .operator import SplitFormGap
@@ -417,6 +418,7 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
             self._lu_cache = (om, ScaledLU(self._free_matrix(om)))
         return self._lu_cache[1]
 
+    @with_solver_threads
     def solve(self, omega: complex, rhs: np.ndarray) -> np.ndarray:
         """Solve ``A(omega) P = rhs`` with P = 0 on the open edges.
 

@@ -15,6 +15,7 @@ import skfem
 
 from ...solvers.linalg import check_omega
 from ...solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
+from ...solvers.threads import with_solver_threads
 from .matrices import acoustic_modes
 
 __all__ = ["SplitFormGap"]
@@ -71,6 +72,7 @@ class SplitFormGap:
         """True when ``A = a_K S - omega^2 a_M T`` with fixed real S, T (no re-assembly)."""
         return all(m is not None for m in self._fixed_ff.values())
 
+    @with_solver_threads
     def modes(self) -> tuple[np.ndarray, np.ndarray]:
         """Acoustic modes of the gap: ``S phi = lambda T phi`` on the free DOFs.
 

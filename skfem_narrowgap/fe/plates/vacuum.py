@@ -13,6 +13,7 @@ from scipy.linalg import eigh
 from scipy.sparse.linalg import LinearOperator, eigsh
 
 from ...solvers.linalg import ScaledLU
+from ...solvers.threads import with_solver_threads
 
 if TYPE_CHECKING:
     from .kirchhoff import Plate
@@ -32,6 +33,7 @@ def _shift_invert(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> LinearOperato
     return LinearOperator(K.shape, matvec=lambda b: lu.solve(np.ravel(b)), dtype=float)
 
 
+@with_solver_threads
 def free_vacuum_modes(Kf: sp.spmatrix, Mf: sp.spmatrix, n_modes: int,
                       sigma: float = -1.0) -> tuple[np.ndarray, np.ndarray]:
     """The ``n_modes`` lowest eigenpairs of ``Kf phi = lam Mf phi``, the stiffness (N/m) and
@@ -64,6 +66,7 @@ def free_vacuum_modes(Kf: sp.spmatrix, Mf: sp.spmatrix, n_modes: int,
     return lam, vec
 
 
+@with_solver_threads
 def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
     """Natural frequencies and mass-normalised mode shapes of the plate in vacuum.
 

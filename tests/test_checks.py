@@ -1,0 +1,35 @@
+"""The shared input checks (skfem_narrowgap/_checks.py): one clear error per bad input;
+strings and bools are no numbers."""
+
+import numpy as np
+import pytest
+
+from skfem_narrowgap._checks import check_finite, check_in_range, check_nonnegative, check_positive
+
+NOT_NUMBERS = ["5", b"5", None, True, False, np.True_, np.array([True, False]), [1.0, True],
+               [[2.0], [np.False_]], ["5"]]
+CHECKS = [
+    lambda v: check_positive("frequency", v, "Hz"),
+    lambda v: check_nonnegative("frequency", v, "Hz"),
+    lambda v: check_finite("frequency", v),
+    lambda v: check_in_range("frequency", v, 0.0, 10.0, "Hz"),
+]
+
+
+@pytest.mark.parametrize("value", NOT_NUMBERS, ids=repr)
+@pytest.mark.parametrize("check", CHECKS, ids=["positive", "nonnegative", "finite", "range"])
+def test_strings_and_bools_are_no_numbers(check, value):
+    with pytest.raises(TypeError, match=r"^frequency must be a number"):
+        check(value)
+
+
+@pytest.mark.parametrize("value, kind", [("5", "not a string"), (np.True_, "not a bool")])
+def test_the_message_says_what_the_value_is(value, kind):
+    with pytest.raises(TypeError, match=kind):
+        check_positive("omega", value)
+
+
+@pytest.mark.parametrize("value", [5, 5.0, np.float32(5.0), np.int64(5), [1.0, 2.0],
+                                   np.array([1, 2])])
+def test_numbers_still_pass(value):
+    assert check_positive("frequency", value) is value
