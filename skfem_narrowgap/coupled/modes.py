@@ -68,7 +68,7 @@ from scipy.sparse.linalg import eigsh
 from ..solvers.arnoldi import subspace_eigenpairs
 from ..solvers.nep import THETA_MAX, contour_roots, mac, merge_roots, refine_eigenpair
 from ..solvers.progress import Progress, ProgressLike
-from ..solvers.threads import with_solver_threads
+from ..solvers.threads import solver_threads
 from .modes_result import CoupledModes
 from .reduction import DENSE_STRUCTURE_LIMIT, VacuumReduction
 from .system import CoupledSystem
@@ -339,7 +339,6 @@ def _collect(system: CoupledSystem, roots: list[_Root], tol: float) -> CoupledMo
     )
 
 
-@with_solver_threads
 def coupled_modes(system: CoupledSystem, n_modes: int = 1, *, target_hz: float | None = None,
                   n_vacuum: int | None = None, tol: float = 1e-10, maxiter: int = 20,
                   progress: ProgressLike = None) -> CoupledModes:
@@ -380,25 +379,26 @@ def coupled_modes(system: CoupledSystem, n_modes: int = 1, *, target_hz: float |
         An iteration fails, fewer oscillatory roots exist than requested, or two requested
         modes converge to one eigenvalue (increase ``n_vacuum``).
     """
-    n_vacuum = _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter)
-    system.check_plates_unchanged()
-    if target_hz is not None:
-        _check_target(system, target_hz)
-    report = Progress(progress, "coupled modes", total=n_modes, unit="Hz")
-    red, candidates = _search(system, n_vacuum, n_modes, target_hz, report)
-    norm = _Normaliser(system, red)
-    roots: list[_Root] = []
-    shared = _converge_together(system, red, candidates, tol, report)
-    for count, (om_r, v) in enumerate(candidates, start=1):
-        om, x, its, change = shared[count - 1]
-        if not _accepted(om, x, change, roots):
-            report.note(f"mode {count}: full problem from {abs(om_r) / (2 * np.pi):.4g} Hz")
-            om, x, its, change = _converge(system, red, om_r, v, tol, maxiter, roots)
-        plates, P = norm.shape(x)
-        j, share, m_gen, f_vac = norm.vacuum_match(x)
-        roots.append(_Root(om, x, plates, P, m_gen, f_vac, j, share,
-                           system.operator.residual_norm(om, x), change, its, om_r))
-        report(count, len(candidates), abs(om) / (2 * np.pi))
-    report.close()
-    _check_distinct(roots)
-    return _collect(system, roots, tol)
+    with solver_threads():
+        n_vacuum = _check_arguments(system, n_modes, target_hz, n_vacuum, tol, maxiter)
+        system.check_plates_unchanged()
+        if target_hz is not None:
+            _check_target(system, target_hz)
+        report = Progress(progress, "coupled modes", total=n_modes, unit="Hz")
+        red, candidates = _search(system, n_vacuum, n_modes, target_hz, report)
+        norm = _Normaliser(system, red)
+        roots: list[_Root] = []
+        shared = _converge_together(system, red, candidates, tol, report)
+        for count, (om_r, v) in enumerate(candidates, start=1):
+            om, x, its, change = shared[count - 1]
+            if not _accepted(om, x, change, roots):
+                report.note(f"mode {count}: full problem from {abs(om_r) / (2 * np.pi):.4g} Hz")
+                om, x, its, change = _converge(system, red, om_r, v, tol, maxiter, roots)
+            plates, P = norm.shape(x)
+            j, share, m_gen, f_vac = norm.vacuum_match(x)
+            roots.append(_Root(om, x, plates, P, m_gen, f_vac, j, share,
+                               system.operator.residual_norm(om, x), change, its, om_r))
+            report(count, len(candidates), abs(om) / (2 * np.pi))
+        report.close()
+        _check_distinct(roots)
+        return _collect(system, roots, tol)

@@ -23,7 +23,7 @@ from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
 from ..solvers.rom import DEFAULT_TOL, reduced_sweep
-from ..solvers.threads import with_solver_threads
+from ..solvers.threads import solver_threads
 from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
 
@@ -170,7 +170,6 @@ ROM_MIN_FREQUENCIES = 8
 METHODS = ("auto", "rom", "direct")
 
 
-@with_solver_threads
 def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points=None,
                       pressure_points=None, fields: bool = True,
                       progress: ProgressLike = None, method: str = "auto",
@@ -183,61 +182,62 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
     above 0.1 at the highest frequency, once per call) points: 1 the line calling this
     function, 2 its caller.
     """
-    f = np.atleast_1d(as_number_array("frequency_hz", frequency_hz))  # TypeError for "5"
-    if f.ndim != 1 or f.size == 0:
-        raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
-                         f"{f.shape}")
-    f = np.asarray(check_positive("frequency_hz", f, "Hz"), dtype=float)
-    system.check_plates_unchanged()
-    loads = load_list(load, len(system.plates))
-    outputs, rigid_w = probe_outputs(system, plate_points, pressure_points)
-    forces, rigid_supports = {}, False
-    if hold_down_forces:
-        if system.hold_downs is None:
-            raise ValueError(f"hold_down_forces=True needs a PanelStack with hold_downs, got "
-                             f"a {type(system).__name__}")
-        forces, rigid_supports = system.hold_down_outputs()
-        for name, parts in forces.items():
-            outputs.update({f"h{key} {name}": A for key, A in parts.items()})
-    for gap in system.gaps:  # narrowness and Knudsen number: warned when the gap was built
-        h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
-        gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
-                              g_max=np.inf, knudsen_max=np.inf)
-    if method not in METHODS:
-        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-    if method == "auto":
-        method = ("rom" if system.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
-                  else "direct")
-    if method == "rom":
-        result = reduced_sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
-                               outputs=outputs, tol=tol, keep_states=fields,
-                               progress=progress, label="harmonic response (reduced)")
-    else:
-        result = sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
-                       outputs=outputs, keep_states=fields, progress=progress,
-                       label="harmonic response")
-    base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
-    U = P = None
-    if fields:
-        plates, P = system.split(result.states.T)
-        U = [(u + base * r[:, None]).T for u, r in zip(plates, system.rigid_modes, strict=True)]
-        P = P.T
-    w = []
-    for i in range(len(system.plates)):
-        key = f"w {i}"
-        wi = result.outputs.get(key, np.zeros((f.size, 0), dtype=complex))
-        if key in rigid_w:  # absolute displacement: relative plus base
-            wi = wi + base * rigid_w[key]
-        w.append(wi)
-    p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
-    held = _hold_down_forces(system, loads, forces, rigid_supports, result.outputs, f) \
-        if hold_down_forces else None
-    amp = loads[0].amplitude if len(loads) == 1 else 1.0
-    return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp),
-                            panel_fingerprint=system.fingerprint,
-                            error_estimate=result.error_estimate, method=method,
-                            factorizations=result.factorizations, roundoff=result.roundoff,
-                            hold_down_forces=held)
+    with solver_threads():
+        f = np.atleast_1d(as_number_array("frequency_hz", frequency_hz))  # TypeError for "5"
+        if f.ndim != 1 or f.size == 0:
+            raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
+                             f"{f.shape}")
+        f = np.asarray(check_positive("frequency_hz", f, "Hz"), dtype=float)
+        system.check_plates_unchanged()
+        loads = load_list(load, len(system.plates))
+        outputs, rigid_w = probe_outputs(system, plate_points, pressure_points)
+        forces, rigid_supports = {}, False
+        if hold_down_forces:
+            if system.hold_downs is None:
+                raise ValueError(f"hold_down_forces=True needs a PanelStack with hold_downs, got "
+                                 f"a {type(system).__name__}")
+            forces, rigid_supports = system.hold_down_outputs()
+            for name, parts in forces.items():
+                outputs.update({f"h{key} {name}": A for key, A in parts.items()})
+        for gap in system.gaps:  # narrowness and Knudsen number: warned when the gap was built
+            h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
+            gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
+                                  g_max=np.inf, knudsen_max=np.inf)
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        if method == "auto":
+            method = ("rom" if system.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
+                      else "direct")
+        if method == "rom":
+            result = reduced_sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
+                                   outputs=outputs, tol=tol, keep_states=fields,
+                                   progress=progress, label="harmonic response (reduced)")
+        else:
+            result = sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
+                           outputs=outputs, keep_states=fields, progress=progress,
+                           label="harmonic response")
+        base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
+        U = P = None
+        if fields:
+            plates, P = system.split(result.states.T)
+            U = [(u + base * r[:, None]).T for u, r in zip(plates, system.rigid_modes, strict=True)]
+            P = P.T
+        w = []
+        for i in range(len(system.plates)):
+            key = f"w {i}"
+            wi = result.outputs.get(key, np.zeros((f.size, 0), dtype=complex))
+            if key in rigid_w:  # absolute displacement: relative plus base
+                wi = wi + base * rigid_w[key]
+            w.append(wi)
+        p = result.outputs.get("p", np.zeros((f.size, 0), dtype=complex))
+        held = _hold_down_forces(system, loads, forces, rigid_supports, result.outputs, f) \
+            if hold_down_forces else None
+        amp = loads[0].amplitude if len(loads) == 1 else 1.0
+        return HarmonicResponse(f, U, P, w, p, loads[0].unit, result.seconds, complex(amp),
+                                panel_fingerprint=system.fingerprint,
+                                error_estimate=result.error_estimate, method=method,
+                                factorizations=result.factorizations, roundoff=result.roundoff,
+                                hold_down_forces=held)
 
 
 def _hold_down_forces(system, loads: list, forces: dict, rigid: bool, y: dict,

@@ -49,7 +49,7 @@ from .._checks import check_positive
 from ..coupled.response import probe_outputs
 from ..physics.gas import PAPER_AIR
 from ..solvers.progress import Progress, ProgressLike
-from ..solvers.threads import with_solver_threads
+from ..solvers.threads import solver_threads
 
 __all__ = ["diffuse_directions", "face_quadrature", "plane_wave_responses",
            "acoustic_transfer", "joint_acceptance", "FIELDS", "AcousticResolutionWarning"]
@@ -230,7 +230,6 @@ def _padded_responses(rows: list[np.ndarray], n_outputs: int) -> np.ndarray:
     return Y
 
 
-@with_solver_threads
 def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int = 0,
                       field: str = "diffuse", c0: float | None = None,
                       progress: ProgressLike = None):
@@ -264,32 +263,33 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
         Pa/Pa, the last axis over the plane waves (each times the square root of its
         weight); ``transfer.units`` the unit of each output.
     """
-    _check_field_and_plate(system, field, plate)
-    c0 = _outside_speed_of_sound(system, c0)
-    names, C, cuts = _stacked_probes(system, plate_points, pressure_points)
-    x_face, dx_face = face_quadrature(system.plates[plate])
-    diameter = _diameter(x_face)
-    f_resolved = _resolved_frequency(dx_face, c0)
-    units = _output_units(names)
+    with solver_threads():
+        _check_field_and_plate(system, field, plate)
+        c0 = _outside_speed_of_sound(system, c0)
+        names, C, cuts = _stacked_probes(system, plate_points, pressure_points)
+        x_face, dx_face = face_quadrature(system.plates[plate])
+        diameter = _diameter(x_face)
+        f_resolved = _resolved_frequency(dx_face, c0)
+        units = _output_units(names)
 
-    def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
-        f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
-        if field == "diffuse" and f.max() > f_resolved:
-            warnings.warn(_under_resolution_message(f.max(), f_resolved, plate, c0),
-                          AcousticResolutionWarning, stacklevel=2)
-        bar = Progress(progress, "acoustic transfer", total=f.size, unit="Hz")
-        rows = []
-        for i, fi in enumerate(f):
-            rows.append(_weighted_responses(system, fi, C, plate, field, c0, diameter))
-            bar(i + 1, f.size, float(fi))
-        Y = _padded_responses(rows, C.shape[0])
-        out = {n: Y[:, cuts[j]:cuts[j + 1]] for j, n in enumerate(names)}
-        if "base" in units:
-            out["base"] = np.zeros_like(out["w 0"])
-        return out
+        def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
+            f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+            if field == "diffuse" and f.max() > f_resolved:
+                warnings.warn(_under_resolution_message(f.max(), f_resolved, plate, c0),
+                              AcousticResolutionWarning, stacklevel=2)
+            bar = Progress(progress, "acoustic transfer", total=f.size, unit="Hz")
+            rows = []
+            for i, fi in enumerate(f):
+                rows.append(_weighted_responses(system, fi, C, plate, field, c0, diameter))
+                bar(i + 1, f.size, float(fi))
+            Y = _padded_responses(rows, C.shape[0])
+            out = {n: Y[:, cuts[j]:cuts[j + 1]] for j, n in enumerate(names)}
+            if "base" in units:
+                out["base"] = np.zeros_like(out["w 0"])
+            return out
 
-    transfer.units = units
-    return transfer
+        transfer.units = units
+        return transfer
 
 
 def joint_acceptance(plate, shape, frequency_hz, *, c0: float = 340.0) -> np.ndarray:

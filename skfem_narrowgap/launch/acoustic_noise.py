@@ -11,7 +11,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 
 from ..solvers.progress import ProgressLike
-from ..solvers.threads import with_solver_threads
+from ..solvers.threads import solver_threads
 from .acoustic_loads import acoustic_transfer
 from .bands import BandSpectrum
 from .random_result import RandomResponse
@@ -20,7 +20,6 @@ from .vibration import panel_random_response, plate_point_sets
 __all__ = ["acoustic_response"]
 
 
-@with_solver_threads
 def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None,
                       plate: int = 0, field: str = "diffuse", c0: float | None = None,
                       gaps: Mapping[str, tuple[str, str]] | None = None,
@@ -56,12 +55,13 @@ def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None
         Quantities ``"w i"`` (m), ``"p"`` (Pa), the gaps (m, 3-sigma closure), velocities
         and accelerations if asked for.
     """
-    if not isinstance(spl, BandSpectrum):
-        raise TypeError(f"spl must be a BandSpectrum, got {type(spl).__name__}")
-    sets = plate_point_sets(system, points)
-    transfer = acoustic_transfer(system, sets, pressure_points, plate=plate, field=field,
-                                 c0=c0)
-    return panel_random_response(system, transfer, spl, sets, gaps=gaps, gap_widths=gap_widths,
-                                 velocity=velocity, acceleration=acceleration, band=band,
-                                 tol=tol, points_per_decade=points_per_decade,
-                                 max_samples=max_samples, progress=progress)
+    with solver_threads():
+        if not isinstance(spl, BandSpectrum):
+            raise TypeError(f"spl must be a BandSpectrum, got {type(spl).__name__}")
+        sets = plate_point_sets(system, points)
+        transfer = acoustic_transfer(system, sets, pressure_points, plate=plate, field=field,
+                                     c0=c0)
+        return panel_random_response(system, transfer, spl, sets, gaps=gaps, gap_widths=gap_widths,
+                                     velocity=velocity, acceleration=acceleration, band=band,
+                                     tol=tol, points_per_decade=points_per_decade,
+                                     max_samples=max_samples, progress=progress)

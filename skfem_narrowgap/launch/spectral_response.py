@@ -23,7 +23,7 @@ import numpy as np
 
 from .._checks import check_in_range, check_positive
 from ..solvers.progress import ProgressLike
-from ..solvers.threads import with_solver_threads
+from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
 from .sampling import integrate_adaptive
 
@@ -54,7 +54,6 @@ def _names(keys: Sequence, what: str, known) -> list[str]:
     return keys
 
 
-@with_solver_threads
 def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], spectrum, *,
                     band: tuple[float, float] | None = None,
                     outputs: Sequence[str] | None = None, velocity: Sequence[str] = (),
@@ -106,22 +105,23 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
     -------
     RandomResponse
     """
-    lo, hi = _check_band(spectrum, band)
-    check_in_range("relative_floor", relative_floor, 0.0, 1e-3)
-    relative = dict(relative or {})
-    gap_widths = dict(gap_widths or {})
-    probe = _probed_outputs(transfer, lo, hi)
-    quantities = _quantities(probe, outputs, velocity, acceleration, relative)
-    _check_gap_widths(gap_widths, relative)
-    units = dict(units or {})
-    slices = np.cumsum([0] + [int(np.shape(probe[q[1]])[1]) for q in quantities])
-    res = integrate_adaptive(_response_factors(transfer, quantities, relative_floor),
-                             spectrum.psd, (lo, hi), breakpoints=spectrum.breakpoints,
-                             tol=tol, points_per_decade=points_per_decade,
-                             max_samples=max_samples, progress=progress,
-                             label="random response")
-    return _random_response_result(res, spectrum, quantities, slices, units, gap_widths,
-                                   (lo, hi), tol)
+    with solver_threads():
+        lo, hi = _check_band(spectrum, band)
+        check_in_range("relative_floor", relative_floor, 0.0, 1e-3)
+        relative = dict(relative or {})
+        gap_widths = dict(gap_widths or {})
+        probe = _probed_outputs(transfer, lo, hi)
+        quantities = _quantities(probe, outputs, velocity, acceleration, relative)
+        _check_gap_widths(gap_widths, relative)
+        units = dict(units or {})
+        slices = np.cumsum([0] + [int(np.shape(probe[q[1]])[1]) for q in quantities])
+        res = integrate_adaptive(_response_factors(transfer, quantities, relative_floor),
+                                 spectrum.psd, (lo, hi), breakpoints=spectrum.breakpoints,
+                                 tol=tol, points_per_decade=points_per_decade,
+                                 max_samples=max_samples, progress=progress,
+                                 label="random response")
+        return _random_response_result(res, spectrum, quantities, slices, units, gap_widths,
+                                       (lo, hi), tol)
 
 
 def _probed_outputs(transfer: Callable, lo: float, hi: float) -> Mapping[str, np.ndarray]:

@@ -26,7 +26,7 @@ import numpy as np
 from ..coupled.loads import BaseMotion
 from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
-from ..solvers.threads import with_solver_threads
+from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
 from .spectra import AccelerationSpectrum
 from .spectral_response import random_response
@@ -148,7 +148,6 @@ def base_transfer(system, plate_points, pressure_points=None, *, springs: bool =
     return transfer
 
 
-@with_solver_threads
 def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_points=None,
                      gaps: Mapping[str, tuple[str, str]] | None = None,
                      gap_widths: Mapping[str, float] | None = None,
@@ -199,16 +198,17 @@ def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_poin
         (``"gap 0"``: m, with the 3-sigma closure against the width), ``"p"`` (Pa),
         ``"F springs i"`` and ``"F hold-down <name>"`` (N).
     """
-    if not isinstance(asd, AccelerationSpectrum):
-        raise TypeError(f"asd must be an AccelerationSpectrum, got {type(asd).__name__}")
-    sets = plate_point_sets(system, points)
-    transfer = base_transfer(system, sets, pressure_points, springs=springs, method=method,
-                             rom_tol=rom_tol)
-    return panel_random_response(system, transfer, asd, sets, gaps=gaps, gap_widths=gap_widths,
-                                 velocity=velocity, acceleration=acceleration, band=band,
-                                 tol=tol, relative_floor=min(1e-3, max(1e-9, 10 * rom_tol)),
-                                 points_per_decade=points_per_decade,
-                                 max_samples=max_samples, progress=progress)
+    with solver_threads():
+        if not isinstance(asd, AccelerationSpectrum):
+            raise TypeError(f"asd must be an AccelerationSpectrum, got {type(asd).__name__}")
+        sets = plate_point_sets(system, points)
+        transfer = base_transfer(system, sets, pressure_points, springs=springs, method=method,
+                                 rom_tol=rom_tol)
+        return panel_random_response(system, transfer, asd, sets, gaps=gaps, gap_widths=gap_widths,
+                                     velocity=velocity, acceleration=acceleration, band=band,
+                                     tol=tol, relative_floor=min(1e-3, max(1e-9, 10 * rom_tol)),
+                                     points_per_decade=points_per_decade,
+                                     max_samples=max_samples, progress=progress)
 
 
 def _same_points(sets: list, a: str, b: str) -> bool | None:

@@ -15,7 +15,7 @@ import scipy.sparse as sp
 from .linalg import STENCIL, ScaledLU, stencil_slope, stencil_step
 from .nep import rounding_bound
 from .operator import SplitOperator
-from .threads import with_solver_threads
+from .threads import solver_threads
 
 __all__ = ["subspace_eigenpairs", "ShiftedBasis", "RESIDUAL_TOL", "STAGNATION_TOL"]
 
@@ -171,7 +171,6 @@ class ShiftedBasis:
         return r, float(np.linalg.norm(r) / (self.frob * np.linalg.norm(u))), x / np.linalg.norm(x)
 
 
-@with_solver_threads
 def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.ndarray]],
                         tol: float, maxiter: int = 60, sigma: complex | None = None
                         ) -> list[tuple[complex, np.ndarray, int, float]]:
@@ -207,46 +206,47 @@ def subspace_eigenpairs(operator: SplitOperator, starts: list[tuple[complex, np.
         ``x`` unscaled, unit norm. A pair that did not converge
         has ``change > tol`` (the caller decides what to do with it).
     """
-    if not operator.is_split or not operator.symmetric:
-        raise ValueError("subspace_eigenpairs needs a split, complex-symmetric operator")
-    oms = np.array([complex(s[0]) for s in starts])
-    if sigma is None:
-        centre = np.exp(np.mean(np.log(oms)))
-        sigma = complex(oms[np.argmin(np.abs(oms - centre))])
-    basis = ShiftedBasis(operator, sigma)
-    basis.extend([np.asarray(s[1], dtype=complex) / basis.d for s in starts])
-    zs = [basis.Y.conj().T @ (np.asarray(s[1], dtype=complex) / basis.d) for s in starts]
-    out: list = [None] * len(starts)
-    prev = oms.copy()
-    last_res = np.full(len(starts), np.inf)
-    before_res = np.full(len(starts), np.inf)
-    for it in range(1, maxiter + 1):
-        Ar = basis.projected()
-        residuals = []
-        for j in (j for j in range(len(starts)) if out[j] is None):
-            z0 = np.concatenate([zs[j], np.zeros(basis.size - zs[j].size)])
-            om, zs[j] = _small_eigenpair(Ar, basis.terms, prev[j], z0)
-            r, res, x = basis.residual(om, zs[j])
-            change = abs(om - prev[j]) / abs(om)
-            prev[j] = om
-            # omega converges twice as fast as the vector (symmetric T): the vector must
-            # converge too, to RESIDUAL_TOL, or stagnate at round-off (a stiff plate): no
-            # gain over two expansions (one can be a pause on the way down)
-            stalled = res > 0.9 * last_res[j] and last_res[j] > 0.9 * before_res[j]
-            vector_done = res <= RESIDUAL_TOL or (it >= 8 and stalled
-                                                  and res <= STAGNATION_TOL)
-            before_res[j], last_res[j] = last_res[j], res
-            if it > 1 and vector_done and (change <= tol
-                                           or change <= rounding_bound(operator, om, x)):
-                out[j] = (om, x, it, change)
-            else:
-                residuals.append(r)
-        if all(o is not None for o in out):
-            break
-        solved = basis.solve(np.column_stack(residuals))  # one block solve
-        basis.extend(list(solved.T))
-    for j, o in enumerate(out):
-        if o is None:
-            x = basis.d * (basis.Y @ zs[j])
-            out[j] = (prev[j], x / np.linalg.norm(x), maxiter, np.inf)
-    return out
+    with solver_threads():
+        if not operator.is_split or not operator.symmetric:
+            raise ValueError("subspace_eigenpairs needs a split, complex-symmetric operator")
+        oms = np.array([complex(s[0]) for s in starts])
+        if sigma is None:
+            centre = np.exp(np.mean(np.log(oms)))
+            sigma = complex(oms[np.argmin(np.abs(oms - centre))])
+        basis = ShiftedBasis(operator, sigma)
+        basis.extend([np.asarray(s[1], dtype=complex) / basis.d for s in starts])
+        zs = [basis.Y.conj().T @ (np.asarray(s[1], dtype=complex) / basis.d) for s in starts]
+        out: list = [None] * len(starts)
+        prev = oms.copy()
+        last_res = np.full(len(starts), np.inf)
+        before_res = np.full(len(starts), np.inf)
+        for it in range(1, maxiter + 1):
+            Ar = basis.projected()
+            residuals = []
+            for j in (j for j in range(len(starts)) if out[j] is None):
+                z0 = np.concatenate([zs[j], np.zeros(basis.size - zs[j].size)])
+                om, zs[j] = _small_eigenpair(Ar, basis.terms, prev[j], z0)
+                r, res, x = basis.residual(om, zs[j])
+                change = abs(om - prev[j]) / abs(om)
+                prev[j] = om
+                # omega converges twice as fast as the vector (symmetric T): the vector must
+                # converge too, to RESIDUAL_TOL, or stagnate at round-off (a stiff plate): no
+                # gain over two expansions (one can be a pause on the way down)
+                stalled = res > 0.9 * last_res[j] and last_res[j] > 0.9 * before_res[j]
+                vector_done = res <= RESIDUAL_TOL or (it >= 8 and stalled
+                                                      and res <= STAGNATION_TOL)
+                before_res[j], last_res[j] = last_res[j], res
+                if it > 1 and vector_done and (change <= tol
+                                               or change <= rounding_bound(operator, om, x)):
+                    out[j] = (om, x, it, change)
+                else:
+                    residuals.append(r)
+            if all(o is not None for o in out):
+                break
+            solved = basis.solve(np.column_stack(residuals))  # one block solve
+            basis.extend(list(solved.T))
+        for j, o in enumerate(out):
+            if o is None:
+                x = basis.d * (basis.Y @ zs[j])
+                out[j] = (prev[j], x / np.linalg.norm(x), maxiter, np.inf)
+        return out

@@ -16,7 +16,7 @@ import scipy.sparse as sp
 
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
-from .threads import with_solver_threads
+from .threads import solver_threads
 
 __all__ = ["Sweep", "sweep"]
 
@@ -66,7 +66,6 @@ class Sweep:
     roundoff: np.ndarray | None = None
 
 
-@with_solver_threads
 def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
           outputs: Mapping[str, sp.spmatrix] | None = None, keep_states: bool = True,
           check_residual: bool = False, progress: ProgressLike = None,
@@ -99,32 +98,33 @@ def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
     -------
     Sweep
     """
-    om = np.atleast_1d(np.asarray(omega))
-    if om.ndim != 1 or om.size == 0:
-        raise ValueError(f"omega must be a non-empty 1-D array (rad/s), got shape {om.shape}")
-    b_of = rhs if isinstance(rhs, SplitVector) else SplitVector.fixed(np.asarray(rhs))
-    outputs = dict(outputs or {})
-    report = Progress(progress, label, total=om.size, unit="Hz")
-    t0 = time.perf_counter()
-    states = None
-    ys: dict[str, list[np.ndarray]] = {k: [] for k in outputs}
-    res = np.full(om.size, np.nan)
-    for i, w in enumerate(om):
-        b = b_of(w)
-        lu = operator.factorize(w)  # the previous one was freed after its solve
-        x = lu.solve(b)
-        del lu
-        if keep_states:
-            if states is None:
-                states = np.zeros((om.size, *x.shape), dtype=complex)
-            states[i] = x
-        for k, L in outputs.items():
-            ys[k].append(np.asarray(L @ x))
-        if check_residual:
-            res[i] = operator.residual_norm(w, x, b)
-        report(i + 1, om.size, float(abs(w)) / (2 * np.pi))
-    report.close()
-    out = {k: np.array(v) for k, v in ys.items()}
-    return Sweep(om, states, out, res, time.perf_counter() - t0,
-                 error_estimate=res if check_residual else None, factorizations=om.size,
-                 direct=np.arange(om.size))
+    with solver_threads():
+        om = np.atleast_1d(np.asarray(omega))
+        if om.ndim != 1 or om.size == 0:
+            raise ValueError(f"omega must be a non-empty 1-D array (rad/s), got shape {om.shape}")
+        b_of = rhs if isinstance(rhs, SplitVector) else SplitVector.fixed(np.asarray(rhs))
+        outputs = dict(outputs or {})
+        report = Progress(progress, label, total=om.size, unit="Hz")
+        t0 = time.perf_counter()
+        states = None
+        ys: dict[str, list[np.ndarray]] = {k: [] for k in outputs}
+        res = np.full(om.size, np.nan)
+        for i, w in enumerate(om):
+            b = b_of(w)
+            lu = operator.factorize(w)  # the previous one was freed after its solve
+            x = lu.solve(b)
+            del lu
+            if keep_states:
+                if states is None:
+                    states = np.zeros((om.size, *x.shape), dtype=complex)
+                states[i] = x
+            for k, L in outputs.items():
+                ys[k].append(np.asarray(L @ x))
+            if check_residual:
+                res[i] = operator.residual_norm(w, x, b)
+            report(i + 1, om.size, float(abs(w)) / (2 * np.pi))
+        report.close()
+        out = {k: np.array(v) for k, v in ys.items()}
+        return Sweep(om, states, out, res, time.perf_counter() - t0,
+                     error_estimate=res if check_residual else None, factorizations=om.size,
+                     direct=np.arange(om.size))

@@ -24,7 +24,7 @@ import scipy.linalg as sla
 
 from .linalg import derivative
 from .operator import SplitOperator
-from .threads import with_solver_threads
+from .threads import solver_threads
 
 __all__ = ["contour_roots", "merge_roots", "rayleigh_root", "rounding_bound",
            "refine_eigenpair", "mac", "THETA_MIN", "THETA_MAX",
@@ -47,7 +47,6 @@ CONTOUR_POINTS = 64
 RANK_TOL = 1e-4
 
 
-@with_solver_threads
 def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi: float,
                   depth: int = 0) -> list[tuple[complex, np.ndarray]]:
     """All roots of det T(omega) = 0 with ``r_lo <= |omega| < r_hi`` in the sector of
@@ -64,56 +63,57 @@ def contour_roots(T: Callable[[complex], np.ndarray], m: int, r_lo: float, r_hi:
     roots is halved. Roots found slightly outside the sector are kept (they start a full
     iteration that may land inside; the caller removes duplicates).
     """
-    a, b = math.log(r_lo), math.log(r_hi)
-    corners = [complex(a, THETA_MIN), complex(b, THETA_MIN), complex(b, THETA_MAX),
-               complex(a, THETA_MAX)]
-    x, w = np.polynomial.legendre.leggauss(CONTOUR_POINTS)
-    x, w = 0.5 * (x + 1), 0.5 * w
-    sides = list(zip(corners, corners[1:] + corners[:1], strict=True))
-    z = np.concatenate([np.exp(P + x * (Q - P)) for P, Q in sides])
-    dz = np.concatenate([np.exp(P + x * (Q - P)) * (Q - P) * w for P, Q in sides])
-    batch = getattr(T, "batch", None)  # T_r at all contour points in one call, if it can
-    Tz = batch(z) if batch is not None else np.array([T(zk) for zk in z])
-    Ti = np.linalg.inv(Tz)  # (points, m, m)
-    A0 = np.einsum("p,pij->ij", dz, Ti)
-    A1 = np.einsum("p,pij->ij", z * dz, Ti)
-    scale = float(np.max(np.abs(z) * np.abs(Ti).reshape(len(z), -1).max(axis=1)))
-    A0 /= 2j * np.pi
-    A1 /= 2j * np.pi
-    V, sv, Wh = sla.svd(A0)
-    k = int(np.sum(sv > RANK_TOL * scale))
-    if k >= m - 1 and depth < 8:
-        mid = math.sqrt(r_lo * r_hi)
-        return (contour_roots(T, m, r_lo, mid, depth + 1)
-                + contour_roots(T, m, mid, r_hi, depth + 1))
-    if k == 0:
-        return []
-    Bk = V[:, :k].conj().T @ A1 @ Wh[:k].conj().T / sv[:k]
-    lam, s = sla.eig(Bk)
-    out = []
-    for om, sj in zip(lam, s.T, strict=True):
-        logz = np.log(om) if om != 0 else -np.inf
-        if (a - 0.1 <= logz.real <= b + 0.1 and THETA_MIN - 0.1 <= logz.imag <= THETA_MAX):
-            v = V[:, :k] @ sj
-            out.append((complex(om), v / np.linalg.norm(v)))
-    return out
+    with solver_threads():
+        a, b = math.log(r_lo), math.log(r_hi)
+        corners = [complex(a, THETA_MIN), complex(b, THETA_MIN), complex(b, THETA_MAX),
+                   complex(a, THETA_MAX)]
+        x, w = np.polynomial.legendre.leggauss(CONTOUR_POINTS)
+        x, w = 0.5 * (x + 1), 0.5 * w
+        sides = list(zip(corners, corners[1:] + corners[:1], strict=True))
+        z = np.concatenate([np.exp(P + x * (Q - P)) for P, Q in sides])
+        dz = np.concatenate([np.exp(P + x * (Q - P)) * (Q - P) * w for P, Q in sides])
+        batch = getattr(T, "batch", None)  # T_r at all contour points in one call, if it can
+        Tz = batch(z) if batch is not None else np.array([T(zk) for zk in z])
+        Ti = np.linalg.inv(Tz)  # (points, m, m)
+        A0 = np.einsum("p,pij->ij", dz, Ti)
+        A1 = np.einsum("p,pij->ij", z * dz, Ti)
+        scale = float(np.max(np.abs(z) * np.abs(Ti).reshape(len(z), -1).max(axis=1)))
+        A0 /= 2j * np.pi
+        A1 /= 2j * np.pi
+        V, sv, Wh = sla.svd(A0)
+        k = int(np.sum(sv > RANK_TOL * scale))
+        if k >= m - 1 and depth < 8:
+            mid = math.sqrt(r_lo * r_hi)
+            return (contour_roots(T, m, r_lo, mid, depth + 1)
+                    + contour_roots(T, m, mid, r_hi, depth + 1))
+        if k == 0:
+            return []
+        Bk = V[:, :k].conj().T @ A1 @ Wh[:k].conj().T / sv[:k]
+        lam, s = sla.eig(Bk)
+        out = []
+        for om, sj in zip(lam, s.T, strict=True):
+            logz = np.log(om) if om != 0 else -np.inf
+            if (a - 0.1 <= logz.real <= b + 0.1 and THETA_MIN - 0.1 <= logz.imag <= THETA_MAX):
+                v = V[:, :k] @ sj
+                out.append((complex(om), v / np.linalg.norm(v)))
+        return out
 
 
-@with_solver_threads
 def rayleigh_root(operator: SplitOperator, x: np.ndarray, om: complex) -> complex:
     """The root of x^T T(omega) x = 0 next to ``om`` (scalar Newton)."""
-    forms = operator.quadratic_forms(x)
+    with solver_threads():
+        forms = operator.quadratic_forms(x)
 
-    def f(z: complex) -> complex:
-        return operator.functional(z, x, forms)
+        def f(z: complex) -> complex:
+            return operator.functional(z, x, forms)
 
-    for _ in range(50):
-        fz = f(om)
-        step = fz / derivative(f, om)
-        om = om - step
-        if abs(step) <= 1e-15 * abs(om):
-            break
-    return om
+        for _ in range(50):
+            fz = f(om)
+            step = fz / derivative(f, om)
+            om = om - step
+            if abs(step) <= 1e-15 * abs(om):
+                break
+        return om
 
 
 def rounding_bound(operator: SplitOperator, om: complex, x: np.ndarray) -> float:
@@ -127,7 +127,6 @@ def rounding_bound(operator: SplitOperator, om: complex, x: np.ndarray) -> float
     return float(np.finfo(float).eps * num / (slope * abs(om))) if slope > 0 else np.inf
 
 
-@with_solver_threads
 def refine_eigenpair(operator: SplitOperator, om: complex, x: np.ndarray, tol: float,
                      maxiter: int, lock: np.ndarray | None = None
                      ) -> tuple[complex, np.ndarray, int, float]:
@@ -139,35 +138,36 @@ def refine_eigenpair(operator: SplitOperator, om: complex, x: np.ndarray, tol: f
     ``lock``: orthonormal columns (eigenvectors already found at this eigenvalue) projected
     out of every iterate, so that a multiple eigenvalue (a square panel's two rotations)
     yields a further eigenvector of its eigenspace instead of the one found first."""
-    change = prev = np.inf
+    with solver_threads():
+        change = prev = np.inf
 
-    def project(v: np.ndarray) -> np.ndarray:
-        if lock is not None:
-            v = v - lock @ (lock.conj().T @ v)
-        return v / np.linalg.norm(v)
+        def project(v: np.ndarray) -> np.ndarray:
+            if lock is not None:
+                v = v - lock @ (lock.conj().T @ v)
+            return v / np.linalg.norm(v)
 
-    x = project(x)
+        x = project(x)
 
-    def converged(it: int) -> bool:
-        if change <= tol:
-            return it > 1
-        return it > 1 and change > 0.1 * prev and change <= rounding_bound(operator, om, x)
+        def converged(it: int) -> bool:
+            if change <= tol:
+                return it > 1
+            return it > 1 and change > 0.1 * prev and change <= rounding_bound(operator, om, x)
 
-    for it in range(1, maxiter + 1):
+        for it in range(1, maxiter + 1):
+            om_new = rayleigh_root(operator, x, om)
+            prev, change = change, abs(om_new - om) / abs(om_new)
+            om = om_new
+            lu = operator.factorize(om)
+            x = project(lu.solve(operator.derivative(om) @ x))
+            del lu  # freed before the next factorization
+            if converged(it):
+                return om, x, it, change
         om_new = rayleigh_root(operator, x, om)
         prev, change = change, abs(om_new - om) / abs(om_new)
-        om = om_new
-        lu = operator.factorize(om)
-        x = project(lu.solve(operator.derivative(om) @ x))
-        del lu  # freed before the next factorization
-        if converged(it):
-            return om, x, it, change
-    om_new = rayleigh_root(operator, x, om)
-    prev, change = change, abs(om_new - om) / abs(om_new)
-    if not (change <= tol or change <= rounding_bound(operator, om_new, x)):
-        raise RuntimeError(f"eigenvalue near {om:.6g} rad/s did not converge to tol = {tol:g} "
-                           f"in {maxiter} iterations (last relative change {change:.2e})")
-    return om_new, x, maxiter, change
+        if not (change <= tol or change <= rounding_bound(operator, om_new, x)):
+            raise RuntimeError(f"eigenvalue near {om:.6g} rad/s did not converge to tol = {tol:g} "
+                               f"in {maxiter} iterations (last relative change {change:.2e})")
+        return om_new, x, maxiter, change
 
 
 def merge_roots(found: list[tuple[complex, np.ndarray]],

@@ -60,7 +60,7 @@ from .harmonic import Sweep
 from .linalg import ScaledLU
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
-from .threads import with_solver_threads
+from .threads import solver_threads
 
 __all__ = ["taylor_coefficients", "evaluate", "ReducedBasis", "estimate", "reduced_sweep",
            "DEFAULT_TOL"]
@@ -304,7 +304,6 @@ def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
         est[i] = operator.residual_norm(om[i], X[:, i], bi)
 
 
-@with_solver_threads
 def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
                   outputs: Mapping[str, sp.spmatrix] | None = None, tol: float = DEFAULT_TOL,
                   keep_states: bool = True, max_points: int = 12, moments: int = MOMENTS,
@@ -343,46 +342,48 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         With ``error_estimate`` per frequency, ``factorizations`` and ``direct`` (the
         frequencies solved directly).
     """
-    om = np.atleast_1d(np.asarray(omega, dtype=float))
-    if om.ndim != 1 or om.size == 0 or not np.all(np.isfinite(om)) or np.any(om <= 0):
-        raise ValueError(f"omega must be a non-empty 1-D array of finite angular frequencies "
-                         f"> 0 (rad/s), got {omega!r}")
-    if not (isinstance(tol, float | int) and not isinstance(tol, bool) and 0 < tol <= 1e-2):
-        raise ValueError(f"tol must lie in (0, 1e-2] (relative), got {tol!r}")
-    b_of = rhs if isinstance(rhs, SplitVector) else SplitVector.fixed(np.asarray(rhs))
-    outputs = dict(outputs or {})
-    report = Progress(progress, label, total=None, unit="Hz")
-    t0 = time.perf_counter()
-    centre = float(np.sqrt(om.min() * om.max()))
-    diag = np.abs(operator.matrix(centre).diagonal())
-    d = 1.0 / np.sqrt(np.maximum(diag, 1e-300 + 1e-14 * diag.max()))
-    duals = None
-    if outputs and operator.symmetric:
-        L = sp.vstack(list(outputs.values())).tocsr()
-        if L.shape[0] <= MAX_DUALS:
-            duals = (L @ sp.diags(d)).toarray().T  # columns l~_i = D l_i
-    basis = ReducedBasis(operator, b_of, d, duals)
-    sigma = float(om[np.argmin(np.abs(om - centre))])
-    while True:
-        report.note(f"expansion point {len(basis.points) + 1} at {sigma / (2 * math.pi):.4g} Hz")
-        basis.add_point(sigma, _radius(sigma, om), moments)
-        Z, est = estimate(basis, om)
-        report(len(basis.points), None, sigma / (2 * math.pi))
-        worst = int(np.argmax(est))
-        if est[worst] <= tol or len(basis.points) >= max_points:
-            break
-        if any(abs(p.sigma - om[worst]) <= 1e-12 * om[worst] for p in basis.points):
-            break  # no better point to add: the rest is solved directly
-        sigma = float(om[worst])
-    X = (basis.V @ Z) * d[:, None]  # (n, n_f)
-    direct = np.flatnonzero(est > tol)
-    _solve_directly(operator, om, b_of, direct, X, est)
-    report.close()
-    ys = {k: np.asarray(L @ X).T for k, L in outputs.items()}
-    sigmas = np.array([p.sigma.real for p in basis.points])
-    nearest = np.argmin(np.abs(om[:, None] - sigmas[None, :]), axis=1)
-    roundoff = EPS * np.array([p.conditioning for p in basis.points])[nearest]
-    return Sweep(om, X.T.copy() if keep_states else None, ys, np.full(om.size, np.nan),
-                 time.perf_counter() - t0, error_estimate=est,
-                 factorizations=len(basis.points) + direct.size, direct=direct,
-                 basis_size=basis.size, roundoff=roundoff)
+    with solver_threads():
+        om = np.atleast_1d(np.asarray(omega, dtype=float))
+        if om.ndim != 1 or om.size == 0 or not np.all(np.isfinite(om)) or np.any(om <= 0):
+            raise ValueError(f"omega must be a non-empty 1-D array of finite angular frequencies "
+                             f"> 0 (rad/s), got {omega!r}")
+        if not (isinstance(tol, float | int) and not isinstance(tol, bool) and 0 < tol <= 1e-2):
+            raise ValueError(f"tol must lie in (0, 1e-2] (relative), got {tol!r}")
+        b_of = rhs if isinstance(rhs, SplitVector) else SplitVector.fixed(np.asarray(rhs))
+        outputs = dict(outputs or {})
+        report = Progress(progress, label, total=None, unit="Hz")
+        t0 = time.perf_counter()
+        centre = float(np.sqrt(om.min() * om.max()))
+        diag = np.abs(operator.matrix(centre).diagonal())
+        d = 1.0 / np.sqrt(np.maximum(diag, 1e-300 + 1e-14 * diag.max()))
+        duals = None
+        if outputs and operator.symmetric:
+            L = sp.vstack(list(outputs.values())).tocsr()
+            if L.shape[0] <= MAX_DUALS:
+                duals = (L @ sp.diags(d)).toarray().T  # columns l~_i = D l_i
+        basis = ReducedBasis(operator, b_of, d, duals)
+        sigma = float(om[np.argmin(np.abs(om - centre))])
+        while True:
+            report.note(f"expansion point {len(basis.points) + 1} at "
+                        f"{sigma / (2 * math.pi):.4g} Hz")
+            basis.add_point(sigma, _radius(sigma, om), moments)
+            Z, est = estimate(basis, om)
+            report(len(basis.points), None, sigma / (2 * math.pi))
+            worst = int(np.argmax(est))
+            if est[worst] <= tol or len(basis.points) >= max_points:
+                break
+            if any(abs(p.sigma - om[worst]) <= 1e-12 * om[worst] for p in basis.points):
+                break  # no better point to add: the rest is solved directly
+            sigma = float(om[worst])
+        X = (basis.V @ Z) * d[:, None]  # (n, n_f)
+        direct = np.flatnonzero(est > tol)
+        _solve_directly(operator, om, b_of, direct, X, est)
+        report.close()
+        ys = {k: np.asarray(L @ X).T for k, L in outputs.items()}
+        sigmas = np.array([p.sigma.real for p in basis.points])
+        nearest = np.argmin(np.abs(om[:, None] - sigmas[None, :]), axis=1)
+        roundoff = EPS * np.array([p.conditioning for p in basis.points])[nearest]
+        return Sweep(om, X.T.copy() if keep_states else None, ys, np.full(om.size, np.nan),
+                     time.perf_counter() - t0, error_estimate=est,
+                     factorizations=len(basis.points) + direct.size, direct=direct,
+                     basis_size=basis.size, roundoff=roundoff)

@@ -6,8 +6,9 @@ threads gain little and lose a great deal: OpenBLAS's threads wait for work by s
 with another program busy on a core every small kernel waits for a time slice. Measured on
 2 cores (``benchmarks/blas_threads.py``), 3 coupled modes of the 24 x 24 flexible panel take
 0.25 s with one BLAS thread and 4-16 s with the default two while another process computes.
-The package therefore runs its solvers with one BLAS thread (:func:`solver_threads`, around
-each public solver call; the limit is lifted when the call returns, so the caller's own numpy
+The package therefore runs its solvers with one BLAS thread (a :func:`solver_threads` block
+in each public solver call -- a block, not a decorator, which would add a frame and move every
+warning's ``stacklevel``; the limit is lifted when the call returns, so the caller's own numpy
 code keeps its threads), unless told otherwise:
 
 * ``NARROWGAP_BLAS_THREADS=N`` in the environment, or :func:`set_blas_threads` (``N``
@@ -22,17 +23,15 @@ which finds every BLAS library loaded in the process (numpy's, scipy's, MKL).
 
 from __future__ import annotations
 
-import functools
 import os
 import sys
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from contextlib import contextmanager
-from typing import TypeVar
 
 __all__ = ["DEFAULT_BLAS_THREADS", "REFRESH_S", "USER_VARIABLES", "blas_threads",
-           "refresh_libraries", "set_blas_threads", "solver_threads", "with_solver_threads"]
+           "refresh_libraries", "set_blas_threads", "solver_threads"]
 
 #: BLAS threads inside a solver call unless the environment says otherwise.
 DEFAULT_BLAS_THREADS = 1
@@ -44,9 +43,6 @@ USER_VARIABLES = ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS",
 _UNSET = object()
 _STATE: dict = {"threads": _UNSET, "controller": None, "modules": 0, "when": 0.0}
 _LOCAL = threading.local()
-
-F = TypeVar("F", bound=Callable)
-
 
 def _parse(value: str) -> int | None:
     text = value.strip().lower()
@@ -135,13 +131,3 @@ def solver_threads() -> Iterator[None]:
             yield
     finally:
         _LOCAL.depth = 0
-
-
-def with_solver_threads(func: F) -> F:
-    """Decorate a public solver function: it runs inside :func:`solver_threads`."""
-    @functools.wraps(func)
-    def wrapper(*args, **kwargs):
-        with solver_threads():
-            return func(*args, **kwargs)
-
-    return wrapper  # type: ignore[return-value]

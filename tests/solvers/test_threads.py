@@ -21,7 +21,6 @@ from skfem_narrowgap.solvers.threads import (
     blas_threads,
     set_blas_threads,
     solver_threads,
-    with_solver_threads,
 )
 
 CHILD = """
@@ -95,19 +94,6 @@ def test_the_callers_threads_come_back_and_nesting_is_free(restore_setting):
     assert _blas_counts() == before
 
 
-def test_decorated_function_runs_limited_and_keeps_its_name(restore_setting):
-    set_blas_threads(1)
-
-    @with_solver_threads
-    def work(a):
-        """Doc."""
-        return _blas_counts(), float(np.linalg.norm(a))
-
-    counts, value = work(np.ones(4))
-    assert counts == {1} and value == 2.0
-    assert work.__name__ == "work" and work.__doc__ == "Doc."
-
-
 def test_none_leaves_the_libraries_alone(restore_setting):
     set_blas_threads(None)
     before = _blas_counts()
@@ -150,15 +136,37 @@ def test_sweeps_run_on_the_solver_threads(solver, restore_setting):
     assert seen == {1}
 
 
-def test_public_solvers_are_limited():
-    """The other solver entry points run inside the same limit (decorated)."""
-    from skfem_narrowgap.coupled.modes import coupled_modes
-    from skfem_narrowgap.coupled.response import harmonic_response
-    from skfem_narrowgap.fe.plates.vacuum import free_vacuum_modes, vacuum_modes
-    from skfem_narrowgap.launch.acoustic_noise import acoustic_response
-    from skfem_narrowgap.launch.spectral_response import random_response
-    from skfem_narrowgap.launch.vibration import random_vibration
+def test_public_solvers_are_limited(monkeypatch, restore_setting):
+    """The solver entry points factor and solve inside the limit: every LU they build sees one
+    BLAS thread (a spy on the one factorization class all of them use)."""
+    from skfem import ElementQuadBFS
 
-    for f in (coupled_modes, harmonic_response, random_vibration, acoustic_response,
-              random_response, vacuum_modes, free_vacuum_modes):
-        assert f.__wrapped__.__name__ == f.__name__
+    from skfem_narrowgap import CoupledPanel, GapFE, Plate, PlateMaterial, rectangle_mesh
+    from skfem_narrowgap.coupled.loads import PointForce
+    from skfem_narrowgap.coupled.modes import coupled_modes
+    from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
+    from skfem_narrowgap.solvers import linalg
+
+    set_blas_threads(1)
+    seen = []
+    original = linalg.ScaledLU.__init__
+
+    def spy(self, *args, **kwargs):
+        seen.append(_blas_counts())
+        original(self, *args, **kwargs)
+
+    monkeypatch.setattr(linalg.ScaledLU, "__init__", spy)
+    mesh = rectangle_mesh(0.3, 0.2, 3, 2)
+    plate = Plate(mesh, PlateMaterial.isotropic(70e9, 0.3, 2e-3, 2700.0), ElementQuadBFS())
+    panel = CoupledPanel(plate, {"perimeter": "simply_supported"}, GapFE(mesh, h0=5e-3))
+    calls = {
+        "coupled_modes": lambda: coupled_modes(panel, 1),
+        "harmonic_response": lambda: panel.harmonic_response(
+            [20.0, 30.0], PointForce((0.0, 0.0), 1.0), method="direct", fields=False),
+        "vacuum_modes": lambda: vacuum_modes(plate, {"perimeter": "simply_supported"}, 2),
+        "GapFE.solve": lambda: panel.gaps[0].force(100.0, 1e-3),
+    }
+    for name, call in calls.items():
+        seen.clear()
+        call()
+        assert seen and all(c == {1} for c in seen), (name, seen)

@@ -52,7 +52,7 @@ from ...physics.narrow_gap import Model, gap_coefficients
 from ...physics.parameters import NARROWNESS_LIMIT, gap_validity_warnings
 from ...physics.rarefaction import Rarefaction
 from ...solvers.linalg import ScaledLU, check_omega
-from ...solvers.threads import with_solver_threads
+from ...solvers.threads import solver_threads
 from .edges import VEIJOLA, classify_edges
 from .matrices import assemble_fixed, assemble_varying, edge_bases
 from .operator import SplitFormGap
@@ -418,7 +418,6 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
             self._lu_cache = (om, ScaledLU(self._free_matrix(om)))
         return self._lu_cache[1]
 
-    @with_solver_threads
     def solve(self, omega: complex, rhs: np.ndarray) -> np.ndarray:
         """Solve ``A(omega) P = rhs`` with P = 0 on the open edges.
 
@@ -435,16 +434,17 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
             Pressure DOFs (Pa), shape of ``rhs``. One LU factorization per frequency,
             kept for the next call at the same omega.
         """
-        om = check_omega(omega)
-        rhs = np.asarray(rhs)
-        if rhs.shape[0] != self.basis.N or rhs.ndim > 2:
-            raise ValueError(f"rhs must have shape (N,) or (N, k) with N = {self.basis.N}, "
-                             f"got {rhs.shape}")
-        P = np.zeros(rhs.shape, dtype=complex)
-        free = self.free_dofs
-        if len(free):
-            P[free] = self._lu(om).solve(np.ascontiguousarray(rhs[free], dtype=complex))
-        return P
+        with solver_threads():
+            om = check_omega(omega)
+            rhs = np.asarray(rhs)
+            if rhs.shape[0] != self.basis.N or rhs.ndim > 2:
+                raise ValueError(f"rhs must have shape (N,) or (N, k) with N = {self.basis.N}, "
+                                 f"got {rhs.shape}")
+            P = np.zeros(rhs.shape, dtype=complex)
+            free = self.free_dofs
+            if len(free):
+                P[free] = self._lu(om).solve(np.ascontiguousarray(rhs[free], dtype=complex))
+            return P
 
     def __repr__(self) -> str:
         h = f"{self.h0:g} m" if self.uniform else "field"

@@ -15,7 +15,7 @@ import skfem
 
 from ...solvers.linalg import check_omega
 from ...solvers.operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
-from ...solvers.threads import with_solver_threads
+from ...solvers.threads import solver_threads
 from .matrices import acoustic_modes
 
 __all__ = ["SplitFormGap"]
@@ -72,7 +72,6 @@ class SplitFormGap:
         """True when ``A = a_K S - omega^2 a_M T`` with fixed real S, T (no re-assembly)."""
         return all(m is not None for m in self._fixed_ff.values())
 
-    @with_solver_threads
     def modes(self) -> tuple[np.ndarray, np.ndarray]:
         """Acoustic modes of the gap: ``S phi = lambda T phi`` on the free DOFs.
 
@@ -90,13 +89,14 @@ class SplitFormGap:
         phi : ndarray, shape (n_free, n_free)
             T-orthonormal eigenvectors (columns), on ``free_dofs``.
         """
-        if not self.factorable:
-            raise ValueError("modes() needs frequency-independent matrices: a uniform gap, "
-                             "or a varying gap with the inviscid or Reynolds model")
-        if "modes" not in self._shared:
-            self._shared["modes"] = acoustic_modes(self._fixed_ff["stiffness"],
-                                                   self._fixed_ff["mass"])
-        return self._shared["modes"]
+        with solver_threads():
+            if not self.factorable:
+                raise ValueError("modes() needs frequency-independent matrices: a uniform gap, "
+                                 "or a varying gap with the inviscid or Reynolds model")
+            if "modes" not in self._shared:
+                self._shared["modes"] = acoustic_modes(self._fixed_ff["stiffness"],
+                                                       self._fixed_ff["mass"])
+            return self._shared["modes"]
 
     def modal_scalars(self, omega: complex) -> tuple[complex, complex]:
         """``(a_K, a_M)`` multiplying the fixed matrices of :meth:`modes` at ``omega``."""

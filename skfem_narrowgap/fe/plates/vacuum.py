@@ -13,7 +13,7 @@ from scipy.linalg import eigh
 from scipy.sparse.linalg import LinearOperator, eigsh
 
 from ...solvers.linalg import ScaledLU
-from ...solvers.threads import with_solver_threads
+from ...solvers.threads import solver_threads
 
 if TYPE_CHECKING:
     from .kirchhoff import Plate
@@ -33,7 +33,6 @@ def _shift_invert(K: sp.spmatrix, M: sp.spmatrix, sigma: float) -> LinearOperato
     return LinearOperator(K.shape, matvec=lambda b: lu.solve(np.ravel(b)), dtype=float)
 
 
-@with_solver_threads
 def free_vacuum_modes(Kf: sp.spmatrix, Mf: sp.spmatrix, n_modes: int,
                       sigma: float = -1.0) -> tuple[np.ndarray, np.ndarray]:
     """The ``n_modes`` lowest eigenpairs of ``Kf phi = lam Mf phi``, the stiffness (N/m) and
@@ -50,23 +49,23 @@ def free_vacuum_modes(Kf: sp.spmatrix, Mf: sp.spmatrix, n_modes: int,
     # a fixed, generic start vector: the same modes to the last digit in every call and
     # process (ARPACK's own random start differs per call: coupled results then differ by
     # ~1e-12); generic, not ones(), which misses the antisymmetric modes of a symmetric plate
-    n = Kf.shape[0]
-    if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) \
-            or not 1 <= n_modes < n:
-        raise ValueError(f"n_modes must be an integer in [1, {n - 1}] (fewer than the free "
-                         f"DOFs), got {n_modes!r}")
-    if not sigma < 0.0:
-        raise ValueError(f"sigma must be < 0 (rad/s)^2, got {sigma!r}")
-    v0 = np.random.default_rng(20261211).standard_normal(n)
-    lam, vec = eigsh(Kf, k=n_modes, M=Mf, sigma=sigma, which="LM", v0=v0,
-                     OPinv=_shift_invert(Kf, Mf, sigma))
-    order = np.argsort(lam)
-    lam, vec = lam[order], vec[:, order]
-    vec /= np.sqrt(np.einsum("ij,ij->j", vec, Mf @ vec))
-    return lam, vec
+    with solver_threads():
+        n = Kf.shape[0]
+        if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) \
+                or not 1 <= n_modes < n:
+            raise ValueError(f"n_modes must be an integer in [1, {n - 1}] (fewer than the free "
+                             f"DOFs), got {n_modes!r}")
+        if not sigma < 0.0:
+            raise ValueError(f"sigma must be < 0 (rad/s)^2, got {sigma!r}")
+        v0 = np.random.default_rng(20261211).standard_normal(n)
+        lam, vec = eigsh(Kf, k=n_modes, M=Mf, sigma=sigma, which="LM", v0=v0,
+                         OPinv=_shift_invert(Kf, Mf, sigma))
+        order = np.argsort(lam)
+        lam, vec = lam[order], vec[:, order]
+        vec /= np.sqrt(np.einsum("ij,ij->j", vec, Mf @ vec))
+        return lam, vec
 
 
-@with_solver_threads
 def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
     """Natural frequencies and mass-normalised mode shapes of the plate in vacuum.
 
@@ -93,25 +92,26 @@ def vacuum_modes(plate: Plate, bcs, n_modes: int, sigma: float = -1.0):
         Shape (ndofs, n_modes); columns satisfy ``phi.T @ M @ phi = I`` (1/sqrt(kg)), zero
         on eliminated DOFs.
     """
-    if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or n_modes < 1:
-        raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
-    if not sigma < 0.0:
-        raise ValueError(f"sigma must be < 0 (rad/s)^2, got {sigma!r}")
-    fixed = plate.dofs_for(bcs) if isinstance(bcs, dict) else np.asarray(
-        [] if bcs is None else bcs, dtype=int)
-    free = np.setdiff1d(np.arange(plate.ndofs), fixed)
-    K, M = plate.stiffness(), plate.mass()
-    Kf, Mf = K[free][:, free], M[free][:, free]
-    if len(free) <= DENSE_LIMIT:  # a structure of a few DOFs (a rigid body): all its modes
-        if n_modes > len(free):
-            raise ValueError(f"n_modes must be <= the number of free DOFs ({len(free)}), "
+    with solver_threads():
+        if isinstance(n_modes, bool) or not isinstance(n_modes, int | np.integer) or n_modes < 1:
+            raise ValueError(f"n_modes must be an integer >= 1, got {n_modes!r}")
+        if not sigma < 0.0:
+            raise ValueError(f"sigma must be < 0 (rad/s)^2, got {sigma!r}")
+        fixed = plate.dofs_for(bcs) if isinstance(bcs, dict) else np.asarray(
+            [] if bcs is None else bcs, dtype=int)
+        free = np.setdiff1d(np.arange(plate.ndofs), fixed)
+        K, M = plate.stiffness(), plate.mass()
+        Kf, Mf = K[free][:, free], M[free][:, free]
+        if len(free) <= DENSE_LIMIT:  # a structure of a few DOFs (a rigid body): all its modes
+            if n_modes > len(free):
+                raise ValueError(f"n_modes must be <= the number of free DOFs ({len(free)}), "
+                                 f"got {n_modes}")
+            lam, vec = eigh(Kf.toarray(), Mf.toarray(), subset_by_index=[0, n_modes - 1])
+        elif n_modes >= len(free):
+            raise ValueError(f"n_modes must be < the number of free DOFs ({len(free)}), "
                              f"got {n_modes}")
-        lam, vec = eigh(Kf.toarray(), Mf.toarray(), subset_by_index=[0, n_modes - 1])
-    elif n_modes >= len(free):
-        raise ValueError(f"n_modes must be < the number of free DOFs ({len(free)}), "
-                         f"got {n_modes}")
-    else:
-        lam, vec = free_vacuum_modes(Kf, Mf, n_modes, sigma)
-    modes = np.zeros((plate.ndofs, n_modes))
-    modes[free] = vec
-    return np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi), modes
+        else:
+            lam, vec = free_vacuum_modes(Kf, Mf, n_modes, sigma)
+        modes = np.zeros((plate.ndofs, n_modes))
+        modes[free] = vec
+        return np.sqrt(np.clip(lam, 0.0, None)) / (2.0 * np.pi), modes
