@@ -10,14 +10,7 @@ import pytest
 from skfem_narrowgap.coupled.loads import PointForce
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
-from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
-from skfem_narrowgap.paper.flexible_panel import (
-    PANEL_BCS,
-    QUOTED_ADDED_MASS_KG,
-    first_mode,
-    panel_mass,
-    panel_system,
-)
+from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, QUOTED
 from skfem_narrowgap.physics.gas import PAPER_AIR, air
 from skfem_narrowgap.reference import analytical
 from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
@@ -25,6 +18,9 @@ from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
 pytestmark = pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")
 
 EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"
+#: The paper's generalized added masses of the flexible panel's first mode, kg, by gap in mm.
+QUOTED_ADDED_MASS_KG = {10: QUOTED["flexible_added_mass_10mm_kg"],
+                        3: QUOTED["flexible_added_mass_3mm_kg"]}
 
 
 def test_gap_pressure_from_gmsh(tmp_path):
@@ -55,6 +51,20 @@ def test_mems_squeeze_film(tmp_path):
     assert png.exists() and png.stat().st_size > 10_000
 
 
+def test_mems_damping_against_pressure_with_the_transition_model():
+    """Down to 10 kPa (squeeze number <= 0.34: nearly incompressible) the transition model's
+    damping is the no-slip one over Veijola's 1 + 9.638 Kn^1.159; with falling pressure it
+    falls monotonically and stays below the no-slip model (which, lower, turns into a gas
+    spring: its damping falls too, so the ratio is not monotonic)."""
+    ns = runpy.run_path(str(EXAMPLES / "mems_squeeze_film.py"))
+    c, kn = ns["damping_vs_pressure"], ns["knudsen"]
+    assert ns["pressures"][0] == pytest.approx(101325.0) and ns["pressures"][-1] == 1.0
+    ratio = c["transition"] / c["no-slip"]
+    assert ratio[:3] == pytest.approx(1 / (1 + 9.638 * kn[:3] ** 1.159), rel=1e-3)
+    assert np.all(np.diff(c["transition"]) < 0)
+    assert np.all(ratio < 1)
+
+
 def test_panel_with_cutout(tmp_path):
     """A sealed hole removes only its area (0.6 % of the panel): the load stays within 1 % of
     the series for the full rectangle; an open hole relieves the pressure (over 10 % less
@@ -82,7 +92,7 @@ def _peak_and_half_power(system, point, f1):
     return f[i], (band.max() - band.min()) / (2 * f[i])
 
 
-def test_coupled_plate_from_gmsh(tmp_path):
+def test_coupled_plate_from_gmsh(tmp_path, paper_panel):
     """The Gmsh panel (Morley plate and P1 gap on 526 triangles) against independent values:
     the plate alone against the exact Levy frequencies; all edges open against a second
     discretization of the same problem (BFS plate, Q1 gap on 16 x 16 rectangles) and the
@@ -95,9 +105,10 @@ def test_coupled_plate_from_gmsh(tmp_path):
                                         p["poisson_ratio"], p["thickness"], p["density"], 3)
     assert ns["vacuum_hz"] == pytest.approx(exact, rel=0.015)
     open_, closed = ns["modes"]["open"], ns["modes"]["closed"]
-    bfs = first_mode(panel_system(ns["h0"], 16))
-    assert open_.frequency_hz[0] == pytest.approx(bfs["f1_hz"], rel=5e-3)
-    assert 100 * open_.damping_ratio[0] == pytest.approx(bfs["xi_pct"], rel=0.02)
+    bfs = coupled_modes(paper_panel(ns["h0"], 16), 1)
+    assert bfs.vacuum_mode[0] == 0  # the first root is the fundamental mode
+    assert open_.frequency_hz[0] == pytest.approx(bfs.frequency_hz[0], rel=5e-3)
+    assert 100 * open_.damping_ratio[0] == pytest.approx(100 * bfs.damping_ratio[0], rel=0.02)
     assert open_.added_mass[0] == pytest.approx(QUOTED_ADDED_MASS_KG[10], rel=0.05)
     assert np.all(closed.frequency_hz < open_.frequency_hz)
     assert closed.added_mass[0] > 1.5 * open_.added_mass[0]
@@ -110,7 +121,7 @@ def test_coupled_plate_from_gmsh(tmp_path):
     assert png.exists() and png.stat().st_size > 10_000
 
 
-def test_launch_ascent(tmp_path):
+def test_launch_ascent(tmp_path, panel_supports, panel_mass):
     """The flexible panel as the air thins, against independent values: at 1 atm the paper's
     generalized added masses (82 kg at 3 mm, 22 kg at 10 mm; air at 288 K is 2 % denser than
     the paper's); near vacuum (0.01 Pa) the plate alone, undamped; at 100 Pa and 3 mm
@@ -123,7 +134,7 @@ def test_launch_ascent(tmp_path):
     for h in (3, 10):
         assert res[h]["added_mass_kg"][0] == pytest.approx(QUOTED_ADDED_MASS_KG[h], rel=0.05)
     plate = ns["systems"][3].plates[0]
-    f_vac = vacuum_modes(plate, PANEL_BCS, 1)[0][0]
+    f_vac = vacuum_modes(plate, panel_supports, 1)[0][0]
     for h in (3, 10):
         near_vacuum = coupled_modes(ns["systems"][h].with_gap_parameters(gas=air(1e-2, T)), 1)
         assert near_vacuum.frequency_hz[0] == pytest.approx(f_vac, rel=1e-4)
@@ -135,7 +146,7 @@ def test_launch_ascent(tmp_path):
     assert xi == pytest.approx(reynolds.damping_ratio[0], rel=0.05)
     p = FLEXIBLE_PANEL
     area = 4 * p["lx"] * p["ly"]
-    stiffening = panel_mass() * (2 * np.pi) ** 2 * (f1**2 - f_vac**2)  # N/m, unit RMS mode
+    stiffening = panel_mass * (2 * np.pi) ** 2 * (f1**2 - f_vac**2)  # N/m, unit RMS mode
     assert 0 < stiffening < low.mean_pressure * area / 3e-3
     f_peak, _ = _peak_and_half_power(ns["systems"][3].with_gap_parameters(gas=low), (0.0, 0.0),
                                      f1)

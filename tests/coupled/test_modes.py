@@ -35,7 +35,6 @@ from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.fe.plates.material import PlateMaterial
 from skfem_narrowgap.fe.plates.vacuum import vacuum_modes
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
-from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_mass, panel_material
 from skfem_narrowgap.reference.analytical import translating_panel_force
 from skfem_narrowgap.reference.rigid import CriticalDampingError, RigidPanel
 
@@ -79,11 +78,18 @@ def stiff_modes(n, D=1e7, n_modes=3):
     return system, gap, coupled_modes(system, n_modes)
 
 
-@cache
-def flexible(n=8, h0=10e-3, n_modes=1):
-    mesh = rectangle_mesh(PLX, PLY, n, n)
-    system = CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS, GapFE(mesh, h0=h0))
-    return system, coupled_modes(system, n_modes)
+@pytest.fixture(scope="module")
+def flexible(panel_material, panel_supports):
+    """``flexible(n=8, h0=10e-3, n_modes=1)``: the paper's flexible panel on n x n elements
+    over a gap h0 (m) and its lowest coupled modes, built once per arguments in a module."""
+
+    @cache
+    def make(n=8, h0=10e-3, n_modes=1):
+        mesh = rectangle_mesh(PLX, PLY, n, n)
+        system = CoupledPanel(Plate(mesh, panel_material), panel_supports, GapFE(mesh, h0=h0))
+        return system, coupled_modes(system, n_modes)
+
+    return make
 
 
 def rel(a, b):
@@ -182,21 +188,21 @@ def test_nonmatching_gap_meshes_reproduce_the_rigid_panel():
 
 
 # ------------------------------------------------------------------ stacked plates
-def test_stacked_identical_plates():
+def test_stacked_identical_plates(panel_material, panel_supports, panel_mass):
     """Two identical plates with the gap between: the in-phase modes (no squeeze) are the
     vacuum modes exactly and undamped; the anti-phase modes are those of one plate of half
     mass and half stiffness over a wall (gap opening 2 w). The air lowers the anti-phase family
     below the in-phase one, so the lowest eight roots hold the two lowest of each."""
     mesh = rectangle_mesh(PLX, PLY, 8, 8)
-    mat = panel_material()
+    mat = panel_material
     gap = GapFE(mesh, h0=10e-3)
-    stack = CoupledPanel(Plate(mesh, mat), PANEL_BCS, gap, lower=Plate(mesh, mat),
-                         lower_bcs=PANEL_BCS)
+    stack = CoupledPanel(Plate(mesh, mat), panel_supports, gap, lower=Plate(mesh, mat),
+                         lower_bcs=panel_supports)
     modes = coupled_modes(stack, 8)
     half = CoupledPanel(Plate(mesh, PlateMaterial(mat.D / 2, mat.mass_per_area / 2)),
-                        PANEL_BCS, gap)
+                        panel_supports, gap)
     single = coupled_modes(half, 2)
-    f_vac = vacuum_modes(Plate(mesh, mat), PANEL_BCS, 2)[0]
+    f_vac = vacuum_modes(Plate(mesh, mat), panel_supports, 2)[0]
     up, low = modes.plate_shapes
     anti = [j for j in range(8) if np.linalg.norm(up[:, j] + low[:, j])
             < 1e-8 * np.linalg.norm(up[:, j])]
@@ -210,11 +216,11 @@ def test_stacked_identical_plates():
     p_anti = np.abs(modes.pressure_shapes[:, anti]).max()
     assert np.abs(modes.pressure_shapes[:, inph]).max() < 1e-12 * p_anti
     # mean square over both plates: m_gen is the mass of the stack
-    np.testing.assert_allclose(modes.generalized_mass, 2 * panel_mass(), rtol=1e-10)
+    np.testing.assert_allclose(modes.generalized_mass, 2 * panel_mass, rtol=1e-10)
 
 
 # ------------------------------------------------------------------ the harmonic response
-def test_eigenvalue_against_the_harmonic_response():
+def test_eigenvalue_against_the_harmonic_response(flexible):
     """Flexible panel, 20 mm gap (xi ~ 1.2 %): the driving-point receptance peaks at
     f sqrt(1 - 2 xi^2), its half-power bandwidth is 2 xi f and its phase passes -90 deg at f
     (single-degree-of-freedom behaviour of a lightly damped isolated mode)."""
@@ -243,7 +249,7 @@ def test_eigenvalue_against_the_harmonic_response():
 
 
 # ------------------------------------------------------------------ normalization, equations
-def test_mode_normalization_and_defining_equations():
+def test_mode_normalization_and_defining_equations(panel_mass, flexible):
     """Unit mean-square w over the plate (own integral), largest w real positive; the mode's
     pressure is GapFE's solution for its motion at the complex omega; the plate rows
     balance (K - omega^2 M) U = C^T P; s = h0 sqrt(rho0 |omega| / mu)."""
@@ -270,30 +276,30 @@ def test_mode_normalization_and_defining_equations():
         assert np.linalg.norm(res[fr]) < 1e-9 * np.linalg.norm(KU[fr])
     s = gap.h0 * np.sqrt(gap.gas.density * np.abs(modes.omega) / gap.gas.viscosity)
     np.testing.assert_allclose(modes.shear_wave_number, s, rtol=1e-14)
-    np.testing.assert_allclose(modes.generalized_mass, panel_mass(), rtol=1e-10)
+    np.testing.assert_allclose(modes.generalized_mass, panel_mass, rtol=1e-10)
 
 
-def test_generalized_mass_with_a_point_mass():
+def test_generalized_mass_with_a_point_mass(panel_material, panel_supports, panel_mass):
     """m_gen = mu A + m_p phi(x_p)^2 A / int phi^2 at unit mean square, phi the vacuum mode
     of the loaded plate (plate.vacuum_modes); the added mass m_gen (f_vac^2/f^2 - 1)."""
     mesh = rectangle_mesh(PLX, PLY, 8, 8)
-    plate = Plate(mesh, panel_material())
+    plate = Plate(mesh, panel_material)
     plate.add_point_mass((0.0, 0.0), 0.8)
-    system = CoupledPanel(plate, PANEL_BCS, GapFE(mesh, h0=10e-3))
+    system = CoupledPanel(plate, panel_supports, GapFE(mesh, h0=10e-3))
     modes = coupled_modes(system, 1)
-    f_vac, phi = vacuum_modes(plate, PANEL_BCS, 1)
+    f_vac, phi = vacuum_modes(plate, panel_supports, 1)
     phi = phi[:, 0]
     msq = Functional(lambda w: w.u**2).assemble(plate.basis, u=plate.basis.interpolate(phi))
     phi0 = (plate.probes(np.zeros((2, 1))) @ phi)[0]
     area = 4 * PLX * PLY
-    expect = panel_mass() + 0.8 * phi0**2 * area / msq
+    expect = panel_mass + 0.8 * phi0**2 * area / msq
     assert modes.generalized_mass[0] == pytest.approx(expect, rel=1e-9)
     assert modes.vacuum_frequency_hz[0] == pytest.approx(f_vac[0], rel=1e-9)
     ma = expect * ((f_vac[0] / modes.frequency_hz[0]) ** 2 - 1)
     assert modes.added_mass[0] == pytest.approx(ma, rel=1e-9)
 
 
-def test_target_frequency_selects_the_nearest_roots():
+def test_target_frequency_selects_the_nearest_roots(flexible):
     """target_hz picks the roots whose |omega| / 2 pi is nearest to it: the same roots as
     in the list of the lowest ones (two searches to the same eigenvalues)."""
     system, lowest = flexible(8, 10e-3, 6)
@@ -308,7 +314,7 @@ def test_target_frequency_selects_the_nearest_roots():
     assert calls == [(1, 2), (2, 2)]
 
 
-def test_bad_input_raises_clear_errors():
+def test_bad_input_raises_clear_errors(flexible):
     system, _ = flexible(4, 10e-3)
     with pytest.raises(TypeError, match="system must be a CoupledPanel"):
         coupled_modes("panel")
@@ -328,7 +334,7 @@ def test_bad_input_raises_clear_errors():
         coupled_modes(system, 500, n_vacuum=20)
 
 
-def test_every_resonance_of_the_response_is_a_returned_root():
+def test_every_resonance_of_the_response_is_a_returned_root(flexible):
     """3 mm gap, 8 x 8: the air reorders the modes (a vacuum mode at 191 Hz comes down to
     83 Hz, below the one at 303 Hz). Every peak of the driving-point receptance below 110 Hz
     (direct solves at real frequencies, coupled.py) lies in the half-power band of one of the
@@ -347,7 +353,7 @@ def test_every_resonance_of_the_response_is_a_returned_root():
     assert modes.frequency_hz[-1] < 110.0
 
 
-def test_point_mass_added_after_building_is_an_error():
+def test_point_mass_added_after_building_is_an_error(flexible):
     system, _ = flexible(4, 10e-3)
     system.plates[0].add_point_mass((0.0, 0.0), 1.0)
     with pytest.raises(ValueError, match="build the CoupledPanel again"):
@@ -356,14 +362,14 @@ def test_point_mass_added_after_building_is_an_error():
         system.harmonic_response([5.0], PointForce((0.0, 0.0)))
 
 
-def test_reduction_shared_by_gap_parameter_copies():
+def test_reduction_shared_by_gap_parameter_copies(panel_material, panel_supports, flexible):
     """with_gap_parameters() copies reuse the vacuum-mode reduction of the original: their
     roots equal those of panels built from scratch for that gap width and model."""
     system, _ = flexible(8, 10e-3, 2)
     for h0, model in ((3e-3, "viscothermal"), (3e-3, "inviscid"), (20e-3, "isothermal")):
         shared = coupled_modes(system.with_gap_parameters(h0=h0, model=model), 2)
         mesh = rectangle_mesh(PLX, PLY, 8, 8)
-        fresh = coupled_modes(CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS,
+        fresh = coupled_modes(CoupledPanel(Plate(mesh, panel_material), panel_supports,
                                            GapFE(mesh, h0=h0, model=model)), 2)
         np.testing.assert_allclose(shared.omega, fresh.omega, rtol=1e-10)
     assert system.with_gap_parameters(h0=3e-3).reduction_cache is system.reduction_cache

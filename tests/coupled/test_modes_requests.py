@@ -12,12 +12,11 @@ import pytest
 from scipy.sparse.linalg import eigsh
 
 from skfem_narrowgap import coupled_modes
-from skfem_narrowgap.paper.flexible_panel import panel_system
 
 
 @pytest.fixture(scope="module")
-def panel():
-    return panel_system(10e-3, 8)
+def panel(paper_panel):
+    return paper_panel(10e-3, 8)
 
 
 def test_a_small_reduction_gives_the_same_root(panel):

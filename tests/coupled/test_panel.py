@@ -1,10 +1,10 @@
-"""Plates coupled to a narrow gap (coupled.py): the operator and the harmonic response.
+"""Plates coupled to a narrow gap (coupled/panel.py): the operator and the harmonic response.
 
-References, all independent of coupled.py:
+References, all independent of the coupled layer:
 
 * the paper's eq. (35) assembled here block by block from the plate matrices, an own
   assembly of C = int w v dA and ``GapFE.system_matrix`` (the gap module, tested against
-  series and exact solutions in test_gap_fe.py);
+  series and exact solutions in fe/test_gap_fe.py);
 * the gap equation solved by ``GapFE.pressure`` for the plate motion the coupled solve returns;
 * a stiff plate on four corner springs against the single-degree-of-freedom rigid panel
   (``RigidPanel`` with the loads of ``RigidGapFE`` on the same gap), derived below for point
@@ -28,7 +28,6 @@ from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.fe.plates.material import PlateMaterial
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
-from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material
 from skfem_narrowgap.reference.rigid import RigidPanel
 
 PLX, PLY = FLEXIBLE_PANEL["lx"], FLEXIBLE_PANEL["ly"]
@@ -69,10 +68,17 @@ def rigid_dynamic_stiffness(gap, omega):
     return k - omega**2 * m - np.diag(Z)
 
 
-def flexible_system(n=8, h0=10e-3, **gap_kw):
-    mesh = rectangle_mesh(PLX, PLY, n, n)
-    gap = GapFE(mesh, h0=h0, **gap_kw)
-    return CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS, gap), gap
+@pytest.fixture
+def flexible_system(panel_material, panel_supports):
+    """``flexible_system(n=8, h0=10e-3, **gap_kw)``: the paper's flexible panel on n x n
+    elements over a gap ``GapFE(mesh, h0=h0, **gap_kw)``, and that gap."""
+
+    def make(n=8, h0=10e-3, **gap_kw):
+        mesh = rectangle_mesh(PLX, PLY, n, n)
+        gap = GapFE(mesh, h0=h0, **gap_kw)
+        return CoupledPanel(Plate(mesh, panel_material), panel_supports, gap), gap
+
+    return make
 
 
 def own_coupling(plate, gap):
@@ -106,7 +112,7 @@ def block_error(T, R, nplate):
 
 # ------------------------------------------------------------------ the operator
 @pytest.mark.parametrize("omega", [2 * np.pi * 12.0, 2 * np.pi * (30.0 + 2.0j)])
-def test_paper_form_is_eq35_assembled_from_pieces(omega):
+def test_paper_form_is_eq35_assembled_from_pieces(omega, flexible_system):
     """matrix(form="paper") equals eq. (35) built here from the plate, an own coupling
     integral and GapFE.system_matrix; the symmetric form is its gap rows / (omega^2 rho0)."""
     system, gap = flexible_system()
@@ -120,11 +126,11 @@ def test_paper_form_is_eq35_assembled_from_pieces(omega):
     assert block_error(system.matrix(omega), sp.diags(scale) @ R, npl) < 1e-12
 
 
-def test_symmetric_form_is_complex_symmetric():
+def test_symmetric_form_is_complex_symmetric(panel_material, panel_supports, flexible_system):
     """T^T = T (no conjugate), also for two plates and at complex omega."""
     mesh = rectangle_mesh(PLX, PLY, 6, 6)
-    two = CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS, GapFE(mesh, h0=5e-3),
-                       lower=Plate(mesh, panel_material()), lower_bcs=PANEL_BCS)
+    two = CoupledPanel(Plate(mesh, panel_material), panel_supports, GapFE(mesh, h0=5e-3),
+                       lower=Plate(mesh, panel_material), lower_bcs=panel_supports)
     for system in (flexible_system()[0], two):
         for om in (2 * np.pi * 10.0, 2 * np.pi * (25.0 + 3.0j)):
             T = system.matrix(om)
@@ -134,7 +140,7 @@ def test_symmetric_form_is_complex_symmetric():
 
 
 @pytest.mark.parametrize("omega", [2 * np.pi * 15.0, 2 * np.pi * (20.0 + 1.5j)])
-def test_derivative_against_finite_differences(omega):
+def test_derivative_against_finite_differences(omega, flexible_system):
     """dT/domega against central differences of T (step 1e-4 |omega|: error ~1e-8)."""
     system, _ = flexible_system()
     h = 1e-4 * abs(omega)
@@ -143,7 +149,7 @@ def test_derivative_against_finite_differences(omega):
     assert abs(d - fd).max() <= 1e-6 * abs(fd).max()
 
 
-def test_paper_and_symmetric_forms_give_the_same_solution():
+def test_paper_and_symmetric_forms_give_the_same_solution(flexible_system):
     """Same right-hand side, the two forms solved independently (SciPy spsolve; the
     symmetric one equilibrated here by its diagonal, which its raw condition number of
     ~1e13 needs) and by the package's scaled LU: the same x to round-off."""
@@ -159,7 +165,7 @@ def test_paper_and_symmetric_forms_give_the_same_solution():
         assert np.linalg.norm(xf - xp) <= 1e-11 * np.linalg.norm(xp)
 
 
-def test_response_satisfies_plate_and_gap_equations():
+def test_response_satisfies_plate_and_gap_equations(flexible_system):
     """The pressure of the coupled solve is GapFE's own solution for the plate motion it
     returns, and the plate rows balance the point force with that pressure's load."""
     system, gap = flexible_system()
@@ -181,10 +187,10 @@ def test_response_satisfies_plate_and_gap_equations():
             P_gap).max())
 
 
-def test_constant_h0_field_reproduces_the_uniform_gap():
+def test_constant_h0_field_reproduces_the_uniform_gap(panel_material, panel_supports):
     """A gap h0(x, y) = const (re-assembled per frequency) against the uniform gap."""
     mesh = rectangle_mesh(PLX, PLY, 6, 6)
-    make = lambda h0: CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS,  # noqa: E731
+    make = lambda h0: CoupledPanel(Plate(mesh, panel_material), panel_supports,  # noqa: E731
                                    GapFE(mesh, h0=h0))
     uni, var = make(4e-3), make(lambda x, y: 4e-3 + 0 * x)
     assert not var.gap.uniform
@@ -279,7 +285,7 @@ def test_stiff_plate_base_motion_transmissibility():
     assert r.load_unit == "m"
 
 
-def test_flexible_base_motion_quasi_static_limit():
+def test_flexible_base_motion_quasi_static_limit(flexible_system):
     """Simply supported panel on a moving base: T -> 1 and p -> 0 as f -> 0. The relative
     deflection is the static response to the inertia load omega^2 M r u_b, so |T - 1| ~ f^2;
     at these frequencies (s < 1) the gap is a squeeze film, p ~ i omega (12 mu / h0^3) x
@@ -300,7 +306,7 @@ def test_flexible_base_motion_quasi_static_limit():
 
 
 # ------------------------------------------------------------------ two plates
-def test_stacked_identical_plates_response():
+def test_stacked_identical_plates_response(panel_material, panel_supports):
     """Two identical plates, the gap between. Derived: (a) the same outer pressure on both
     (each pushed towards the gap) drives them in anti-phase, w_l = -w_u; the opening is 2 w_u,
     so w_u is the response of one plate of half mass and half stiffness over a wall to half
@@ -308,12 +314,12 @@ def test_stacked_identical_plates_response():
     (c) base motion move them in phase: no squeeze, each plate as in vacuum,
     (K - w^2 M) U = F (solved here)."""
     mesh = rectangle_mesh(PLX, PLY, 6, 6)
-    mat = panel_material()
+    mat = panel_material
     gap = GapFE(mesh, h0=6e-3)
-    stack = CoupledPanel(Plate(mesh, mat), PANEL_BCS, gap, lower=Plate(mesh, mat),
-                         lower_bcs=PANEL_BCS)
+    stack = CoupledPanel(Plate(mesh, mat), panel_supports, gap, lower=Plate(mesh, mat),
+                         lower_bcs=panel_supports)
     half = CoupledPanel(Plate(mesh, PlateMaterial(mat.D / 2, mat.mass_per_area / 2)),
-                        PANEL_BCS, gap)
+                        panel_supports, gap)
     f = np.array([4.0, 7.5, 20.0])
     pts = np.array([[0.0, 0.4], [0.0, -0.3]])
     a = stack.harmonic_response(f, [OuterPressure(2.0, plate=0), OuterPressure(2.0, plate=1)],
@@ -345,10 +351,10 @@ def test_stacked_identical_plates_response():
 
 
 # ------------------------------------------------------------------ bookkeeping
-def test_split_join_round_trip():
+def test_split_join_round_trip(panel_material, panel_supports):
     mesh = rectangle_mesh(PLX, PLY, 4, 4)
-    two = CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS, GapFE(mesh, h0=5e-3),
-                       lower=Plate(mesh, panel_material()), lower_bcs=None)
+    two = CoupledPanel(Plate(mesh, panel_material), panel_supports, GapFE(mesh, h0=5e-3),
+                       lower=Plate(mesh, panel_material), lower_bcs=None)
     rng = np.random.default_rng(1)
     x = rng.standard_normal((two.n, 3)) + 1j * rng.standard_normal((two.n, 3))
     plates, P = two.split(x)
@@ -360,7 +366,7 @@ def test_split_join_round_trip():
     assert two.sides == (1, -1) and "two plates" in repr(two)
 
 
-def test_with_gap_parameters_equals_a_fresh_build():
+def test_with_gap_parameters_equals_a_fresh_build(flexible_system):
     """Sharing the matrices for another h0 / model gives the operator a fresh build has."""
     base, _ = flexible_system(h0=10e-3)
     om = 2 * np.pi * 14.0
@@ -376,7 +382,7 @@ def test_with_gap_parameters_equals_a_fresh_build():
     assert abs(d).max() <= 1e-13 * abs(fresh.matrix(om)).max()
 
 
-def test_progress_and_response_container():
+def test_progress_and_response_container(flexible_system):
     system, _ = flexible_system(n=4)
     calls = []
     r = system.harmonic_response([5.0, 6.0], PointForce((0.1, 0.1), amplitude=0.5),
@@ -389,17 +395,17 @@ def test_progress_and_response_container():
 
 
 # ------------------------------------------------------------------ bad input
-def test_bad_input_raises_clear_errors():
+def test_bad_input_raises_clear_errors(panel_supports, flexible_system):
     system, gap = flexible_system(n=4)
     plate = system.plates[0]
     with pytest.raises(TypeError, match="gap must be a GapFE"):
-        CoupledPanel(plate, PANEL_BCS, "gap")
+        CoupledPanel(plate, panel_supports, "gap")
     with pytest.raises(TypeError, match="plate must be a structure"):
-        CoupledPanel(None, PANEL_BCS, gap)
+        CoupledPanel(None, panel_supports, gap)
     with pytest.raises(TypeError, match="lower must be a structure"):
-        CoupledPanel(plate, PANEL_BCS, gap, lower=3)
+        CoupledPanel(plate, panel_supports, gap, lower=3)
     with pytest.raises(ValueError, match="two structure objects"):
-        CoupledPanel(plate, PANEL_BCS, gap, lower=plate)
+        CoupledPanel(plate, panel_supports, gap, lower=plate)
     with pytest.raises(TypeError, match="plate_bcs"):
         CoupledPanel(plate, "clamped", gap)
     with pytest.raises(ValueError, match="plate_bcs: DOF index 100 is outside the plate's DOFs"):

@@ -21,7 +21,6 @@ from skfem_narrowgap.fe.gap.gap_fe import GapFE
 from skfem_narrowgap.fe.meshes.checks import MeshWarning
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
-from skfem_narrowgap.paper.flexible_panel import panel_material
 from skfem_narrowgap.physics.gas import PAPER_AIR
 
 HALF = 0.5  # m: plate and gap [-0.5, 0.5]^2
@@ -33,10 +32,17 @@ def _line() -> int:
     return inspect.currentframe().f_back.f_lineno
 
 
-def panel(h0=3e-3, plate_half=HALF, n=4):
-    mesh = rectangle_mesh(HALF, HALF, n, n)
-    return CoupledPanel(Plate(rectangle_mesh(plate_half, plate_half, n, n), panel_material()),
-                        BCS, GapFE(mesh, h0=h0))
+@pytest.fixture
+def panel(panel_material):
+    """``panel(h0=3e-3, plate_half=HALF, n=4)``: a plate of the paper's material on
+    [-plate_half, plate_half]^2 over a gap on [-HALF, HALF]^2, n x n cells each."""
+
+    def make(h0=3e-3, plate_half=HALF, n=4):
+        mesh = rectangle_mesh(HALF, HALF, n, n)
+        return CoupledPanel(Plate(rectangle_mesh(plate_half, plate_half, n, n), panel_material),
+                            BCS, GapFE(mesh, h0=h0))
+
+    return make
 
 
 def recorded(call, category):
@@ -47,7 +53,7 @@ def recorded(call, category):
 
 
 # ---------------------------------------------------------------- 1. a point force off the plate
-def test_point_force_off_the_plate_names_the_point_and_distance():
+def test_point_force_off_the_plate_names_the_point_and_distance(panel):
     system = panel()
     with pytest.raises(ValueError) as err:
         system.harmonic_response([5.0], PointForce((0.8, 0.1)))
@@ -58,7 +64,7 @@ def test_point_force_off_the_plate_names_the_point_and_distance():
     assert "Point is outside of the mesh" not in text
 
 
-def test_point_force_on_the_edge_up_to_round_off_is_applied_there():
+def test_point_force_on_the_edge_up_to_round_off_is_applied_there(panel):
     system = panel()
     on = system.load_vector(PointForce((HALF, 0.1)))
     near = system.load_vector(PointForce((HALF + 1e-12, 0.1)))
@@ -91,7 +97,7 @@ def test_amplitude_that_is_no_number_is_a_type_error(make, field, value):
         make(value)
 
 
-def test_complex_amplitudes_stay_allowed_and_divide_the_response():
+def test_complex_amplitudes_stay_allowed_and_divide_the_response(panel):
     system = panel()
     f = [5.0, 12.0]
     unit = system.harmonic_response(f, PointForce((0.1, 0.1)), plate_points=[(0.2, 0.0)])
@@ -112,7 +118,7 @@ def test_point_force_xy_checked_at_construction():
 
 
 # ---------------------------------------------------------------- 3. points: two forms
-def test_plate_and_pressure_points_as_lists_of_pairs():
+def test_plate_and_pressure_points_as_lists_of_pairs(panel):
     system = panel()
     xs, ys = [0.1, -0.3, 0.45], [0.2, 0.05, -0.4]
     pairs = list(zip(xs, ys, strict=True))
@@ -128,7 +134,7 @@ def test_plate_and_pressure_points_as_lists_of_pairs():
     np.testing.assert_array_equal(one.w[0][:, 0], rows.w[0][:, 0])
 
 
-def test_a_2_by_2_array_is_rows_x_and_y_a_list_of_two_tuples_two_points():
+def test_a_2_by_2_array_is_rows_x_and_y_a_list_of_two_tuples_two_points(panel):
     system = panel()
     plate = system.plates[0]
     f, load = [7.0], PointForce((0.1, 0.1))
@@ -142,10 +148,10 @@ def test_a_2_by_2_array_is_rows_x_and_y_a_list_of_two_tuples_two_points():
     np.testing.assert_allclose(as_pairs, plate.basis.probes(a.T) @ U, rtol=1e-12)  # (0.1, 0.2)
 
 
-def test_a_stack_takes_one_set_of_points_per_plate_in_either_form():
+def test_a_stack_takes_one_set_of_points_per_plate_in_either_form(panel_material):
     mesh = rectangle_mesh(HALF, HALF, 4, 4)
-    stack = CoupledPanel(Plate(mesh, panel_material()), BCS, GapFE(mesh, h0=6e-3),
-                         lower=Plate(mesh, panel_material()), lower_bcs=BCS)
+    stack = CoupledPanel(Plate(mesh, panel_material), BCS, GapFE(mesh, h0=6e-3),
+                         lower=Plate(mesh, panel_material), lower_bcs=BCS)
     f, load = [6.0], PointForce((0.1, 0.1))
     a = stack.harmonic_response(f, load, plate_points=[[(0.2, 0.1)], np.array([[0.0], [0.3]])],
                                 fields=False)
@@ -158,7 +164,7 @@ def test_a_stack_takes_one_set_of_points_per_plate_in_either_form():
         stack.harmonic_response(f, load, plate_points=[(0.2, 0.1), (0.0, 0.3)])
 
 
-def test_points_off_their_mesh_and_bad_shapes():
+def test_points_off_their_mesh_and_bad_shapes(panel):
     system = panel()
     load = PointForce((0.1, 0.1))
     with pytest.raises(ValueError, match=r"^plate_points\[1\] = \(0\.6, 0\) m lies outside the "
@@ -174,7 +180,7 @@ def test_points_off_their_mesh_and_bad_shapes():
 
 
 # ---------------------------------------------------------------- 5. validity warnings
-def test_harmonic_response_warns_once_for_a_reduced_frequency_of_5e4():
+def test_harmonic_response_warns_once_for_a_reduced_frequency_of_5e4(panel):
     h0, f_hz = 2.7e-3, 1e9
     k = 2 * np.pi * f_hz * h0 / PAPER_AIR.speed_of_sound  # 4.99e4
     system = panel(h0=h0)
@@ -193,9 +199,9 @@ def test_harmonic_response_warns_once_for_a_reduced_frequency_of_5e4():
     assert quiet == []
 
 
-def test_coupled_panel_warns_for_a_plate_mesh_in_mm_under_a_gap_in_m():
+def test_coupled_panel_warns_for_a_plate_mesh_in_mm_under_a_gap_in_m(panel_material, panel):
     gap = GapFE(rectangle_mesh(HALF, HALF, 4, 4), h0=3e-3)
-    in_mm = Plate(rectangle_mesh(500.0, 500.0, 4, 4), panel_material())
+    in_mm = Plate(rectangle_mesh(500.0, 500.0, 4, 4), panel_material)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         line = _line() + 1
@@ -208,15 +214,15 @@ def test_coupled_panel_warns_for_a_plate_mesh_in_mm_under_a_gap_in_m():
     assert quiet == []
 
 
-def test_lower_plate_in_mm_warns_too():
+def test_lower_plate_in_mm_warns_too(panel_material):
     mesh = rectangle_mesh(HALF, HALF, 4, 4)
     _, scales = recorded(lambda: CoupledPanel(
-        Plate(mesh, panel_material()), None, GapFE(mesh, h0=6e-3),
-        lower=Plate(rectangle_mesh(500.0, 500.0, 4, 4), panel_material())), MeshWarning)
+        Plate(mesh, panel_material), None, GapFE(mesh, h0=6e-3),
+        lower=Plate(rectangle_mesh(500.0, 500.0, 4, 4), panel_material)), MeshWarning)
     assert len(scales) == 1
 
 
-def test_with_gap_parameters_warns_for_knudsen_66_at_the_callers_line():
+def test_with_gap_parameters_warns_for_knudsen_66_at_the_callers_line(panel):
     system = panel()
     kn = PAPER_AIR.mean_free_path() / 1e-9
     with warnings.catch_warnings(record=True) as caught:
@@ -231,9 +237,9 @@ def test_with_gap_parameters_warns_for_knudsen_66_at_the_callers_line():
     assert thin.fingerprint == system.fingerprint
 
 
-def test_with_gap_parameters_rebuilt_for_veijola_warns_at_the_callers_line():
+def test_with_gap_parameters_rebuilt_for_veijola_warns_at_the_callers_line(panel_material):
     mesh = rectangle_mesh(HALF, HALF, 4, 4)
-    system = CoupledPanel(Plate(mesh, panel_material()), BCS,
+    system = CoupledPanel(Plate(mesh, panel_material), BCS,
                           GapFE(mesh, h0=3e-3, open=(), end_correction={"perimeter": "veijola"}))
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

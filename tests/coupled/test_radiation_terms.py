@@ -15,7 +15,6 @@ from skfem_narrowgap.coupled.radiation_terms import OuterRadiation
 from skfem_narrowgap.coupled.stack import PanelStack
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.outer_air.baffled import BaffledRadiation
-from skfem_narrowgap.paper.flexible_panel import panel_material
 
 LX, LY = 0.8375, 0.625
 SUPPORTS = {"left": "simply_supported", "right": "simply_supported"}
@@ -32,9 +31,9 @@ def _dense(panel, rad: BaffledRadiation, omega: float, i: int = 0) -> sp.csc_mat
 
 
 @pytest.fixture(scope="module")
-def panel_in_air():
+def panel_in_air(panel_material):
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plate = Plate(mesh, panel_material())
+    plate = Plate(mesh, panel_material)
     n_free = len(plate.dof_basis.complement_dofs(plate.dofs_for(SUPPORTS)))
     panel = CoupledPanel(plate, SUPPORTS, GapFE(mesh, h0=10e-3),
                          outer_air=OuterRadiation(0, n_modes=n_free, n_terms=8))
@@ -103,12 +102,12 @@ def test_a_few_modes_converge_to_all(panel_in_air):
 
 
 @pytest.mark.parametrize("load", ["force", "base"])
-def test_a_stack_radiates_from_its_outer_panel(load):
+def test_a_stack_radiates_from_its_outer_panel(load, panel_material):
     """Two panels over a wall, the outer one radiating (all its modes, 8 series terms):
     against the dense Rayleigh load in the outer plate's rows of the stack without radiation
     terms; a base motion loads them with D_f: r a (all DOFs of the outer plate move)."""
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     gaps = [GapFE(mesh, h0=5e-3), GapFE(mesh, h0=8e-3)]
     bare = PanelStack(plates, SUPPORTS, gaps, loss_factor=0.01)
     n_free = len(bare.free[1])
@@ -138,10 +137,10 @@ def test_outer_radiation_bad_input(kwargs, match):
         OuterRadiation(**kwargs)
 
 
-def test_outer_radiation_on_a_missing_plate():
+def test_outer_radiation_on_a_missing_plate(panel_material):
     mesh = rectangle_mesh(LX, LY, 4, 4)
     with pytest.raises(ValueError, match=r"OuterRadiation.plate must be an index in \[0, 0\]"):
-        CoupledPanel(Plate(mesh, panel_material()), SUPPORTS, GapFE(mesh, h0=5e-3),
+        CoupledPanel(Plate(mesh, panel_material), SUPPORTS, GapFE(mesh, h0=5e-3),
                      outer_air=OuterRadiation(plate=1))
 
 

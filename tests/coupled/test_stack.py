@@ -17,7 +17,6 @@ from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
 from skfem_narrowgap.coupled.stack import HoldDowns, PanelStack
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates.material import PlateMaterial
-from skfem_narrowgap.paper.flexible_panel import panel_material
 from skfem_narrowgap.reference.analytical import translating_panel_force
 
 LX, LY = 0.8375, 0.625
@@ -26,10 +25,10 @@ CORNERS = [(-LX, -LY), (LX, -LY), (LX, LY), (-LX, LY)]
 
 
 @pytest.fixture(scope="module")
-def two_ways():
+def two_ways(panel_material):
     """Two panels over one 10 mm gap, as today's stacked pair and as a stack without a wall."""
     mesh = rectangle_mesh(LX, LY, 8, 8)
-    upper, lower = Plate(mesh, panel_material()), Plate(mesh, panel_material())
+    upper, lower = Plate(mesh, panel_material), Plate(mesh, panel_material)
     lower.add_point_mass((0.2, 0.1), 0.4)  # unequal panels: a base motion squeezes the gap
     gap = GapFE(mesh, h0=10e-3)
     pair = CoupledPanel(upper, SUPPORTS, gap, lower=lower, lower_bcs=SUPPORTS)
@@ -69,9 +68,9 @@ def test_two_panel_stack_equals_the_stacked_pair_response(two_ways, load):
     assert np.max(np.abs(ra.p - rb.p)) < 1e-10 * np.max(np.abs(ra.p))
 
 
-def test_one_plate_stack_is_the_panel_over_a_wall():
+def test_one_plate_stack_is_the_panel_over_a_wall(panel_material):
     mesh = rectangle_mesh(LX, LY, 6, 6)
-    plate, gap = Plate(mesh, panel_material()), GapFE(mesh, h0=5e-3)
+    plate, gap = Plate(mesh, panel_material), GapFE(mesh, h0=5e-3)
     a = coupled_modes(CoupledPanel(plate, SUPPORTS, gap), 2)
     b = coupled_modes(PanelStack([plate], SUPPORTS, [gap]), 2)
     assert np.max(np.abs(a.omega - b.omega) / np.abs(a.omega)) < 1e-12
@@ -132,9 +131,9 @@ def test_rigid_panel_chain_against_the_series():
     assert np.max(err) < 1e-3, err
 
 
-def test_hold_down_springs_stiff_approach_rigid_supports():
+def test_hold_down_springs_stiff_approach_rigid_supports(panel_material):
     mesh = rectangle_mesh(LX, LY, 6, 6)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     gaps = [GapFE(mesh, h0=h) for h in (5e-3, 5e-3)]
     rigid = coupled_modes(PanelStack(plates, None, gaps, hold_downs=HoldDowns(CORNERS)), 2)
     stiff = coupled_modes(PanelStack(plates, None, gaps,
@@ -142,9 +141,9 @@ def test_hold_down_springs_stiff_approach_rigid_supports():
     assert np.max(np.abs(rigid.omega - stiff.omega) / np.abs(rigid.omega)) < 1e-5
 
 
-def test_hold_down_force_rows():
+def test_hold_down_force_rows(panel_material):
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(3)]
+    plates = [Plate(mesh, panel_material) for _ in range(3)]
     gaps = [GapFE(mesh, h0=5e-3) for _ in range(3)]
     stack = PanelStack(plates, None, gaps, hold_downs=HoldDowns(CORNERS, [1e5, 2e5, 3e5]))
     rows = stack.hold_down_force_rows()
@@ -155,9 +154,9 @@ def test_hold_down_force_rows():
         PanelStack(plates, None, gaps, hold_downs=HoldDowns(CORNERS)).hold_down_force_rows()
 
 
-def test_stack_pressure_fields_and_points():
+def test_stack_pressure_fields_and_points(panel_material):
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     gaps = [GapFE(mesh, h0=5e-3), GapFE(mesh, h0=8e-3)]
     stack = PanelStack(plates, SUPPORTS, gaps)
     r = stack.harmonic_response([5.0, 9.0], OuterPressure(1.0, plate=1),
@@ -183,9 +182,9 @@ def test_stack_pressure_fields_and_points():
     ({"plates": Plate}, TypeError, "sequence of structures"),
     ({"supports": SUPPORTS}, ValueError, "fixed by its supports"),  # springs on an edge
 ])
-def test_stack_bad_input(kwargs, error, match):
+def test_stack_bad_input(kwargs, error, match, panel_material):
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    args = {"plates": [Plate(mesh, panel_material()) for _ in range(2)], "supports": None,
+    args = {"plates": [Plate(mesh, panel_material) for _ in range(2)], "supports": None,
             "gaps": [GapFE(mesh, h0=5e-3), GapFE(mesh, h0=5e-3)],
             "hold_downs": HoldDowns(CORNERS, 1e5)}
     args.update(kwargs)
@@ -200,11 +199,11 @@ def test_hold_downs_bad_input(points, stiffness):
         HoldDowns(points, stiffness)
 
 
-def test_stack_pickles_and_copies_for_another_gap():
+def test_stack_pickles_and_copies_for_another_gap(panel_material):
     import pickle
 
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     gaps = [GapFE(mesh, h0=5e-3), GapFE(mesh, h0=8e-3)]
     stack = PanelStack(plates, None, gaps, hold_downs=HoldDowns(CORNERS, 1e5))
     again = pickle.loads(pickle.dumps(stack))
@@ -219,13 +218,13 @@ def test_stack_pickles_and_copies_for_another_gap():
         stack.with_gap_parameters(h0=1e-3, gap=2)
 
 
-def test_stack_in_vacuum_with_a_loss_factor():
+def test_stack_in_vacuum_with_a_loss_factor(panel_material):
     """No gaps: the plates on their hold-downs; with a loss factor eta every mode has
     omega = omega_vac sqrt(1 + i eta) (K -> (1 + i eta) K, the mass unchanged)."""
     from skfem_narrowgap import vacuum_modes
 
     mesh = rectangle_mesh(LX, LY, 6, 6)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     f_vac = vacuum_modes(plates[0], plates[0].dofs_for({}, CORNERS), 2)[0]
     stack = PanelStack(plates, None, None, hold_downs=HoldDowns(CORNERS), loss_factor=0.04)
     assert repr(stack).startswith("PanelStack(2 plates, in vacuum")
@@ -238,7 +237,7 @@ def test_stack_in_vacuum_with_a_loss_factor():
 
 @pytest.mark.parametrize(("stiffness", "smaller"), [(None, False), (2e5, False),
                                                     (None, True)])
-def test_hold_down_forces_balance_the_stack(stiffness, smaller):
+def test_hold_down_forces_balance_the_stack(stiffness, smaller, panel_material):
     """Newton for the whole stack under base motion: the hold-downs' force on it plus the
     wall's gap pressure on plate 0 equals its mass times acceleration,
     ``sum F + int P_0 dA = -omega^2 sum_i int mu w_i dA`` (absolute w); the interior gaps
@@ -246,7 +245,7 @@ def test_hold_down_forces_balance_the_stack(stiffness, smaller):
     than the inner one (gap 1 then covers the outer panel only, and part of plate 0)."""
     mesh = rectangle_mesh(LX, LY, 6, 6)
     outer = rectangle_mesh(LX, LY / 2, 6, 4, center=(0.0, LY / 2)) if smaller else mesh
-    plates = [Plate(mesh, panel_material()), Plate(outer, panel_material())]
+    plates = [Plate(mesh, panel_material), Plate(outer, panel_material)]
     plates[1].add_point_mass((0.3, 0.4), 0.5)
     gaps = [GapFE(mesh, h0=5e-3), GapFE(outer, h0=8e-3)]
     points = [(-LX, 0.0), (LX, 0.0), (LX, LY), (-LX, LY)] if smaller else CORNERS
@@ -269,13 +268,13 @@ def test_hold_down_forces_balance_the_stack(stiffness, smaller):
     assert len(d["hold_down_forces_re_n"]) == 2
 
 
-def test_stack_export_writes_one_file_per_plate_and_gap(tmp_path):
+def test_stack_export_writes_one_file_per_plate_and_gap(tmp_path, panel_material):
     import meshio
 
     from skfem_narrowgap import write_modes, write_response
 
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     gaps = [GapFE(mesh, h0=5e-3), GapFE(mesh, h0=8e-3)]
     stack = PanelStack(plates, SUPPORTS, gaps)
     m = coupled_modes(stack, 2)
@@ -292,9 +291,9 @@ def test_stack_export_writes_one_file_per_plate_and_gap(tmp_path):
                                      "sweep_gap_0.xdmf", "sweep_gap_1.xdmf"]
 
 
-def test_modes_near_a_target_on_a_stack_joined_by_springs():
+def test_modes_near_a_target_on_a_stack_joined_by_springs(panel_material):
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     stack = PanelStack(plates, None, [GapFE(mesh, h0=5e-3), GapFE(mesh, h0=5e-3)],
                        hold_downs=HoldDowns(CORNERS, 1e5))
     lowest = coupled_modes(stack, 3)
@@ -304,14 +303,14 @@ def test_modes_near_a_target_on_a_stack_joined_by_springs():
         coupled_modes(stack, 1, target_hz=1e9)
 
 
-def test_export_names_of_a_two_plate_stack_and_a_stack_in_vacuum(tmp_path):
+def test_export_names_of_a_two_plate_stack_and_a_stack_in_vacuum(tmp_path, panel_material):
     """A stack's plates are numbered from the wall outwards (plate 0 the lower one), so its
     files are ``plate_i``, also for two plates and one gap (not the pair's upper/lower), and
     a stack in vacuum writes its plates only."""
     from skfem_narrowgap import write_modes
 
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plates = [Plate(mesh, panel_material()) for _ in range(2)]
+    plates = [Plate(mesh, panel_material) for _ in range(2)]
     pair = PanelStack(plates, SUPPORTS, [GapFE(mesh, h0=5e-3)], wall=False)
     files = write_modes(tmp_path / "pair", pair, coupled_modes(pair, 1))
     assert [f.name for f in files] == ["pair_plate_0.vtu", "pair_plate_1.vtu", "pair_gap_0.vtu"]

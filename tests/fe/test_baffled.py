@@ -1,4 +1,4 @@
-"""Baffled radiation of a plate's face (fe.radiation) against independent references.
+"""Baffled radiation of a plate's face (fe.outer_air.baffled) against independent references.
 
 References: the rigid circular piston (Rayleigh 1896; e.g. Kinsler et al., *Fundamentals of
 Acoustics*, 4th ed., eq. 7.5.11) ``Z = rho c pi a^2 [1 - J1(2ka)/(ka) + i H1(2ka)/(ka)]``,

@@ -1,4 +1,4 @@
-"""The finite element gap (gap.py, rigid_fe.py) against series and exact solutions.
+"""The finite element gap (fe/gap/: gap_fe.py, rigid_wall.py) against series and exact solutions.
 
 References, all independent of the FE code: the Fourier series of
 skfem_narrowgap.reference.analytical (rectangular panels), and exact solutions derived here of
@@ -722,7 +722,7 @@ def test_narrowness_warning_names_the_number():
     assert narrow.narrowness == pytest.approx(3e-3 / 0.625)
     with pytest.warns(ModelValidityWarning, match="narrowness"):
         narrow.with_parameters(h0=0.1)
-    disc = load_mesh(Path(__file__).resolve().parents[1] / "meshes" / "circular_panel_tri.msh")
+    disc = load_mesh(Path(__file__).resolve().parents[2] / "meshes" / "circular_panel_tri.msh")
     radius = 0.5 * float(np.ptp(disc.p[0]))
     gap = GapFE(disc, h0=1e-3, open=("rim",))
     assert gap.half_width == pytest.approx(radius, rel=0.01)  # polygon: 2 A / P < R

@@ -1,4 +1,4 @@
-"""Validity warnings of the finite element gap (fe/gap.py): a Knudsen number of 66 warns when
+"""Validity warnings of the finite element gap (fe/gap/gap_fe.py): a Knudsen number of 66 warns when
 the gap is built, at the user's line, beside the narrowness warning (whose message and line
 stay as they were); a gap inside the model's range is quiet.
 

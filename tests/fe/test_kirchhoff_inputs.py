@@ -1,8 +1,9 @@
-"""Points on a plate (fe/plate.py): point masses, springs, point supports and probes off the
-plate raise naming the argument, the point and its distance to the mesh; a point far from
-every vertex warns (the item is moved there); points as (2, k) arrays or lists of (x, y).
+"""Points on a plate (fe/plates/kirchhoff.py): point masses, springs, point supports and
+probes off the plate raise naming the argument, the point and its distance to the mesh; a
+point far from every vertex warns (the item is moved there); points as (2, k) arrays or
+lists of (x, y).
 
-References independent of plate.py: the distances are the plane geometry of the square
+References independent of kirchhoff.py: the distances are the plane geometry of the square
 mesh [-0.5, 0.5]^2 (4 x 4 cells of 0.25 m), the probe values the plate basis's own
 ``basis.probes`` (scikit-fem) at the same points.
 """
@@ -16,13 +17,18 @@ import pytest
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates import kirchhoff as plate_module
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
-from skfem_narrowgap.paper.flexible_panel import panel_material
 
 HALF = 0.5  # m: the plate is [-0.5, 0.5]^2 in 4 x 4 cells of 0.25 m
 
 
-def plate(kind="quad"):
-    return Plate(rectangle_mesh(HALF, HALF, 4, 4, kind=kind), panel_material())
+@pytest.fixture
+def plate(panel_material):
+    """``plate(kind="quad")``: a plate of the paper's material on the square [-0.5, 0.5]^2."""
+
+    def make(kind="quad"):
+        return Plate(rectangle_mesh(HALF, HALF, 4, 4, kind=kind), panel_material)
+
+    return make
 
 
 def _recorded(call):
@@ -37,7 +43,7 @@ def _recorded(call):
 @pytest.mark.parametrize("kind", ["quad", "tri"])
 @pytest.mark.parametrize("method, name", [("add_point_mass", "add_point_mass: xy"),
                                           ("add_spring", "add_spring: xy")])
-def test_point_mass_and_spring_off_the_plate_raise(kind, method, name):
+def test_point_mass_and_spring_off_the_plate_raise(kind, method, name, plate):
     pl = plate(kind)
     # (0.9, 0) is 0.4 m right of the edge x = 0.5; (0.8, 0.9) is 0.5 m from the corner
     for xy, dist in [((0.9, 0.0), "0.4"), ((0.8, 0.9), "0.5")]:
@@ -50,14 +56,14 @@ def test_point_mass_and_spring_off_the_plate_raise(kind, method, name):
     assert pl.point_masses == [] and pl.springs == []  # nothing was added
 
 
-def test_point_support_off_the_plate_raises():
+def test_point_support_off_the_plate_raises(plate):
     pl = plate()
     with pytest.raises(ValueError, match=r"^dofs_for: point_supports\[1\] = \(0\.5, 0\.75\) m "
                                          r"lies outside the plate mesh, 0\.25 m from it"):
         pl.dofs_for({}, point_supports=[(0.5, 0.5), (0.5, 0.75)])
 
 
-def test_points_on_the_boundary_up_to_round_off_are_on_the_plate():
+def test_points_on_the_boundary_up_to_round_off_are_on_the_plate(plate):
     pl = plate()
     corner = 24  # the vertex at (0.5, 0.5)
     assert np.allclose(pl.mesh.p[:, corner], HALF)
@@ -72,7 +78,7 @@ def test_points_on_the_boundary_up_to_round_off_are_on_the_plate():
 
 
 # ---------------------------------------------------------------- far from a vertex: a warning
-def test_snapping_far_from_a_vertex_warns_at_the_callers_line():
+def test_snapping_far_from_a_vertex_warns_at_the_callers_line(plate):
     pl = plate()
     # a cell centre: 0.177 m from its four vertices, more than half the 0.25 m cell
     with warnings.catch_warnings(record=True) as caught:
@@ -99,7 +105,7 @@ def _line():
     return inspect.currentframe().f_back.f_lineno
 
 
-def test_snapping_near_a_vertex_is_silent():
+def test_snapping_near_a_vertex_is_silent(plate):
     pl = plate()
     # 0.1 m from the vertex (0.25, 0): less than half of the 0.25 m cell
     vertex, snaps = _recorded(lambda: pl.add_spring((0.25, 0.1), 1.0))
@@ -107,7 +113,7 @@ def test_snapping_near_a_vertex_is_silent():
 
 
 # ---------------------------------------------------------------- probes: off the plate
-def test_probes_off_the_plate_name_the_point_and_distance():
+def test_probes_off_the_plate_name_the_point_and_distance(plate):
     pl = plate("tri")
     with pytest.raises(ValueError) as err:
         pl.probes(np.array([[0.1, 0.2, 0.7], [0.1, 0.6, 0.0]]))
@@ -117,7 +123,7 @@ def test_probes_off_the_plate_name_the_point_and_distance():
 
 
 @pytest.mark.parametrize("kind", ["quad", "tri"])
-def test_probe_on_the_boundary_up_to_round_off(kind):
+def test_probe_on_the_boundary_up_to_round_off(kind, plate):
     pl = plate(kind)
     on = np.array([[HALF, 0.3], [0.2, -HALF]])
     near = on + np.array([[1e-10], [-1e-10]])  # just outside the edges x = 0.5, y = -0.5
@@ -126,7 +132,7 @@ def test_probe_on_the_boundary_up_to_round_off(kind):
 
 
 # ---------------------------------------------------------------- probes: two ways to give points
-def test_probes_take_a_list_of_pairs_and_the_2_by_k_arrays():
+def test_probes_take_a_list_of_pairs_and_the_2_by_k_arrays(plate):
     pl = plate()
     xs, ys = [0.1, -0.3, 0.45], [0.2, 0.05, -0.4]
     reference = pl.basis.probes(np.array([xs, ys])).toarray()
@@ -137,7 +143,7 @@ def test_probes_take_a_list_of_pairs_and_the_2_by_k_arrays():
     np.testing.assert_array_equal(pl.probes([xs, ys]).toarray(), reference)  # nested lists
 
 
-def test_a_2_by_2_array_is_two_rows_a_list_of_two_tuples_two_points():
+def test_a_2_by_2_array_is_two_rows_a_list_of_two_tuples_two_points(plate):
     pl = plate()
     a = np.array([[0.1, 0.2], [0.3, 0.4]])
     rows = pl.basis.probes(a).toarray()  # the points (0.1, 0.3) and (0.2, 0.4)
@@ -157,6 +163,6 @@ def test_a_2_by_2_array_is_two_rows_a_list_of_two_tuples_two_points():
     ([(0.1, np.nan)], "points must be finite"),
     ([(0.1 + 1j, 0.2)], "points must be real"),
 ])
-def test_probes_bad_points(points, match):
+def test_probes_bad_points(points, match, plate):
     with pytest.raises(ValueError, match=match):
         plate().probes(points)

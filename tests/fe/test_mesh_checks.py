@@ -21,7 +21,7 @@ from skfem_narrowgap.fe.meshes.parts import boundary_length, mesh_area
 from skfem_narrowgap.fe.meshes.read import from_meshio, load_mesh
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 
-LIBRARY = Path(__file__).resolve().parents[1] / "meshes"
+LIBRARY = Path(__file__).resolve().parents[2] / "meshes"
 SQUARE = np.array([[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]])
 TWO_TRIANGLES = [[0, 1, 2], [0, 2, 3]]
 

@@ -22,9 +22,9 @@ from skfem_narrowgap.fe.meshes.parts import (
 from skfem_narrowgap.fe.meshes.read import from_meshio, load_mesh
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LIBRARY = ROOT / "meshes"
-REFERENCE = Path(__file__).resolve().parent / "meshes"
+REFERENCE = Path(__file__).resolve().parents[1] / "meshes"  # tests/meshes
 EDGES = ("left", "right", "bottom", "top")
 
 

@@ -1,4 +1,4 @@
-"""The free (unbaffled) plate of fe.radiation_unbaffled against independent references.
+"""The free (unbaffled) plate of fe.outer_air.unbaffled against independent references.
 
 References: the thin circular disc in unbounded fluid (the oblate spheroid's limit, Lamb,
 *Hydrodynamics*, 6th ed. 1932, section 108, cited from memory): potential jump

@@ -6,6 +6,7 @@ naming export.py uses), and numpy's real/imag/abs/angle of the values written.
 """
 
 from functools import cache
+from types import SimpleNamespace
 
 import meshio
 import numpy as np
@@ -30,7 +31,6 @@ from skfem_narrowgap.io.export import (
     write_series,
 )
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
-from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material, panel_system
 
 LX, LY = FLEXIBLE_PANEL["lx"], FLEXIBLE_PANEL["ly"]
 
@@ -106,11 +106,11 @@ def test_xdmf_single_and_series_round_trip(tmp_path):
     check_complex(steps[1][1], "z", 2j * z, vector=True)
 
 
-def test_vertex_values_are_the_fields_at_the_vertices():
+def test_vertex_values_are_the_fields_at_the_vertices(panel_material):
     """Against point probes of the bases at the vertices: BFS plate (w, not the slopes),
     a P2 pressure (its midside DOFs are not written)."""
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    plate = Plate(mesh, panel_material())
+    plate = Plate(mesh, panel_material)
     rng = np.random.default_rng(0)
     U = rng.standard_normal((plate.ndofs, 2)) + 1j * rng.standard_normal((plate.ndofs, 2))
     np.testing.assert_allclose(vertex_values(plate.basis, U), plate.probes(mesh.p) @ U,
@@ -123,8 +123,8 @@ def test_vertex_values_are_the_fields_at_the_vertices():
                                atol=1e-12)
 
 
-def test_write_plate_and_pressure(tmp_path):
-    system = panel_system(10e-3, 4)
+def test_write_plate_and_pressure(tmp_path, paper_panel):
+    system = paper_panel(10e-3, 4)
     plate, gap = system.plates[0], system.gap
     r = system.harmonic_response([12.0], PointForce((0.2, 0.1)))
     U, Pk = r.displacement[0][0], r.pressure[0]
@@ -136,8 +136,8 @@ def test_write_plate_and_pressure(tmp_path):
     check_complex(steps[0][1], "p", gap.basis.probes(gap.mesh.p) @ Pk, tol=1e-12)
 
 
-def test_write_modes_vtu_and_xdmf(tmp_path):
-    system = panel_system(10e-3, 4)
+def test_write_modes_vtu_and_xdmf(tmp_path, paper_panel):
+    system = paper_panel(10e-3, 4)
     modes = coupled_modes(system, 2)
     plate, gap = system.plates[0], system.gap
     w = plate.probes(plate.mesh.p) @ modes.plate_shapes[0]
@@ -157,10 +157,10 @@ def test_write_modes_vtu_and_xdmf(tmp_path):
     check_complex(steps[1][1], "mode", p[:, 1], tol=1e-12)
 
 
-def test_write_modes_of_a_stack_and_response(tmp_path):
+def test_write_modes_of_a_stack_and_response(tmp_path, panel_material, panel_supports):
     mesh = rectangle_mesh(LX, LY, 4, 4)
-    stack = CoupledPanel(Plate(mesh, panel_material()), PANEL_BCS, GapFE(mesh, h0=5e-3),
-                         lower=Plate(mesh, panel_material()), lower_bcs=PANEL_BCS)
+    stack = CoupledPanel(Plate(mesh, panel_material), panel_supports, GapFE(mesh, h0=5e-3),
+                         lower=Plate(mesh, panel_material), lower_bcs=panel_supports)
     paths = write_modes(tmp_path / "s", stack, coupled_modes(stack, 1))
     assert [q.name for q in paths] == ["s_upper.vtu", "s_lower.vtu", "s_gap.vtu"]
     f = np.array([5.0, 9.0, 14.0])
@@ -176,19 +176,25 @@ def test_write_modes_of_a_stack_and_response(tmp_path):
     check_complex(steps[0][1], "p", stack.gap.basis.probes(mesh.p) @ r.pressure[0], tol=1e-12)
 
 
-@cache
-def bad_system():
-    return panel_system(10e-3, 2)
+@pytest.fixture(scope="module")
+def bad(paper_panel):
+    """What the bad calls are given, each built when first asked: the paper's panel on 2 x 2
+    elements (``bad.system()``), its first mode (``bad.modes()``) and a response
+    (``bad.response(fields)``)."""
 
+    @cache
+    def system():
+        return paper_panel(10e-3, 2)
 
-@cache
-def bad_modes():
-    return coupled_modes(bad_system(), 1)
+    @cache
+    def modes():
+        return coupled_modes(system(), 1)
 
+    @cache
+    def response(fields):
+        return system().harmonic_response([5.0, 6.0], PointForce((0.0, 0.0)), fields=fields)
 
-@cache
-def bad_response(fields):
-    return bad_system().harmonic_response([5.0, 6.0], PointForce((0.0, 0.0)), fields=fields)
+    return SimpleNamespace(system=system, modes=modes, response=response)
 
 
 def small_mesh():
@@ -205,51 +211,52 @@ def p2_gap():
 
 
 BAD_INPUT = [
-    pytest.param(lambda d: write_fields(d / "f.vtk", small_mesh(), {"z": zeros()}),
+    pytest.param(lambda d, bad: write_fields(d / "f.vtk", small_mesh(), {"z": zeros()}),
                  ValueError, r"path must end in one of \['\.vtu', '\.xdmf'\], got '.*f\.vtk'",
                  id="write_fields-suffix"),
-    pytest.param(lambda d: write_series(d / "f.vtu", small_mesh(), [(0.0, {"z": zeros()})]),
+    pytest.param(lambda d, bad: write_series(d / "f.vtu", small_mesh(), [(0.0, {"z": zeros()})]),
                  ValueError, r"path must end in one of \['\.xdmf'\], got '.*f\.vtu'",
                  id="write_series-suffix"),
-    pytest.param(lambda d: write_series(d / "f.xdmf", small_mesh(), []),
+    pytest.param(lambda d, bad: write_series(d / "f.xdmf", small_mesh(), []),
                  ValueError, r"steps must hold at least one \(time, fields\) pair",
                  id="write_series-no-steps"),
-    pytest.param(lambda d: write_fields(d / "f.vtu", small_mesh(), {"z": zeros(8)}),
+    pytest.param(lambda d, bad: write_fields(d / "f.vtu", small_mesh(), {"z": zeros(8)}),
                  ValueError, r"field 'z' must have one value per vertex \(9\), got shape \(8,\)",
                  id="write_fields-field-length"),
-    pytest.param(lambda d: write_fields(d / "f.vtu", MeshTri2.init_symmetric(), {"z": zeros()}),
+    pytest.param(lambda d, bad: write_fields(d / "f.vtu", MeshTri2.init_symmetric(),
+                                             {"z": zeros()}),
                  ValueError, r"mesh must be a MeshTri1 or MeshQuad1, got MeshTri2",
                  id="write_fields-quadratic-mesh"),
-    pytest.param(lambda d: complex_point_data("", zeros()),
+    pytest.param(lambda d, bad: complex_point_data("", zeros()),
                  ValueError, r"field names must be non-empty strings, got ''",
                  id="complex_point_data-empty-name"),
-    pytest.param(lambda d: vertex_values(p2_gap().basis, np.zeros(48)),
+    pytest.param(lambda d, bad: vertex_values(p2_gap().basis, np.zeros(48)),
                  ValueError, r"dofs must have 49 rows \(the basis DOFs\), got \(48,\)",
                  id="vertex_values-dof-count"),
-    pytest.param(lambda d: write_plate(d / "w.vtu", bad_system().gap, zeros()),
+    pytest.param(lambda d, bad: write_plate(d / "w.vtu", bad.system().gap, zeros()),
                  TypeError, r"plate must be a Plate or another structure, got GapFE",
                  id="write_plate-not-a-plate"),
-    pytest.param(lambda d: write_pressure(d / "p.vtu", bad_system().plates[0], zeros()),
+    pytest.param(lambda d, bad: write_pressure(d / "p.vtu", bad.system().plates[0], zeros()),
                  TypeError, r"gap must be a GapFE, got Plate", id="write_pressure-not-a-gap"),
-    pytest.param(lambda d: write_modes(d / "m", bad_system(), None),
+    pytest.param(lambda d, bad: write_modes(d / "m", bad.system(), None),
                  TypeError, r"modes must be CoupledModes, got NoneType", id="write_modes-none"),
-    pytest.param(lambda d: write_modes(d / "m", bad_system(), bad_modes(), fmt="vtk"),
+    pytest.param(lambda d, bad: write_modes(d / "m", bad.system(), bad.modes(), fmt="vtk"),
                  ValueError, r"fmt must be 'vtu' or 'xdmf', got 'vtk'", id="write_modes-fmt"),
-    pytest.param(lambda d: write_response(d / "r", bad_system(), bad_modes()),
+    pytest.param(lambda d, bad: write_response(d / "r", bad.system(), bad.modes()),
                  TypeError, r"response must be a HarmonicResponse, got CoupledModes",
                  id="write_response-modes-given"),
-    pytest.param(lambda d: write_response(d / "r", bad_system(), bad_response(False)),
+    pytest.param(lambda d, bad: write_response(d / "r", bad.system(), bad.response(False)),
                  ValueError,
                  r"the response has no fields: run harmonic_response\(\.\.\., fields=True\)",
                  id="write_response-no-fields"),
-    pytest.param(lambda d: write_response(d / "r", bad_system(), bad_response(True),
-                                          indices=[2]),
+    pytest.param(lambda d, bad: write_response(d / "r", bad.system(), bad.response(True),
+                                               indices=[2]),
                  ValueError, r"indices must lie in \[0, 1\], got \[2\]",
                  id="write_response-index-out-of-range"),
 ]
 
 
 @pytest.mark.parametrize(("call", "error", "match"), BAD_INPUT)
-def test_bad_input_raises_a_clear_error(tmp_path, call, error, match):
+def test_bad_input_raises_a_clear_error(tmp_path, bad, call, error, match):
     with pytest.raises(error, match=match):
-        call(tmp_path)
+        call(tmp_path, bad)

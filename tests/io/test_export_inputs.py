@@ -23,13 +23,12 @@ from skfem_narrowgap.fe.gap.gap_fe import GapFE
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.io.export import write_modes, write_response
-from skfem_narrowgap.paper.flexible_panel import panel_material
 
 BCS = {"left": "simply_supported", "right": "simply_supported"}
 
 
-def build(mesh, h0=5e-3):
-    return CoupledPanel(Plate(mesh, panel_material()), BCS, GapFE(mesh, h0=h0))
+def build(mesh, material, h0=5e-3):
+    return CoupledPanel(Plate(mesh, material), BCS, GapFE(mesh, h0=h0))
 
 
 def renumbered(mesh):
@@ -42,12 +41,12 @@ def renumbered(mesh):
 
 
 @pytest.fixture(scope="module")
-def panels():
-    a = build(rectangle_mesh(0.5, 0.4, 4, 4))
-    stretched = build(rectangle_mesh(0.6, 0.3, 4, 4))
+def panels(panel_material):
+    a = build(rectangle_mesh(0.5, 0.4, 4, 4), panel_material)
+    stretched = build(rectangle_mesh(0.6, 0.3, 4, 4), panel_material)
     mesh = rectangle_mesh(0.5, 0.4, 4, 4)
     other = renumbered(mesh)
-    shuffled = CoupledPanel(Plate(other, panel_material()), None, GapFE(other, h0=5e-3,
+    shuffled = CoupledPanel(Plate(other, panel_material), None, GapFE(other, h0=5e-3,
                                                                         open=()))
     return a, stretched, shuffled
 
@@ -71,7 +70,7 @@ def fake_modes(panel, fingerprint):
         panel_fingerprint=fingerprint)
 
 
-def test_the_panels_match_in_dof_counts_but_not_in_fingerprint(panels):
+def test_the_panels_match_in_dof_counts_but_not_in_fingerprint(panels, panel_material):
     a, stretched, shuffled = panels
     for other in (stretched, shuffled):
         assert [pl.ndofs for pl in other.plates] == [pl.ndofs for pl in a.plates]
@@ -79,7 +78,8 @@ def test_the_panels_match_in_dof_counts_but_not_in_fingerprint(panels):
         assert other.fingerprint != a.fingerprint
     assert len(a.fingerprint) == 16 and int(a.fingerprint, 16) >= 0
     assert a.fingerprint == a.fingerprint  # cached, stable
-    assert build(rectangle_mesh(0.5, 0.4, 4, 4)).fingerprint == a.fingerprint  # rebuilt
+    rebuilt = build(rectangle_mesh(0.5, 0.4, 4, 4), panel_material)
+    assert rebuilt.fingerprint == a.fingerprint
 
 
 def test_response_carries_the_fingerprint_and_export_refuses_another_panel(panels, response,

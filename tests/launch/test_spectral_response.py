@@ -1,4 +1,5 @@
-"""Random response from transfer functions (launch/random_response.py, launch/results.py).
+"""Random response from transfer functions (launch/spectral_response.py,
+launch/random_result.py).
 
 Miles' equation for a single lightly damped mode under a flat base ASD is the reference:
 for the base-excited oscillator (natural frequency f_n, damping ratio zeta, Q = 1/(2 zeta),

@@ -1,4 +1,5 @@
-"""Launch loads on coupled panels (launch/vibration.py, launch/acoustic.py, launch/noise.py).
+"""Launch loads on coupled panels (launch/vibration.py, launch/acoustic_loads.py,
+launch/acoustic_noise.py).
 
 References, independent of the launch code:
 

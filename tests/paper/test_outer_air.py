@@ -2,9 +2,9 @@
 
 The radiation reduced to the rigid modes against independent values: the rigid square
 piston's low-frequency radiation mass ``0.473201 rho s^3`` and its exact impedance at small
-k s (the difference-variable integral of tests/test_radiation.py); the free (unbaffled)
+k s (the difference-variable integral of tests/fe/test_baffled.py); the free (unbaffled)
 square's added-mass coefficient against DNV's table (0.579, DNVGL-RP-N103 Table A-2, see
-tests/test_radiation_unbaffled.py); the six-way rows against each other: each outer face
+tests/fe/test_unbaffled.py); the six-way rows against each other: each outer face
 lowers the frequency by its mass's share, the corrections' masses add, and the coarser
 end-correction gap against a finer one; the continuum end correction against the Stokes flow
 through a slit (Hasimoto's 8/(3 pi)).
@@ -33,7 +33,7 @@ from skfem_narrowgap.physics.narrow_gap import Model
 from skfem_narrowgap.reference.rigid import RigidPanel
 
 RHO, C = PAPER_AIR.density, PAPER_AIR.speed_of_sound
-#: int int dA dA / |x - y| over the unit square (closed form, tests/test_radiation.py)
+#: int int dA dA / |x - y| over the unit square (closed form, tests/fe/test_baffled.py)
 SQUARE_STATIC = 4 * math.log(1 + math.sqrt(2)) - 4 * (math.sqrt(2) - 1) / 3
 SIDE = 2 * TRANSLATING_PANEL.lx  # the translating panel is a square, 0.98 m
 

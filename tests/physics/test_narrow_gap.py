@@ -1,4 +1,5 @@
-"""B(s), the polytropic constant, the effective speed of sound and the model options."""
+"""B(s), the polytropic constant, the effective speed of sound and the model options; complex
+shear wave numbers are continued analytically."""
 
 import mpmath as mp
 import numpy as np
@@ -181,3 +182,46 @@ def test_reflection_symmetry_and_continuity_in_the_complex_omega_plane():
     assert abs(left - right) < 1e-8 * abs(left)
     ref = _B_eq8_omega(5j, h0)
     assert abs(left - ref) < 1e-8 * abs(ref) and abs(ref.imag) < 1e-12 * abs(ref)
+
+
+# ------------------------------------------------------------- complex shear wave numbers
+
+
+def _B_eq8(s):
+    """Eq. (8) in the arithmetic of ``mp.mp.dps`` above at a complex s."""
+    beta = mp.mpc(s) * mp.sqrt(mp.mpc(0, 1))
+    return 1 + 2 * (1 - mp.cosh(beta)) / (beta * mp.sinh(beta))
+
+
+def _n_eq9(s, sigma, gamma):
+    return complex(1 / (1 - (gamma - 1) / gamma * _B_eq8(mp.mpc(s) * sigma)))
+
+
+@pytest.mark.parametrize("s", [0.3 + 0.1j, 3.7 - 1.2j, 2.0 + 2.0j, 40.0 + 5.0j, -3.0 + 1.0j])
+def test_polytropic_constant_of_a_complex_shear_wave_number(s):
+    g, sig = PAPER_AIR.gamma, PAPER_AIR.sigma
+    ref = _n_eq9(s, sig, g)
+    assert abs(polytropic_constant(s, sig, g) - ref) <= 1e-13 * abs(ref)
+    assert abs(B(s) - complex(_B_eq8(s))) <= 1e-13 * abs(complex(_B_eq8(s)))
+    # n, like B, depends on s^2 only: -s is the same
+    assert polytropic_constant(-s, sig, g) == pytest.approx(polytropic_constant(s, sig, g),
+                                                            rel=1e-14)
+
+
+def test_polytropic_constant_agrees_with_gap_coefficients_at_a_complex_frequency():
+    gas, h0 = PAPER_AIR, 3e-3
+    omega = 2 * np.pi * 7.0 * (1 + 0.2j)  # a decaying mode
+    s = h0 * np.sqrt(gas.density * omega / gas.viscosity)
+    b, n = gap_coefficients(omega, h0, gas)
+    assert polytropic_constant(s, gas.sigma, gas.gamma) == pytest.approx(n, rel=1e-14)
+    assert B(s) == pytest.approx(b, rel=1e-14)
+    c = effective_speed_of_sound(s, gas.sigma, gas.gamma, gas.speed_of_sound)
+    assert c == pytest.approx(gas.speed_of_sound * np.sqrt(n * b / gas.gamma), rel=1e-14)
+
+
+def test_polytropic_constant_vectorised_over_complex_and_real():
+    g, sig = PAPER_AIR.gamma, PAPER_AIR.sigma
+    s = np.array([1e-6 + 0j, 1e9 + 0j, 1e300 * (1 + 0.1j)])
+    n = polytropic_constant(s, sig, g)
+    assert n.shape == (3,)
+    np.testing.assert_allclose(n, [1.0, g, g], rtol=1e-8)

@@ -1,8 +1,8 @@
 """Veijola's transition-regime flow factor against the linearized BGK equation.
 
 The reference is the plane Poiseuille flow rate of the linearized BGK equation between
-diffusely reflecting walls, solved in ``tests/bgk_poiseuille.py`` (an integral equation solved
-by product integration; nothing there imports the package). It is first checked against what
+diffusely reflecting walls, solved in ``tests/physics/bgk_poiseuille.py`` (an integral equation
+solved by product integration; nothing there imports the package). It is first checked against what
 is known about it independently of this code: the Abramowitz functions against quadrature,
 the convergence of the discretization, the free-molecular limit, the slip-flow limit with the
 BGK slip coefficient 1.01619 of Albertoni, Cercignani and Gotusso (1963), and the Knudsen

@@ -119,8 +119,9 @@ def test_microbeam_damping_against_gallis_torczynski(kn):
 @pytest.mark.parametrize("kn", APART)
 def test_where_the_two_models_differ_by_more_the_bgk_rate_lies_between_them(kn):
     # Where the damping with Veijola's fit and with the DSMC-based fit differ by more than 5 %,
-    # the independent linearized-BGK flow rate (tests/bgk_poiseuille.py) lies between the two
-    # flow factors: the difference is the spread of the kinetic data behind the two fits.
+    # the independent linearized-BGK flow rate (tests/physics/bgk_poiseuille.py) lies between
+    # the two flow factors: the difference is the spread of the kinetic data behind the two
+    # fits.
     gas, c = _package_damping(kn)
     per_length = c / (LENGTH * _rectangle_factor(WIDTH, LENGTH))
     ref = gallis_torczynski_damping(kn, gas.viscosity, WIDTH, GAP)

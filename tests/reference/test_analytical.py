@@ -4,7 +4,7 @@ The reference is a 2-D Chebyshev collocation solve of the dimensional narrow gap
 ``P_xx + P_yy + K^2 P = -Q W`` (eq. 13) on the rectangle, with ``P = 0`` on the edges: a
 tensor-product spectral discretisation, solved by fast diagonalisation, integrated with
 Clenshaw-Curtis weights. It never uses the Fourier decomposition. K^2 and Q come from
-``gap_coefficients`` (B and n are tested in test_narrow_gap.py).
+``gap_coefficients`` (B and n are tested in physics/test_narrow_gap.py).
 """
 
 import functools

@@ -1,11 +1,14 @@
-"""Rigid-panel dynamics against exact single-degree-of-freedom results."""
+"""Rigid-panel dynamics against exact single-degree-of-freedom results, and its readable
+response (RigidPanelResponse: the repr table, to_csv, to_dict)."""
 
+import json
 import math
 
 import numpy as np
 import pytest
 
-from skfem_narrowgap.reference.rigid import RigidPanel
+from skfem_narrowgap import PAPER_AIR, translating_panel_force
+from skfem_narrowgap.reference.rigid import RigidPanel, RigidPanelResponse
 
 M, K = 2.5, 9424.0
 WN = math.sqrt(K / M)
@@ -84,3 +87,44 @@ def test_overdamped_mode_is_reported_not_hidden():
     c = 2 * 1.5 * M * WN  # xi = 1.5: both roots on the imaginary axis
     with pytest.raises(RuntimeError, match="critical damping"):
         RigidPanel(M, K, lambda w: -1j * w * c).eigenfrequency()
+
+
+# ------------------------------------------------------------------ RigidPanelResponse
+def test_rigid_response_critically_damped():
+    r = RigidPanelResponse(f_vacuum_hz=10.0, f_phase_hz=4.0, xi_phase=1.2, f_eig_hz=None,
+                           f_damped_hz=None, xi_eig=None, f_amplitude_hz=None,
+                           added_mass=15.25, omega_eig=None)
+    text = repr(r)
+    assert text.splitlines()[0] == "RigidPanelResponse"
+    values = {ln[:30].strip(): ln[30:].split()[0] for ln in text.splitlines()[2:]}
+    assert float(values["vacuum frequency"]) == 10.0
+    assert float(values["damping at phase resonance"]) == pytest.approx(120.0)
+    assert values["damped eigenfrequency"] == "-"
+    assert float(values["added mass (inertia)"]) == 15.25
+    d = r.to_dict()
+    json.dumps(d, allow_nan=False)
+    assert d["f_eig_hz"] is None and d["omega_eig_re_rad_s"] is None
+    assert d["xi_phase"] == 1.2 and d["added_mass"] == 15.25
+
+
+def test_rigid_response_real(tmp_path, read_csv):
+    m, k, h0, lx = 2.516, 8 * 1178.0, 3e-3, 0.49
+
+    def load(omega):
+        return translating_panel_force(omega, h0, lx, lx, PAPER_AIR, model="viscothermal")
+
+    r = RigidPanel(mass=m, stiffness=k, gap_load=load).response()
+    header, data = read_csv(r.to_csv(tmp_path / "r.csv"))
+    assert data.shape == (1, 10)
+    col = dict(zip(header, data[0], strict=True))
+    assert col["f_vacuum_hz"] == pytest.approx(math.sqrt(k / m) / (2 * math.pi), rel=1e-12)
+    # phase resonance: K = (m + m_a) omega_p^2
+    assert col["added_mass"] == pytest.approx(k / (2 * math.pi * col["f_phase_hz"]) ** 2 - m,
+                                              rel=1e-12)
+    we = complex(col["omega_eig_re_rad_s"], col["omega_eig_im_rad_s"])
+    assert abs(we) / (2 * math.pi) == pytest.approx(col["f_eig_hz"], rel=1e-12)
+    assert we.imag / abs(we) == pytest.approx(col["xi_eig"], rel=1e-12)
+    line = next(ln for ln in repr(r).splitlines() if "vacuum frequency" in ln)
+    assert float(line.split()[2]) == pytest.approx(math.sqrt(k / m) / (2 * math.pi), rel=1e-5)
+    assert json.loads(json.dumps(r.to_dict(), allow_nan=False))["f_phase_hz"] == \
+        col["f_phase_hz"]

@@ -8,13 +8,12 @@ from __future__ import annotations
 import pytest
 
 from skfem_narrowgap import PointForce, coupled_modes
-from skfem_narrowgap.paper.flexible_panel import panel_system
 from skfem_narrowgap.solvers.progress import Progress
 
 
 @pytest.fixture(scope="module")
-def panel():
-    return panel_system(10e-3, 4)
+def panel(paper_panel):
+    return paper_panel(10e-3, 4)
 
 
 def test_lines_in_a_log(capsys):

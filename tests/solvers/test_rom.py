@@ -14,15 +14,14 @@ from scipy.sparse.linalg import spsolve
 
 from skfem_narrowgap.coupled import response
 from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
-from skfem_narrowgap.paper.flexible_panel import panel_system
 from skfem_narrowgap.solvers.rom import ReducedBasis, reduced_sweep, taylor_coefficients
 
 OMEGA = 2 * np.pi * np.linspace(1.0, 40.0, 60)
 
 
 @pytest.fixture(scope="module")
-def panel():
-    return panel_system(10e-3, 8)
+def panel(paper_panel):
+    return paper_panel(10e-3, 8)
 
 
 def _problem(panel, load, xy=(0.31, 0.17)):
@@ -140,10 +139,10 @@ def test_harmonic_response_method_is_checked(panel):
         panel.harmonic_response([5.0], PointForce((0.3, 0.2)), method="fast")
 
 
-def test_roundoff_is_eps_times_the_condition_number():
+def test_roundoff_is_eps_times_the_condition_number(paper_panel):
     """The round-off level reported with a reduced sweep: eps times the 1-norm condition
     number of the scaled operator at the expansion point (numpy's dense cond here)."""
-    small = panel_system(10e-3, 4)
+    small = paper_panel(10e-3, 4)
     rhs, outputs = _problem(small, PointForce((0.31, 0.17)))
     om = OMEGA[:20]
     r = reduced_sweep(small.operator, om, rhs, outputs=outputs, max_points=1)

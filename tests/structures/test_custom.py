@@ -52,7 +52,7 @@ from skfem_narrowgap.structures import SkfemStructure, Structure
 
 pytestmark = pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")
 
-EXAMPLES = Path(__file__).resolve().parents[1] / "docs" / "examples"
+EXAMPLES = Path(__file__).resolve().parents[2] / "docs" / "examples"
 
 # the drum head of docs/examples/membrane.py: radius (m), tension (N/m), mass per area
 # (kg/m^2), gap width (m), air at 1 atm and 20 C

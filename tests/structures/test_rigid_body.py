@@ -1,5 +1,5 @@
 """A rigid body on springs as a structure (structures.rigid.RigidBody) against the rigid-shape
-loads of the finite element gap (fe.rigid_fe.RigidGapFE) and the rigid-panel dynamics of
+loads of the finite element gap (fe.gap.rigid_wall.RigidGapFE) and the rigid-panel dynamics of
 reference.rigid: two other codings of the same physics."""
 
 from __future__ import annotations

@@ -15,20 +15,28 @@ import uuid
 from dataclasses import dataclass
 from pathlib import Path
 
-from skfem_narrowgap.paper.experiments import translating_panel
-from skfem_narrowgap.paper.flexible_panel import panel_system
+import paper_panels
+
+from skfem_narrowgap import PAPER_AIR, RigidPanel, translating_panel_force
+from skfem_narrowgap.paper.data import TRANSLATING_PANEL
 
 N_ELEMENTS = 6  # plate and gap elements per side: small, for speed
 
 
 def build_flexible(params: dict):
-    """The flexible panel of section 4.4 on 6 x 6 elements."""
-    return panel_system(params["h0_m"], N_ELEMENTS, model=params.get("model", "viscothermal"))
+    """The flexible panel of section 4.4 on 6 x 6 elements (``paper_panels.panel``)."""
+    return paper_panels.panel(params["h0_m"], N_ELEMENTS,
+                              model=params.get("model", "viscothermal"))
 
 
 def build_rigid(params: dict):
-    """The translating panel of section 3.1 (series gap load)."""
-    return translating_panel(params["h0_m"], model=params.get("model", "viscothermal"))
+    """The translating panel of section 3.1 (eq. 22; the series gap load of the paper's air)."""
+    e, h0, model = TRANSLATING_PANEL, params["h0_m"], params.get("model", "viscothermal")
+
+    def load(omega: complex) -> complex:
+        return translating_panel_force(omega, h0, e.lx, e.ly, PAPER_AIR, model)
+
+    return RigidPanel(e.mass, e.stiffness, load)
 
 
 def builds(marker_dir: str | Path, h0_m: float | None = None) -> int:

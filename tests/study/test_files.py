@@ -3,7 +3,7 @@ line, their points equal direct computations, re-runs compute nothing, and bad f
 refused with one line naming the key, its value and what is valid.
 
 References: ``coupled_modes`` on panels built directly (the paper's
-:func:`~skfem_narrowgap.paper.flexible_panel.panel_system`; a Morley plate on the Gmsh file
+flexible panel, the ``paper_panel`` fixture; a Morley plate on the Gmsh file
 built by hand). SI units, time dependence exp(i omega t).
 """
 
@@ -30,11 +30,10 @@ from skfem_narrowgap import (
 )
 from skfem_narrowgap.cli import EXIT_POINTS_FAILED, main
 from skfem_narrowgap.fe.meshes.read import load_mesh
-from skfem_narrowgap.paper.flexible_panel import panel_system
 from skfem_narrowgap.study.files.keys import StudyFileError
 from skfem_narrowgap.study.files.read import read_study
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 EXAMPLES = ROOT / "docs" / "examples"
 
 
@@ -43,7 +42,7 @@ def read_table(path: Path) -> list[dict]:
         return list(csv.DictReader(fh))
 
 
-def test_flexible_panel_example(tmp_path, capsys):
+def test_flexible_panel_example(tmp_path, capsys, paper_panel):
     out = tmp_path / "flex"
     assert main(["study", str(EXAMPLES / "flexible_panel_study.toml"), "--out", str(out),
                  "--quiet"]) == 0
@@ -51,7 +50,7 @@ def test_flexible_panel_example(tmp_path, capsys):
     assert len(rows) == 6 and {r["status"] for r in rows} == {"done"}
     for r in rows:
         h0, model = float(r["h0_m"]), r["model"]
-        m = coupled_modes(panel_system(h0, 8, model=model), 1)
+        m = coupled_modes(paper_panel(h0, 8, model=model), 1)
         assert float(r["frequency_hz"]) == pytest.approx(m.frequency_hz[0], rel=1e-12)
         assert float(r["damping_ratio"]) == pytest.approx(m.damping_ratio[0], abs=1e-12)
         assert float(r["added_mass_kg"]) == pytest.approx(m.added_mass[0], rel=1e-12)

@@ -11,6 +11,7 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
+import os
 
 import numpy as np
 import pytest
@@ -37,6 +38,7 @@ from skfem_narrowgap.study import (
     run_study,
     zipped,
 )
+from skfem_narrowgap.study.run import process_pool
 
 GAPS = [3e-3, 10e-3, 50e-3]  # m
 MODELS = ["viscothermal", "inviscid"]
@@ -349,3 +351,47 @@ def test_unreachable_scheduler_names_the_address():
                                                 r"'tcp://127.0.0.1:1'.*Nothing was computed"):
         run_study(Study(no_model, grid(h0_m=[1e-3]), Rows((("x", (1.0,)),))),
                   scheduler="tcp://127.0.0.1:1")
+
+
+# ---------------------------------------------------------------- shared pools, each point seen
+def test_one_process_pool_shared_by_two_studies(serial):
+    """``process_pool``: two studies on one pool of spawned processes (started once) give the
+    serial tables; leaving the block shuts the pool down; workers < 1 is refused."""
+    rigid = Study(build_rigid, grid(h0_m=GAPS), RigidResponse())
+    with process_pool(2) as pool:
+        modes = run_study(modes_study(), executor=pool).check()
+        rigid_result = run_study(rigid, executor=pool).check()
+    assert_same_table(modes.table, serial.table)
+    assert rigid_result.table.column("f_phase_hz").tolist() == [
+        build_rigid({"h0_m": h}).response().f_phase_hz for h in GAPS]
+    pids = {r["pid"] for r in modes.records + rigid_result.records}
+    assert 1 <= len(pids) <= 2 and os.getpid() not in pids
+    with pytest.raises(RuntimeError, match="after shutdown"):
+        pool.submit(int)
+    with pytest.raises(ValueError, match=r"workers must be an integer >= 1 \(local "
+                                         r"processes\), got 0"):
+        with process_pool(0):
+            pass
+
+
+def test_on_point_sees_each_point_computed_in_the_run(tmp_path):
+    """``on_point(i, record)``: once per point computed, done or failed, with its position and
+    record, after it is stored; not for the points a re-run finds done."""
+    study = Study(build_rigid, grid(h0_m=GAPS), RigidResponse())
+    seen = []
+
+    def on_point(i, record):
+        assert (tmp_path / "out" / "points" / f"{record['key']}.json").exists()
+        seen.append((i, record))
+
+    result = run_study(study, tmp_path / "out", on_point=on_point)
+    assert [i for i, _ in seen] == [0, 1, 2]
+    assert [r for _, r in seen] == result.records
+    assert [r["params"]["h0_m"] for _, r in seen] == GAPS
+    again = []
+    assert run_study(study, tmp_path / "out", on_point=lambda i, r: again.append(i)).skipped == 3
+    assert again == []
+    failed = []
+    run_study(Study(no_model, grid(h0_m=[1e-3]), RigidResponse()),
+              on_point=lambda i, r: failed.append((i, r["status"], r["error_type"])))
+    assert failed == [(0, "failed", "AttributeError")]
