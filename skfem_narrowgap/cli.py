@@ -110,7 +110,7 @@ def _parameters(args: argparse.Namespace) -> int:
 
 
 def _reproduce(args: argparse.Namespace) -> int:
-    from .paper.outputs import OutputDirectoryError
+    from .paper.output_directory import OutputDirectoryError
     from .paper.reproduce import run
 
     if args.n_sweep < 2:
@@ -216,8 +216,8 @@ def _add_reproduce_command(sub) -> None:
                     " in the text) and write DIR/report.md (summary table first: the paper's "
                     "value, ours, the difference), DIR/results.json, CSV files and PNG figures "
                     "(PNGs need matplotlib: pip install 'skfem-narrowgap[figures]'), with "
-                    "DIR/narrowgap-manifest.json listing them. Takes about 15 s on two cores (the"
-                    " flexible-panel stages in a second process). Everything is written to a "
+                    "DIR/narrowgap-manifest.json listing them. Takes about half a minute on two "
+                    "cores (the sweeps on a worker process). Everything is written to a "
                     "temporary directory beside DIR and moved into place only when the run has "
                     "succeeded: a failure or Ctrl-C leaves DIR as it was. A previous reproduction"
                     " in DIR is replaced as a whole; a directory holding other files is refused "
@@ -232,8 +232,9 @@ def _add_reproduce_command(sub) -> None:
     rep.add_argument("--n-sweep", type=int, default=30, metavar="N",
                      help="gap widths in the model curves of figures 5, 6, 8, 9 (default 30)")
     rep.add_argument("--workers", type=int, default=None, choices=(1, 2), metavar="{1,2}",
-                     help="processes: 2 runs the flexible-panel stages in a second process, "
-                          "the same numbers (default 2 on two cores or more, else 1)")
+                     help="processes: 2 runs the sweeps (Table III, the flexible panel, the "
+                          "model curves) on a worker process while this one computes the "
+                          "tables, the same numbers (default 2 on two cores or more, else 1)")
     rep.set_defaults(func=_reproduce)
 
 

@@ -5,16 +5,27 @@ References, all independent of the code under test: the paper's stated numbers (
 frequencies, the quoted added mass and inertia at 3 mm, the range of shear wave numbers),
 the measured frequencies and damping ratios of Tables I and II (paper.data) with tolerances
 that reflect the documented model-vs-experiment difference, and exact limits (the inviscid
-incompressible added mass and inertia, by series written here).
+incompressible added mass and inertia, by series written here). The model curves over the
+gap width (``gap_sweep``) are parameter studies: each point equals the direct call, and every
+point goes through the executor given.
 """
 
 import math
+from concurrent.futures import Executor, Future
 
 import numpy as np
 import pytest
 
 from skfem_narrowgap.paper.data import QUOTED, ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
-from skfem_narrowgap.paper.experiments import rotating_panel, table1, table2, translating_panel
+from skfem_narrowgap.paper.experiments import (
+    ExperimentPanel,
+    gap_sweep,
+    gap_sweep_studies,
+    rotating_panel,
+    table1,
+    table2,
+    translating_panel,
+)
 from skfem_narrowgap.physics.gas import PAPER_AIR
 from skfem_narrowgap.physics.narrow_gap import shear_wave_number
 
@@ -174,3 +185,51 @@ def test_inviscid_incompressible_added_inertia_of_the_rotating_panel():
     expected = PAPER_AIR.density / h0 * terms[::-1].sum()  # ~1.71 kg m^2
     p = rotating_panel(h0, "inviscid")
     assert p.added_mass(2 * math.pi * 0.01) == pytest.approx(expected, rel=2e-5)
+
+
+class Recording(Executor):
+    """An executor that runs each submitted call at once, here, and keeps its arguments."""
+
+    def __init__(self):
+        self.calls = []
+
+    def submit(self, fn, /, *args, **kwargs):
+        self.calls.append(args)
+        future = Future()
+        future.set_result(fn(*args, **kwargs))
+        return future
+
+
+@pytest.mark.parametrize("kind", ["translating", "rotating"])
+def test_gap_sweep_points_equal_direct_calls_and_go_through_the_executor(kind):
+    """The model curves (figures 5, 6, 8, 9) at three gap widths, one of them overdamped for
+    the rotating panel (2.5 mm: no eigenvalue entries): every entry is the direct call's
+    number, and each gap width is one point of the viscous study and one of the inviscid one,
+    submitted to the executor."""
+    h0 = [2.5e-3, 10e-3, 60e-3]
+    pool = Recording()
+    curves = gap_sweep(kind, np.array(h0), executor=pool)
+    assert [(c[2]["h0_m"], c[2]["model"]) for c in pool.calls] == (
+        [(h, "viscothermal") for h in h0] + [(h, "inviscid") for h in h0])
+    make = translating_panel if kind == "translating" else rotating_panel
+    assert curves["h0_mm"] == [1e3 * h for h in h0]
+    for i, h in enumerate(h0):
+        r = make(h, "viscothermal").response()
+        assert curves["f_phase_hz"][i] == r.f_phase_hz
+        assert curves["xi_phase_pct"][i] == 100 * r.xi_phase
+        assert curves["f_eig_hz"][i] == r.f_eig_hz
+        assert curves["xi_eig_pct"][i] == (None if r.xi_eig is None else 100 * r.xi_eig)
+        f_inv = make(h, "inviscid").phase_resonance() / (2 * math.pi)
+        assert curves["f_inviscid_hz"][i] == f_inv
+    assert curves == gap_sweep(kind, h0)  # serially, the same
+
+
+def test_gap_sweep_studies_and_bad_kind():
+    viscous, inviscid = gap_sweep_studies("rotating", [3e-3])
+    assert viscous.points == [{"kind": "rotating", "h0_m": 3e-3, "model": "viscothermal"}]
+    assert inviscid.points == [{"kind": "rotating", "h0_m": 3e-3, "model": "inviscid"}]
+    assert isinstance(viscous.build, ExperimentPanel) and viscous.keys != inviscid.keys
+    with pytest.raises(ValueError, match="kind must be 'translating' or 'rotating', got 'x'"):
+        gap_sweep("x", [3e-3])
+    with pytest.raises(ValueError, match="kind must be 'translating' or 'rotating', got 'x'"):
+        ExperimentPanel()({"kind": "x", "h0_m": 3e-3})

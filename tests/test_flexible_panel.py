@@ -10,12 +10,15 @@ References, all independent of the code under test:
   non-matching plate and gap meshes against the matching ones;
 * derived limits: the inviscid model is lossless (real eigenvalue) with the incompressible
   added mass ~ 1/h0; the viscous one at large shear wave number s approaches it as
-  Re(1/B) = 1 + sqrt(2)/s: f_inv/f_visc - 1 = xi = m_a/(m_gen + m_a) / (sqrt(2) s).
+  Re(1/B) = 1 + sqrt(2)/s: f_inv/f_visc - 1 = xi = m_a/(m_gen + m_a) / (sqrt(2) s);
+* the sweeps are parameter studies: their points go through the executor given, and a sweep
+  into a results directory resumes from it without computing again.
 
 Time dependence exp(i omega t), SI units.
 """
 
 import re
+from concurrent.futures import Executor, Future
 from functools import cache
 
 import numpy as np
@@ -25,19 +28,27 @@ from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.gap.gap_fe import GapFE
 from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
+from skfem_narrowgap.paper import flexible_panel
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, QUOTED
 from skfem_narrowgap.paper.flexible_panel import (
+    ASCENT_PRESSURES_PA,
     PANEL_BCS,
     QUOTED_ADDED_MASS_KG,
+    FirstMode,
+    ascent_pressure_study,
+    ascent_pressure_sweep,
     first_mode,
+    flexible_panel_study,
     flexible_panel_sweep,
     mesh_refinement,
+    panel_at,
     panel_mass,
     panel_material,
     panel_system,
 )
-from skfem_narrowgap.physics.gas import PAPER_AIR
+from skfem_narrowgap.physics.gas import PAPER_AIR, air
 from skfem_narrowgap.reference.levy import levy_ss_free_frequencies
+from skfem_narrowgap.study.result import StudyError
 
 P = FLEXIBLE_PANEL
 
@@ -204,6 +215,15 @@ BAD_INPUT = [
     pytest.param(lambda: mesh_refinement((3,), (4, 1)), ValueError,
                  r"n_elements must be an integer >= 2 \(elements per side\), got 1",
                  id="mesh_refinement-n=1"),
+    pytest.param(lambda: flexible_panel_sweep((3,), 4, model="viscous"), ValueError,
+                 r"model must be one of viscothermal, .*got 'viscous'", id="sweep-model"),
+    pytest.param(lambda: ascent_pressure_sweep((1e5, -1.0), n_elements=4), ValueError,
+                 r"pressures_pa must be pressures > 0 Pa, got \(100000\.0, -1\.0\)",
+                 id="ascent-pressure<0"),
+    pytest.param(lambda: ascent_pressure_sweep(h0_mm=0.0, n_elements=4), ValueError,
+                 r"h0_mm must be a gap width > 0 mm, got 0\.0", id="ascent-h0=0"),
+    pytest.param(lambda: ascent_pressure_sweep(temperature=-1.0, n_elements=4), ValueError,
+                 r"temperature must be > 0 K", id="ascent-temperature<0"),
 ]
 
 
@@ -211,3 +231,82 @@ BAD_INPUT = [
 def test_bad_input_raises_a_clear_error(call, error, match):
     with pytest.raises(error, match=match):
         call()
+
+
+class Recording(Executor):
+    """An executor that runs each submitted call at once, here, and keeps its arguments."""
+
+    def __init__(self):
+        self.calls = []
+
+    def submit(self, fn, /, *args, **kwargs):
+        self.calls.append(args)
+        future = Future()
+        future.set_result(fn(*args, **kwargs))
+        return future
+
+
+def test_a_sweep_runs_its_points_on_the_executor_given():
+    """Every point of the mesh refinement and of the ascent is submitted to the executor (the
+    study's run_point with the point's parameters), and the rows are its results."""
+    pool = Recording()
+    rows = mesh_refinement((10,), (4, 8), executor=pool)
+    assert [(c[2]["n_elements"], c[2]["h0_m"]) for c in pool.calls] == [(4, 10e-3), (8, 10e-3)]
+    assert rows[1]["f1_hz"] == first_mode(panel_system(10e-3, 8))["f1_hz"]
+    pool = Recording()
+    ascent = ascent_pressure_sweep((101325.0, 300.0), n_elements=4, executor=pool)
+    assert [c[2]["pressure_pa"] for c in pool.calls] == [101325.0, 300.0]
+    assert ascent_pressure_study().points[-1]["pressure_pa"] == ASCENT_PRESSURES_PA[-1]
+    low = panel_system(3e-3, 4, gas=air(300.0))
+    assert ascent[1]["f1_hz"] == pytest.approx(first_mode(low)["f1_hz"], rel=1e-12)
+    slip = first_mode(low.with_gap_parameters(rarefaction="slip"))
+    assert ascent[1]["xi_slip_pct"] == pytest.approx(slip["xi_pct"], rel=1e-12)
+    assert ascent[1]["knudsen"] == pytest.approx(air(300.0).mean_free_path() / 3e-3, rel=1e-14)
+
+
+def test_a_sweep_into_a_results_directory_resumes_without_computing(tmp_path, monkeypatch):
+    """The sweep's points are stored in ``out`` as they finish; the same sweep again reads
+    them back (the same rows, nothing computed: the first mode is never asked for), and a
+    longer one computes only the new gap width."""
+    first = flexible_panel_sweep((3, 10), 4, out=tmp_path / "sweep")
+    assert len(list((tmp_path / "sweep" / "points").glob("*.json"))) == 2
+    asked = []
+    real = flexible_panel.first_mode
+    monkeypatch.setattr(flexible_panel, "first_mode", lambda s: asked.append(s) or real(s))
+    msgs = []
+    again = flexible_panel_sweep((3, 10), 4, progress=msgs.append, out=tmp_path / "sweep")
+    assert again == first and asked == [] and msgs == []
+    more = flexible_panel_sweep((3, 10, 20), 4, progress=msgs.append, out=tmp_path / "sweep")
+    assert more[:2] == first and len(asked) == 2  # 20 mm: viscous and inviscid
+    assert len(msgs) == 1 and "h0 = 20 mm" in msgs[0]
+
+
+def test_a_failed_point_fails_the_sweep_naming_it(monkeypatch):
+    """A point that fails (here its build) is reported with its parameters, as a StudyError."""
+    def broken(params):
+        if params["h0_m"] == 10e-3:
+            raise RuntimeError("no panel at 10 mm")
+        return panel_at(params)
+
+    monkeypatch.setattr(flexible_panel, "panel_at", broken)
+    with pytest.raises(StudyError, match=r"1 of 2 points failed:\n.*'h0_m': 0\.01.*"
+                                         r"RuntimeError: no panel at 10 mm"):
+        flexible_panel_sweep((3, 10), 4)
+
+
+def test_the_study_of_the_sweep_and_its_task():
+    """The study: one point per gap width in SI units, keys that do not change, the task's
+    columns: the variant's before the unit."""
+    study = flexible_panel_study((3, 10), 4)
+    assert study.points == [{"h0_m": 3e-3, "n_elements": 4, "model": "viscothermal"},
+                            {"h0_m": 10e-3, "n_elements": 4, "model": "viscothermal"}]
+    assert study.keys == flexible_panel_study([3.0, 10.0], 4).keys
+    result = FirstMode((("inviscid", {"model": "inviscid"}),))(panel_at(study.points[0]))
+    assert list(result.columns) == [
+        "n_dofs", "f1_hz", "f1_damped_hz", "xi_pct", "shear_wave_number", "added_mass_kg",
+        "f_vacuum_hz", "residual", "f1_inviscid_hz", "f1_damped_inviscid_hz", "xi_inviscid_pct",
+        "shear_wave_number_inviscid", "added_mass_inviscid_kg", "f_vacuum_inviscid_hz",
+        "residual_inviscid"]
+    direct = first_mode(panel_system(3e-3, 4))
+    assert result.columns["f1_hz"] == [direct["f1_hz"]]
+    assert result.columns["n_dofs"] == [panel_system(3e-3, 4).n]

@@ -21,7 +21,7 @@ ALLOWED = {
     "structures": {"physics", "solvers", "fe"},
     "coupled": {"physics", "solvers", "fe", "structures"},
     "io": {"physics", "solvers", "fe", "structures", "coupled"},
-    "paper": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io"},
+    "paper": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io", "study"},
     "study": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io"},
     "launch": {"physics", "solvers", "fe", "structures", "coupled", "io"},
 }

@@ -1,11 +1,12 @@
 """`narrowgap reproduce` end to end (small sweeps): the outputs, the report, and that no result
 is ever lost or mixed.
 
-One real reproduction runs per module (fixture ``computed``); the tests of the output
-directory replay its results through :func:`run` with :func:`compute` replaced
-(``replay``), so that each costs the writing only.
+One real reproduction runs per module (fixture ``computed``), its studies seen on their way
+through ``run_study``; the tests of the output directory replay its results through
+:func:`run` with :func:`compute` replaced (``replay``), so that each costs the writing only.
 """
 
+import contextlib
 import copy
 import dataclasses
 import json
@@ -14,16 +15,17 @@ import os
 import re
 import shutil
 import tempfile
+import threading
 
 import numpy as np
 import pytest
 
 from skfem_narrowgap.cli import main
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.paper import figures, reproduce
+from skfem_narrowgap.paper import experiments, figures, flexible_panel, reproduce, stages
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, ROTATING_PANEL, TRANSLATING_PANEL
 from skfem_narrowgap.paper.flexible_panel import panel_mass, panel_system
-from skfem_narrowgap.paper.outputs import MANIFEST, OutputDirectoryError
+from skfem_narrowgap.paper.output_directory import MANIFEST, OutputDirectoryError
 from skfem_narrowgap.paper.reproduce import run
 from skfem_narrowgap.physics.gas import air
 
@@ -31,12 +33,20 @@ DATA_FILES = {"results.json", "report.md", "table1.csv", "table2.csv", "table3.c
               "flexible_panel.csv"}
 
 
+#: The studies of a reproduction with n_sweep = 4 (name: points): the flexible panel's 11 gap
+#: widths, 4 pressures, 2 meshes x 2 gaps; the model curves' 4 gaps, viscous and inviscid.
+STUDIES = {"flexible panel": 11, "flexible panel, ascent": 4,
+           "flexible panel, mesh refinement": 4,
+           **{f"{kind} panel{inv}": 4 for kind in ("translating", "rotating")
+              for inv in ("", ", inviscid")}}
+
+
 @pytest.fixture(scope="module")
 def computed(tmp_path_factory):
     """One real reproduction: (its directory, the results of the computation, the progress
-    messages)."""
+    messages, {study name: its StudyResult} of the studies run through ``run_study``)."""
     out = tmp_path_factory.mktemp("parent") / "reproduction"
-    captured, messages = [], []
+    captured, messages, studies = [], [], {}
     real = reproduce.compute
 
     def spy(*args, **kwargs):
@@ -44,10 +54,18 @@ def computed(tmp_path_factory):
         captured.append(copy.deepcopy(results))
         return results
 
+    def study_spy(real_run):
+        def run_study(study, *args, **kwargs):
+            studies[study.name] = result = real_run(study, *args, **kwargs)
+            return result
+        return run_study
+
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(reproduce, "compute", spy)
+        for module in (flexible_panel, experiments):
+            mp.setattr(module, "run_study", study_spy(module.run_study))
         run(out, progress=messages.append, n_sweep=4, workers=1)
-    return out, captured[0], messages
+    return out, captured[0], messages, studies
 
 
 @pytest.fixture(scope="module")
@@ -231,16 +249,71 @@ def _differences(a, b, path="results") -> list[str]:
     return [] if same else [f"{path}: {a!r} != {b!r}"]
 
 
-def test_two_processes_give_the_same_numbers_and_report_every_stage(computed):
-    """workers=2 (the flexible-panel stages in a spawned process) against the serial run of
-    the module: every number equal, the keys in the same order; every stage reported."""
+def test_the_sweeps_are_studies_run_by_run_study(computed):
+    """Every sweep of the reproduction (the flexible panel's gap widths, pressures and meshes;
+    the model curves) is a study computed point by point by ``run_study``, and its rows are
+    the study's table: the flexible panel's f1 and the curves' phase resonances."""
+    results, studies = computed[1], computed[3]
+    assert {name: len(r.records) for name, r in studies.items()} == STUDIES
+    assert all(r.ok and r.computed == len(r.records) for r in studies.values())
+    table = studies["flexible panel"].table
+    assert table.column("f1_hz").tolist() == [r["f1_hz"] for r in results["flexible_panel"]]
+    assert table.column("h0_m").tolist() == [1e-3 * r["h0_mm"]
+                                             for r in results["flexible_panel"]]
+    curves = studies["rotating panel"].table
+    assert curves.column("f_phase_hz").tolist() == results["figures_8_9"]["f_phase_hz"]
+    inviscid = studies["translating panel, inviscid"].table
+    assert inviscid.column("f_phase_hz").tolist() == results["figures_5_6"]["f_inviscid_hz"]
+
+
+@pytest.fixture
+def submitted(monkeypatch):
+    """The names of the functions submitted to the reproduction's worker pool."""
+    names, real = [], stages.process_pool
+
+    @contextlib.contextmanager
+    def pool_spy(workers):
+        with real(workers) as pool:
+            submit = pool.submit
+
+            def recording(fn, *args, **kwargs):
+                names.append(fn.__name__)
+                return submit(fn, *args, **kwargs)
+
+            pool.submit = recording
+            yield pool
+
+    monkeypatch.setattr(stages, "process_pool", pool_spy)
+    return names
+
+
+def test_the_worker_process_gives_the_same_numbers_and_report_every_stage(computed,
+                                                                           submitted):
+    """workers=2 (the sweeps on a worker process of the study layer: Table III, and every
+    point of the studies through the pool) against the serial run of the module: every
+    number equal, the keys in the same order; every stage reported."""
     messages = []
     parallel = reproduce.compute(4, messages.append, workers=2)
     serial = computed[1]
     assert _differences(parallel, serial) == []
-    stages = sorted(int(m.split("/")[0].removeprefix("stage ")) for m in messages
-                    if m.startswith("stage "))
-    assert stages == [1, 2, 3, 4, 5, 6]  # the 7th, the writing, is run()'s
+    stages_seen = sorted(int(m.split("/")[0].removeprefix("stage ")) for m in messages
+                         if m.startswith("stage "))
+    assert stages_seen == [1, 2, 3, 4, 5, 6]  # the 7th, the writing, is run()'s
+    assert sorted(submitted) == ["run_point"] * sum(STUDIES.values()) + ["table3"]
+    assert any(m.startswith("mesh convergence: n = 32 done (2/2)") for m in messages)
+
+
+def test_an_error_here_ends_the_worker_process_part(monkeypatch):
+    """With workers=2, an error in this process's stages ends the run with that error: the
+    worker pool is shut down (the points not started cancelled) and the sweeps' thread is
+    joined, none left running."""
+    def failing(*args, **kwargs):
+        raise RuntimeError("Table I failed")
+
+    monkeypatch.setattr(stages, "table1", failing)
+    with pytest.raises(RuntimeError, match="Table I failed"):
+        reproduce.compute(4, False, workers=2)
+    assert [t.name for t in threading.enumerate() if t.name.startswith("narrowgap")] == []
 
 
 @pytest.mark.parametrize("workers", [0, 3, True, 1.5])

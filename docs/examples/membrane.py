@@ -35,7 +35,7 @@ Incompressible and inviscid (:math:`B = 1`, :math:`n p_0 \to \infty`) the air ad
 mode: the air, not the film, is the drum's mass.
 
 What it shows. The finite element membrane (P1 on 1024 triangles) gives the Bessel
-frequencies to 0.2-0.8 % (the error falls as h^2: ``tests/test_structure_custom.py``). Over
+frequencies to 0.2-0.8 % (the error falls as h^2: ``tests/structures/test_custom.py``). Over
 the gap the first mode drops from 236 Hz to 80.9 Hz, with a damping ratio of 6.3 %: 0.3 %
 above the root of the equation above (80.65 Hz, 6.28 %), the membrane's own discretization
 error. Its generalized added mass, 0.187 kg (the film weighs 0.025 kg), is 13 % above the

@@ -3,20 +3,27 @@
 Each function returns plain rows (dicts) so that benchmarks, the reproduction report and the
 tests can use them; the gap load comes from the analytical series
 (:mod:`skfem_narrowgap.reference.analytical`) or, with ``gap_load_factory``, from any other
-source such as the finite element gap. Time convention ``exp(i omega t)``; SI units, with
-the gap width also given in mm (``h0_mm``) as in the paper's tables.
+source such as the finite element gap. The model curves over the gap width (:func:`gap_sweep`)
+are parameter studies (:func:`gap_sweep_studies`: the panels built by :class:`ExperimentPanel`,
+the tasks :class:`~skfem_narrowgap.study.tasks.RigidResponse` and :class:`PhaseResonance`) run
+by :func:`~skfem_narrowgap.study.run.run_study`. Time convention ``exp(i omega t)``; SI units,
+with the gap width also given in mm (``h0_mm``) as in the paper's tables.
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping
+from concurrent.futures import Executor
+from dataclasses import dataclass
 
 from ..physics.gas import PAPER_AIR, Gas
 from ..physics.narrow_gap import Model, shear_wave_number
 from ..physics.parameters import check_validity
 from ..reference.analytical import rotating_panel_moment, translating_panel_force
 from ..reference.rigid import RigidPanel, RigidPanelResponse
+from ..study.run import Study, run_study
+from ..study.tasks import PointResult, RigidResponse
 from .data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
 
 __all__ = [
@@ -24,6 +31,9 @@ __all__ = [
     "rotating_panel",
     "table1",
     "table2",
+    "ExperimentPanel",
+    "PhaseResonance",
+    "gap_sweep_studies",
     "gap_sweep",
 ]
 
@@ -133,28 +143,82 @@ def table2(gas: Gas = PAPER_AIR, gap_load_factory: GapLoadFactory | None = None,
                   "Table II")
 
 
-def gap_sweep(kind: str, h0_values: Iterable[float], gas: Gas = PAPER_AIR) -> dict:
+@dataclass(frozen=True)
+class ExperimentPanel:
+    """Build function of a study of the rigid panels of sections 3.1 and 3.2 (series gap
+    loads in ``gas``): the point's ``kind`` (``"translating"``, :func:`translating_panel`, or
+    ``"rotating"``, :func:`rotating_panel`), ``h0_m`` (gap width, m) and ``model`` (default
+    ``"viscothermal"``)."""
+
+    gas: Gas = PAPER_AIR
+
+    def __call__(self, params: Mapping) -> RigidPanel:
+        """The panel of the point ``params``."""
+        make = {"translating": translating_panel, "rotating": rotating_panel}.get(
+            params["kind"])
+        if make is None:
+            raise ValueError(f"kind must be 'translating' or 'rotating', got "
+                             f"{params['kind']!r}")
+        return make(params["h0_m"], params.get("model", Model.VISCOTHERMAL.value), self.gas)
+
+
+@dataclass(frozen=True)
+class PhaseResonance:
+    """Study task: the phase resonance of a :class:`~skfem_narrowgap.reference.rigid.RigidPanel`
+    alone, one row with the column ``f_phase_hz`` (Hz, where ``Re D = 0``); cheaper than
+    :class:`~skfem_narrowgap.study.tasks.RigidResponse` where nothing else is wanted."""
+
+    kind = "phase_resonance"
+
+    def request(self) -> dict:
+        """The task's description for the point keys."""
+        return {"kind": self.kind}
+
+    def __call__(self, panel: RigidPanel) -> PointResult:
+        """``panel.phase_resonance()`` in Hz as one table row."""
+        return PointResult({"f_phase_hz": [panel.phase_resonance() / (2 * math.pi)]})
+
+
+def gap_sweep_studies(kind: str, h0_values: Iterable[float],
+                      gas: Gas = PAPER_AIR) -> tuple[Study, Study]:
+    """The studies of :func:`gap_sweep`: one point per gap width (``kind``, ``h0_m``,
+    ``model``), the characteristics of the viscothermal panel
+    (:class:`~skfem_narrowgap.study.tasks.RigidResponse`) and the phase resonance of the
+    inviscid one (:class:`PhaseResonance`)."""
+    if kind not in ("translating", "rotating"):
+        raise ValueError(f"kind must be 'translating' or 'rotating', got {kind!r}")
+    h0 = [float(h) for h in h0_values]
+    build = ExperimentPanel(gas)
+
+    def points(model: Model) -> list[dict]:
+        return [{"kind": kind, "h0_m": h, "model": model.value} for h in h0]
+
+    return (Study(build, points(Model.VISCOTHERMAL), RigidResponse(), name=f"{kind} panel"),
+            Study(build, points(Model.INVISCID), PhaseResonance(),
+                  name=f"{kind} panel, inviscid"))
+
+
+def gap_sweep(kind: str, h0_values: Iterable[float], gas: Gas = PAPER_AIR, *,
+              executor: Executor | None = None) -> dict:
     """Model curves over gap width (figures 5, 6, 8, 9): ``kind`` "translating"/"rotating".
+
+    The studies :func:`gap_sweep_studies` run by :func:`~skfem_narrowgap.study.run.run_study`,
+    here or on ``executor`` (a :class:`concurrent.futures.Executor`, e.g.
+    :func:`~skfem_narrowgap.study.run.process_pool`).
 
     Returns lists ``h0_mm``, ``f_phase_hz``, ``f_eig_hz``, ``xi_eig_pct``, ``xi_phase_pct``
     and ``f_inviscid_hz`` over ``h0_values`` (m); the eigenvalue entries are None where the
     mode is critically damped or overdamped.
     """
-    make = {"translating": translating_panel, "rotating": rotating_panel}.get(kind)
-    if make is None:
-        raise ValueError(f"kind must be 'translating' or 'rotating', got {kind!r}")
-    out: dict[str, list] = {k: [] for k in ("h0_mm", "f_phase_hz", "f_eig_hz", "xi_eig_pct",
-                                             "xi_phase_pct", "f_inviscid_hz")}
-    for h0 in h0_values:
-        r = make(h0, Model.VISCOTHERMAL, gas).response()
-        out["h0_mm"].append(1e3 * h0)
-        out["f_phase_hz"].append(r.f_phase_hz)
-        out["f_eig_hz"].append(r.f_eig_hz)
-        out["xi_eig_pct"].append(None if r.xi_eig is None else 100 * r.xi_eig)
-        out["xi_phase_pct"].append(100 * r.xi_phase)
-        f_inv = make(h0, Model.INVISCID, gas).phase_resonance() / (2 * math.pi)
-        out["f_inviscid_hz"].append(f_inv)
-    return out
+    h0 = [float(h) for h in h0_values]
+    viscous, inviscid = (list(run_study(s, executor=executor).check().table.rows())
+                         for s in gap_sweep_studies(kind, h0, gas))
+    return {"h0_mm": [1e3 * h for h in h0],
+            "f_phase_hz": [r["f_phase_hz"] for r in viscous],
+            "f_eig_hz": [r["f_eig_hz"] for r in viscous],
+            "xi_eig_pct": [None if r["xi_eig"] is None else 100 * r["xi_eig"] for r in viscous],
+            "xi_phase_pct": [100 * r["xi_phase"] for r in viscous],
+            "f_inviscid_hz": [r["f_phase_hz"] for r in inviscid]}
 
 
 def fe_gap_load_factory(kind: str, n_elements: int = 16, element: str = "Q2",

@@ -8,8 +8,8 @@ import numpy as np
 
 from .. import __version__
 from ..physics.gas import PAPER_AIR
-from .computation import FE_GAP
 from .data import ROTATING_PANEL, TRANSLATING_PANEL
+from .stages import FE_GAP
 
 __all__ = ["report_markdown"]
 

@@ -3,14 +3,15 @@ paper's numbers beside ours, written to a directory as JSON, CSV, PNG and a Mark
 
 Outputs are never lost or mixed (:func:`run`): everything is written to a temporary directory
 beside the target and moved into place only when the whole run has succeeded, with a manifest
-(:data:`~skfem_narrowgap.paper.outputs.MANIFEST`) listing the files written, by which a later
-run recognises them as a previous reproduction's and replaces them as a whole. A directory
-holding files that no reproduction wrote is refused unless ``overwrite=True``.
+(:data:`~skfem_narrowgap.paper.output_directory.MANIFEST`) listing the files written, by
+which a later run recognises them as a previous reproduction's and replaces them as a whole.
+A directory holding files that no reproduction wrote is refused unless ``overwrite=True``.
 
-This module runs the parts in turn, each in a module of its own: the computation
-(:mod:`skfem_narrowgap.paper.computation`), the Markdown report
-(:mod:`skfem_narrowgap.paper.report`), the figures (:mod:`skfem_narrowgap.paper.figures`)
-and the output directory (:mod:`skfem_narrowgap.paper.outputs`).
+This module runs the parts in turn, each in a module of its own: the stages of the
+computation (:mod:`skfem_narrowgap.paper.stages`, its sweeps parameter studies of
+:mod:`skfem_narrowgap.study`), the Markdown report (:mod:`skfem_narrowgap.paper.report`), the
+figures (:mod:`skfem_narrowgap.paper.figures`) and the output directory's safe install
+(:mod:`skfem_narrowgap.paper.output_directory`).
 """
 
 from __future__ import annotations
@@ -26,9 +27,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .computation import STAGES, Stages, check_n_sweep, compute
 from .figures import write_figures
-from .outputs import (
+from .output_directory import (
     DATA_FILES,
     MANIFEST,
     install,
@@ -38,6 +38,7 @@ from .outputs import (
     target_path,
 )
 from .report import report_markdown
+from .stages import STAGES, Stages, check_n_sweep, compute
 
 # compute, OutputDirectoryError, MANIFEST and STAGES: in the __all__ of the modules defining them
 __all__ = ["run"]
@@ -74,10 +75,10 @@ def run(out: str | os.PathLike = "reproduction",
 
     Nothing is lost or mixed: the outputs are written to a temporary directory beside ``out``
     (same filesystem) and moved into place only after the whole run has succeeded, with
-    :data:`~skfem_narrowgap.paper.outputs.MANIFEST` listing them. A failure (an error, a full
-    disk, Ctrl-C) removes the temporary directory and leaves ``out`` as it was. A previous
-    reproduction's outputs in ``out`` (listed by its manifest) are replaced as a whole: files
-    it wrote that this run does not write again are removed.
+    :data:`~skfem_narrowgap.paper.output_directory.MANIFEST` listing them. A failure (an
+    error, a full disk, Ctrl-C) removes the temporary directory and leaves ``out`` as it
+    was. A previous reproduction's outputs in ``out`` (listed by its manifest) are replaced
+    as a whole: files it wrote that this run does not write again are removed.
 
     Parameters
     ----------
@@ -85,7 +86,7 @@ def run(out: str | os.PathLike = "reproduction",
         Output directory: new (created, with its parents), empty, or holding a previous
         reproduction. Not the empty string (use ``"."`` for the current directory).
     progress : bool, None or callable(str)
-        True: one report per stage (:data:`~skfem_narrowgap.paper.computation.STAGES`) and
+        True: one report per stage (:data:`~skfem_narrowgap.paper.stages.STAGES`) and
         messages inside the stages, as a tqdm bar on a terminal and plain lines on stderr
         otherwise
         (:class:`~skfem_narrowgap.solvers.progress.Progress`); False or None: silent; a
@@ -96,9 +97,9 @@ def run(out: str | os.PathLike = "reproduction",
         Write into ``out`` although it holds files that no reproduction wrote: those are
         kept, files of the output names replaced.
     workers : int, optional
-        Processes: 1, or 2 (the flexible-panel stages in a second process, the same
-        numbers); default 2 on a machine with two cores or more
-        (:func:`~skfem_narrowgap.paper.computation.compute`).
+        Processes: 1, or 2 (the sweeps, stages 3-6, on a worker process of the study
+        layer while this one computes the tables; the same numbers); default 2 on a machine
+        with two cores or more (:func:`~skfem_narrowgap.paper.stages.compute`).
 
     Returns
     -------
@@ -107,7 +108,7 @@ def run(out: str | os.PathLike = "reproduction",
 
     Raises
     ------
-    ~skfem_narrowgap.paper.outputs.OutputDirectoryError
+    ~skfem_narrowgap.paper.output_directory.OutputDirectoryError
         ``out`` holds files that no reproduction wrote and ``overwrite`` is False (raised
         before any computation).
     ValueError

@@ -9,7 +9,9 @@ Where the points run (:func:`run_study`):
 * ``scheduler="tcp://host:8786"``: a Dask cluster (``pip install "skfem-narrowgap[dask]"``),
   through ``distributed.Client(address).get_executor()``;
 * ``executor=``: any :class:`concurrent.futures.Executor` you made (a Dask
-  ``client.get_executor()``, an MPI pool, ...); it is not shut down afterwards.
+  ``client.get_executor()``, an MPI pool, ...); it is not shut down afterwards. Several
+  studies share one local pool through :func:`process_pool`: ``with process_pool(2) as
+  pool:`` then ``run_study(study, executor=pool)`` for each, one start-up for all.
 
 A point is one task: its model is built once and all its modes or frequencies are computed on
 it. A failing point is a result, not an exception: :func:`~skfem_narrowgap.study.tasks.run_point`
@@ -37,7 +39,7 @@ from .result import StudyResult
 from .store import ResultStore
 from .tasks import run_point
 
-__all__ = ["Study", "SchedulerError", "run_study",
+__all__ = ["Study", "SchedulerError", "run_study", "process_pool",
            "RESERVED_NAMES"]
 
 #: Column names of the table that parameters may not take.
@@ -155,6 +157,36 @@ def _spawn_pool(workers) -> ProcessPoolExecutor:
 
 
 @contextmanager
+def process_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
+    """A local pool of ``workers`` spawned processes, the one ``run_study(..., workers=N)``
+    makes, to share between several studies: ``run_study(study, executor=pool)`` for each
+    (or ``pool.submit(fn, ...)`` for other work), the processes started once.
+
+    On leaving the ``with`` block, normally or by an exception (Ctrl-C included), the pool is
+    shut down: the tasks not started are cancelled (a study running on it reports them as
+    failed points), the running ones are waited for.
+
+    Parameters
+    ----------
+    workers : int
+        Processes (>= 1), started with the ``spawn`` method (module docstring).
+
+    Examples
+    --------
+    In a module (the build functions and tasks must pickle)::
+
+        with process_pool(2) as pool:
+            modes = run_study(Study(build, points, Modes(2)), executor=pool)
+            rigid = run_study(Study(build_rigid, points, RigidResponse()), executor=pool)
+    """
+    pool = _spawn_pool(workers)
+    try:
+        yield pool
+    finally:
+        pool.shutdown(wait=True, cancel_futures=True)
+
+
+@contextmanager
 def _executor(executor, workers, scheduler) -> Iterator[Executor | None]:
     """The executor to run on (None: serially in this process); ours are shut down after."""
     given = [n for n, v in (("executor", executor), ("workers", workers),
@@ -168,11 +200,8 @@ def _executor(executor, workers, scheduler) -> Iterator[Executor | None]:
                             f"distributed.Client(...).get_executor()), got {executor!r}")
         yield executor
     elif workers is not None:
-        pool = _spawn_pool(workers)
-        try:
+        with process_pool(workers) as pool:
             yield pool
-        finally:
-            pool.shutdown(wait=True, cancel_futures=True)
     elif scheduler is not None:
         if not isinstance(scheduler, str) or not scheduler.strip():
             raise ValueError(f"scheduler must be the address of a Dask scheduler (e.g. "
@@ -255,6 +284,7 @@ class _Finish:
     total: int
     skipped: int
     n_todo: int
+    on_point: Callable[[int, dict], object] | None = None
     arrays: dict[str, dict] = field(init=False, default_factory=dict)
     count: int = field(init=False, default=0)
     t_run: float = field(init=False, default_factory=time.perf_counter)
@@ -269,6 +299,8 @@ class _Finish:
         if outcome["status"] == "done" and self.store is None:
             self.arrays[outcome["key"]] = outcome.get("arrays") or {}
         self.records[i] = {k: v for k, v in outcome.items() if k != "arrays"}
+        if self.on_point is not None:
+            self.on_point(i, self.records[i])
         if outcome["status"] != "done":
             self.report.note(f"point {i} {outcome['params']} failed: "
                              f"{outcome['error_type']}: {outcome['error']}")
@@ -305,7 +337,7 @@ def _run_on_pool(pool: Executor, study: Study, keys: list[str], todo: list[int],
 def run_study(study: Study, out: str | PathLike | None = None, *,
               executor: Executor | None = None, workers: int | None = None,
               scheduler: str | None = None, progress: ProgressLike = None,
-              ) -> StudyResult:
+              on_point: Callable[[int, dict], object] | None = None) -> StudyResult:
     """Compute every point of ``study`` that is not done yet (module docstring).
 
     SI units and ``exp(i omega t)`` in every result (the task's columns say the unit).
@@ -328,6 +360,13 @@ def run_study(study: Study, out: str | PathLike | None = None, *,
         True: points done / total and the estimated seconds left on stderr (a tqdm bar on a
         terminal); a callable ``progress(done, total, seconds_left)`` after each point
         (:mod:`skfem_narrowgap.solvers.progress`).
+    on_point : callable, optional
+        ``on_point(i, record)``, called in this process as each point computed in this run
+        finishes (done or failed, in the order they finish), after it is stored: ``i`` its
+        position in the study, ``record`` its record (as in :attr:`StudyResult.records`:
+        ``status``, ``params``, ``columns``, ``seconds``, ...). Points found done in ``out``
+        are not reported. An exception it raises ends the run (points not started are
+        cancelled).
 
     Returns
     -------
@@ -354,7 +393,8 @@ def run_study(study: Study, out: str | PathLike | None = None, *,
     todo = [i for i, r in enumerate(records) if r is None]
     skipped = len(keys) - len(todo)
     report = _start_report(study, progress, len(keys), skipped, len(todo))
-    finish = _Finish(store, request, records, report, len(keys), skipped, len(todo))
+    finish = _Finish(store, request, records, report, len(keys), skipped, len(todo),
+                     on_point)
     with _executor(executor, workers, scheduler) as pool:
         if pool is None:
             for i in todo:

@@ -49,7 +49,7 @@ any element (BFS, Morley, Argyris) on any linear mesh works. The inner integral 
 :math:`R(k)` and the distance moments :math:`\int\int \phi_i r^m \phi_j` of
 :meth:`BaffledRadiation.series_matrices` use the plate's quadrature for every pair
 (including :math:`x = y`, where :math:`(e^{-ikr} - 1)/r = -ik`). The rigid-piston tests
-(``tests/test_radiation.py``) measure the convergence.
+(``tests/fe/test_baffled.py``) measure the convergence.
 
 Memory and time: :math:`G` is dense, ``ndofs x ndofs`` complex (16 bytes an entry: a BFS plate
 on 32 x 32 cells, 4356 DOFs, takes 0.3 GB); the point-pair kernel is evaluated in row chunks

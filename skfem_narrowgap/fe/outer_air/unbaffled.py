@@ -51,7 +51,7 @@ plate's DOFs (the jump's P1 mesh and the plate's need not be the same).
 The solution behaves like :math:`\sqrt{d}` at the edge (d the distance to it). On the meshes of
 :func:`graded_rectangle_mesh` and :func:`graded_disc_mesh` (nodes at :math:`a\sin(\pi s/2)`,
 s uniform in [-1, 1]) :math:`\sqrt{a - x} \propto 1 - s` is smooth in ``s`` and the mass
-converges as :math:`h^2` (``tests/test_radiation_unbaffled.py``: the disc against Lamb's
+converges as :math:`h^2` (``tests/fe/test_unbaffled.py``: the disc against Lamb's
 :math:`8\rho a^3/3` and :math:`16\rho a^5/45`); :func:`richardson` removes the leading error.
 
 Radiation damping. Far away the dipole layer radiates as
