@@ -55,6 +55,7 @@ import numpy as np
 from ..fe.gap.gap_fe import GapFE
 from ..fe.meshes.checks import MeshWarning
 from ..solvers.progress import ProgressLike
+from ..solvers.rom import ReducedModel
 from ..structures.contract import Structure, check_structure
 from . import response
 from .gap_block import GapBlock
@@ -195,8 +196,8 @@ class CoupledPanel(CoupledSystem):
     def harmonic_response(self, frequency_hz, load, *, plate_points=None,
                           pressure_points=None, fields: bool = True,
                           progress: ProgressLike = None, method: str = "auto",
-                          tol: float = 1e-8, hold_down_forces: bool = False
-                          ) -> HarmonicResponse:
+                          tol: float = 1e-8, hold_down_forces: bool = False,
+                          reduced_model: ReducedModel | None = None) -> HarmonicResponse:
         """Steady-state response to a harmonic load over a frequency sweep.
 
         Parameters
@@ -232,6 +233,10 @@ class CoupledPanel(CoupledSystem):
         hold_down_forces : bool
             For a :class:`~skfem_narrowgap.coupled.stack.PanelStack` with hold-downs: return
             their forces (``HarmonicResponse.hold_down_forces``, N).
+        reduced_model : ReducedModel, optional
+            With ``method="rom"``: start from and extend the reduced model of earlier calls
+            with the same load and outputs (:class:`~skfem_narrowgap.solvers.rom.ReducedModel`;
+            pass one object to a sequence of calls, e.g. batches of frequencies).
 
         Returns
         -------
@@ -249,7 +254,8 @@ class CoupledPanel(CoupledSystem):
                                           plate_points=plate_points,
                                           pressure_points=pressure_points, fields=fields,
                                           progress=progress, method=method, tol=tol,
-                                          hold_down_forces=hold_down_forces, stacklevel=2)
+                                          hold_down_forces=hold_down_forces, stacklevel=2,
+                                          reduced_model=reduced_model)
 
     def __repr__(self) -> str:
         if len(self.gaps) != 1 or type(self) is not CoupledPanel:

@@ -22,7 +22,7 @@ from ..physics.parameters import gap_validity_warnings
 from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
-from ..solvers.rom import DEFAULT_TOL, reduced_sweep
+from ..solvers.rom import DEFAULT_TOL, ReducedModel, reduced_sweep
 from ..solvers.threads import solver_threads
 from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
@@ -174,13 +174,16 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
                       pressure_points=None, fields: bool = True,
                       progress: ProgressLike = None, method: str = "auto",
                       tol: float = DEFAULT_TOL, hold_down_forces: bool = False,
-                      stacklevel: int = 1) -> HarmonicResponse:
+                      stacklevel: int = 1,
+                      reduced_model: ReducedModel | None = None) -> HarmonicResponse:
     """:meth:`CoupledPanel.harmonic_response <skfem_narrowgap.coupled.panel.CoupledPanel.
     harmonic_response>` (its docstring has the parameters).
 
     ``stacklevel`` says where the validity warning (a reduced frequency ``k = omega h0 / c0``
     above 0.1 at the highest frequency, once per call) points: 1 the line calling this
-    function, 2 its caller.
+    function, 2 its caller. ``reduced_model``
+    (:class:`~skfem_narrowgap.solvers.rom.ReducedModel`): the reduced model to start from and
+    extend, kept between calls of one load and one set of outputs (``method="rom"``).
     """
     with solver_threads():
         f = np.atleast_1d(as_number_array("frequency_hz", frequency_hz))  # TypeError for "5"
@@ -211,7 +214,8 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
         if method == "rom":
             result = reduced_sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
                                    outputs=outputs, tol=tol, keep_states=fields,
-                                   progress=progress, label="harmonic response (reduced)")
+                                   progress=progress, label="harmonic response (reduced)",
+                                   reduced_model=reduced_model)
         else:
             result = sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
                            outputs=outputs, keep_states=fields, progress=progress,

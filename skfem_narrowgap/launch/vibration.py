@@ -26,6 +26,7 @@ import numpy as np
 from ..coupled.loads import BaseMotion
 from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
+from ..solvers.rom import ReducedModel
 from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
 from .spectra import AccelerationSpectrum
@@ -121,12 +122,15 @@ def base_transfer(system, plate_points, pressure_points=None, *, springs: bool =
     if held:  # a stack's hold-downs (PanelStack): their names from the panel
         units.update({f"F hold-down {n}": "N" for n in system.hold_down_outputs()[0]})
 
+    reduced = ReducedModel()  # one reduced model for every batch of frequencies
+
     def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
         f = np.asarray(frequency_hz, dtype=float)
         extra = {"hold_down_forces": True} if held else {}
         r = system.harmonic_response(f, BaseMotion(1.0), plate_points=probe_sets,
                                     pressure_points=pressure_points, fields=False,
-                                    method=method, tol=rom_tol, **extra)
+                                    method=method, tol=rom_tol, reduced_model=reduced,
+                                    **extra)
         per_accel = -1.0 / (2 * np.pi * f) ** 2
         out = {}
         for i, (n_pts, stiff) in enumerate(spring):

@@ -62,8 +62,8 @@ from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
 from .threads import solver_threads
 
-__all__ = ["taylor_coefficients", "evaluate", "ReducedBasis", "estimate", "reduced_sweep",
-           "DEFAULT_TOL"]
+__all__ = ["taylor_coefficients", "evaluate", "ReducedBasis", "ReducedModel", "estimate",
+           "reduced_sweep", "DEFAULT_TOL"]
 
 #: Default relative tolerance on the requested outputs.
 DEFAULT_TOL = 1e-8
@@ -145,6 +145,8 @@ class ReducedBasis:
         self.V = np.zeros((n, 0), dtype=complex)
         self.AV = [np.zeros((n, 0), dtype=complex) for _ in self.A]
         self.points: list[_Point] = []
+        self._rq: tuple[int, np.ndarray] | None = None  # (basis size, residual factor)
+        self._reduced: tuple | None = None  # (basis size, reduced matrices, right-hand sides)
 
     @property
     def size(self) -> int:
@@ -213,8 +215,10 @@ class ReducedBasis:
         """``[W^H A_k V]`` and ``[W^H b_j]`` with the test basis W: ``conj(V)`` for a
         complex-symmetric operator (``V^T A V``: symmetric reduced matrices, and the reduced
         dual problem is the primal one), else V (Galerkin)."""
-        Wh = self.V.T if self.operator.symmetric else self.V.conj().T
-        return [Wh @ W for W in self.AV], [Wh @ b for b in self.b]
+        if self._reduced is None or self._reduced[0] != self.size:  # once per basis
+            Wh = self.V.T if self.operator.symmetric else self.V.conj().T
+            self._reduced = (self.size, [Wh @ W for W in self.AV], [Wh @ b for b in self.b])
+        return self._reduced[1], self._reduced[2]
 
     def coefficients(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``f_k(omega_i)`` (n_f x terms) and ``g_j(omega_i)`` (n_f x right-hand sides)."""
@@ -223,11 +227,15 @@ class ReducedBasis:
         return f, g
 
     def residual_factor(self) -> np.ndarray:
-        """R of the thin QR of ``[A_1 V, ..., A_K V, b_1, ..., b_J, l~_1, ...]``: for any
+        """R of the thin QR of ``S = [A_1 V, ..., A_K V, b_1, ..., b_J, l~_1, ...]``: for any
         combination ``S c`` of those columns, ``|S c| = |R c|`` (the residual norms of every
-        frequency without n-sized products; as accurate as forming them)."""
-        S = np.hstack([*self.AV, np.column_stack(self.b), self.duals.astype(complex)])
-        return np.linalg.qr(S, mode="r")
+        frequency without n-sized products; as accurate as forming them). ``S`` itself when
+        it has at least as many columns as rows (a small model with a large basis)."""
+        if self._rq is None or self._rq[0] != self.size:  # computed once per basis
+            S = np.hstack([*self.AV, np.column_stack(self.b), self.duals.astype(complex)])
+            # with more columns than rows the factor would be no smaller than S itself
+            self._rq = (self.size, np.linalg.qr(S, mode="r") if S.shape[1] < S.shape[0] else S)
+        return self._rq[1]
 
     def solve(self, omega: np.ndarray):
         """Reduced solutions ``z`` (r x n_f), the coefficients, the reduced matrices
@@ -275,9 +283,10 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     Mt = np.transpose(M, (0, 2, 1))
     # V^T r~ = V^T A V z - V^T b: zero with the V^T projection, but for round-off
     reduced_residual = np.einsum("fij,jf->if", M, Z) - rhs.T
+    # the reduced dual solutions of every output at once (one LU of each A_r^T)
+    W_all = np.linalg.solve(Mt, np.broadcast_to(VtL, (omega.size, *VtL.shape)))
     for i in range(nd):
-        Wd = np.linalg.solve(Mt, np.broadcast_to(VtL[:, i], (omega.size, basis.size))[..., None]
-                             )[..., 0].T
+        Wd = W_all[:, :, i].T
         tail = np.zeros((omega.size, nj + nd), dtype=complex)
         tail[:, nj + i] = -1.0
         res_d = _residual_norms(Rq, Wd, f, tail)
@@ -304,11 +313,74 @@ def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
         est[i] = operator.residual_norm(om[i], X[:, i], bi)
 
 
+def _new_basis(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
+               L: sp.spmatrix | None) -> ReducedBasis:
+    """An empty basis scaled at the centre of the band, with the outputs as duals."""
+    centre = float(np.sqrt(om.min() * om.max()))
+    diag = np.abs(operator.matrix(centre).diagonal())
+    d = 1.0 / np.sqrt(np.maximum(diag, 1e-300 + 1e-14 * diag.max()))
+    duals = None
+    if L is not None and operator.symmetric and L.shape[0] <= MAX_DUALS:
+        duals = (L @ sp.diags(d)).toarray().T  # columns l~_i = D l_i
+    return ReducedBasis(operator, b_of, d, duals)
+
+
+#: Angular frequencies (rad/s) at which two right-hand sides' coefficients are compared.
+_PROBE_OMEGA = (1.0, 37.0, 1234.5)
+
+
+def _same_rhs(a: SplitVector, b: SplitVector) -> bool:
+    return (len(a.vectors) == len(b.vectors)
+            and all(np.array_equal(x, y) for x, y in zip(a.vectors, b.vectors, strict=True))
+            and all(np.allclose(evaluate(f, np.array(_PROBE_OMEGA)),
+                                evaluate(g, np.array(_PROBE_OMEGA)), rtol=1e-14, atol=0)
+                    for f, g in zip(a.coefficients, b.coefficients, strict=True)))
+
+
+def _same_outputs(a: sp.spmatrix | None, b: sp.spmatrix | None) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return a.shape == b.shape and (a != b).nnz == 0
+
+
+class ReducedModel:
+    """The reduced model of one operator, right-hand side and set of outputs, kept between
+    sweeps: pass the same object to every :func:`reduced_sweep` of a sequence (e.g. the
+    batches of an adaptive frequency sampling), and each sweep starts from the basis the
+    earlier ones built, adding expansion points only where its frequencies need them.
+
+    A sweep with another operator, right-hand side or outputs starts a new basis in it (the
+    object is a cache: it never changes a result beyond the tolerance).
+
+    Attributes
+    ----------
+    basis : ReducedBasis or None
+        The basis so far.
+    factorizations : int
+        Expansion points added over all sweeps.
+    """
+
+    def __init__(self) -> None:
+        self.basis: ReducedBasis | None = None
+        self.outputs: sp.spmatrix | None = None
+        self.factorizations = 0
+
+    def basis_for(self, operator: SplitOperator, rhs: SplitVector, L: sp.spmatrix | None,
+                  make) -> ReducedBasis:
+        """The kept basis if it was built for ``operator``, ``rhs`` and outputs ``L``, else a
+        new one from ``make()``."""
+        b = self.basis
+        if b is None or b.operator is not operator or not _same_rhs(b.rhs, rhs) \
+                or not _same_outputs(self.outputs, L):
+            self.basis, self.outputs = make(), L
+        return self.basis
+
+
 def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
                   outputs: Mapping[str, sp.spmatrix] | None = None, tol: float = DEFAULT_TOL,
                   keep_states: bool = True, max_points: int = 12, moments: int = MOMENTS,
-                  progress: ProgressLike = None, label: str = "frequency sweep (reduced)"
-                  ) -> Sweep:
+                  progress: ProgressLike = None, label: str = "frequency sweep (reduced)",
+                  reduced_model: ReducedModel | None = None) -> Sweep:
     """Solve ``T(omega_i) x_i = b(omega_i)`` at every omega_i by a reduced model (module
     docstring); frequencies whose error estimate stays above ``tol`` are solved directly.
 
@@ -335,12 +407,15 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         :class:`~skfem_narrowgap.solvers.progress.Progress` (one step per expansion point).
     label : str
         The label of the progress lines.
+    reduced_model : ReducedModel, optional
+        Start from (and extend) the basis of earlier sweeps of the same operator, right-hand
+        side and outputs: a sequence of sweeps then costs the factorizations of one.
 
     Returns
     -------
     Sweep
-        With ``error_estimate`` per frequency, ``factorizations`` and ``direct`` (the
-        frequencies solved directly).
+        With ``error_estimate`` per frequency, ``factorizations`` (of this call) and
+        ``direct`` (the frequencies solved directly).
     """
     with solver_threads():
         om = np.atleast_1d(np.asarray(omega, dtype=float))
@@ -353,28 +428,29 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         outputs = dict(outputs or {})
         report = Progress(progress, label, total=None, unit="Hz")
         t0 = time.perf_counter()
-        centre = float(np.sqrt(om.min() * om.max()))
-        diag = np.abs(operator.matrix(centre).diagonal())
-        d = 1.0 / np.sqrt(np.maximum(diag, 1e-300 + 1e-14 * diag.max()))
-        duals = None
-        if outputs and operator.symmetric:
-            L = sp.vstack(list(outputs.values())).tocsr()
-            if L.shape[0] <= MAX_DUALS:
-                duals = (L @ sp.diags(d)).toarray().T  # columns l~_i = D l_i
-        basis = ReducedBasis(operator, b_of, d, duals)
-        sigma = float(om[np.argmin(np.abs(om - centre))])
-        while True:
+        L = sp.vstack(list(outputs.values())).tocsr() if outputs else None
+        holder = ReducedModel() if reduced_model is None else reduced_model
+        basis = holder.basis_for(operator, b_of, L, lambda: _new_basis(operator, om, b_of, L))
+        d = basis.d
+        added = 0
+        if basis.points:  # a kept basis: new points only where these frequencies need them
+            Z, est = estimate(basis, om)
+        else:
+            est = np.array([np.inf])
+        sigma = float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])
+        while np.max(est) > tol and added < max_points:
+            if basis.points:
+                worst = int(np.argmax(est))
+                if any(abs(p.sigma - om[worst]) <= 1e-12 * om[worst] for p in basis.points):
+                    break  # no better point to add: the rest is solved directly
+                sigma = float(om[worst])
             report.note(f"expansion point {len(basis.points) + 1} at "
                         f"{sigma / (2 * math.pi):.4g} Hz")
             basis.add_point(sigma, _radius(sigma, om), moments)
+            added += 1
             Z, est = estimate(basis, om)
             report(len(basis.points), None, sigma / (2 * math.pi))
-            worst = int(np.argmax(est))
-            if est[worst] <= tol or len(basis.points) >= max_points:
-                break
-            if any(abs(p.sigma - om[worst]) <= 1e-12 * om[worst] for p in basis.points):
-                break  # no better point to add: the rest is solved directly
-            sigma = float(om[worst])
+        holder.factorizations += added
         X = (basis.V @ Z) * d[:, None]  # (n, n_f)
         direct = np.flatnonzero(est > tol)
         _solve_directly(operator, om, b_of, direct, X, est)
@@ -385,5 +461,5 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         roundoff = EPS * np.array([p.conditioning for p in basis.points])[nearest]
         return Sweep(om, X.T.copy() if keep_states else None, ys, np.full(om.size, np.nan),
                      time.perf_counter() - t0, error_estimate=est,
-                     factorizations=len(basis.points) + direct.size, direct=direct,
+                     factorizations=added + direct.size, direct=direct,
                      basis_size=basis.size, roundoff=roundoff)

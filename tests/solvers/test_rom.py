@@ -151,3 +151,28 @@ def test_roundoff_is_eps_times_the_condition_number(paper_panel):
     d = 1.0 / np.sqrt(np.abs(T.diagonal()))
     kappa = np.linalg.cond((sp.diags(d) @ T @ sp.diags(d)).toarray(), 1)
     assert np.allclose(r.roundoff, np.finfo(float).eps * kappa, rtol=0.5)
+
+
+def test_a_kept_reduced_model_serves_later_sweeps(panel):
+    """Batches of one band share a ReducedModel: the later batches add no factorization and
+    still agree with refined direct solves to the tolerance; a new load starts a new basis."""
+    from skfem_narrowgap.solvers.rom import ReducedModel
+
+    rhs, outputs = _problem(panel, BaseMotion())
+    kept = ReducedModel()
+    first = reduced_sweep(panel.operator, OMEGA[::2], rhs, outputs=outputs, tol=1e-8,
+                          reduced_model=kept)
+    size, points = kept.basis.size, len(kept.basis.points)
+    assert first.factorizations == points >= 1
+    rhs_again, _ = _problem(panel, BaseMotion())  # equal, but other arrays: still the same
+    second = reduced_sweep(panel.operator, OMEGA[1::2], rhs_again, outputs=outputs, tol=1e-8,
+                           reduced_model=kept)
+    assert second.factorizations == len(kept.basis.points) - points
+    assert second.factorizations <= 1 and kept.basis.size >= size
+    ref = _direct(panel, rhs, outputs["w 0"])[1::2]
+    err = np.abs(second.outputs["w 0"][:, 0] - ref) / np.abs(ref).max()
+    assert err.max() < 1e-7
+    other, _ = _problem(panel, PointForce((0.31, 0.17)))
+    reduced_sweep(panel.operator, OMEGA[::2], other, outputs=outputs, tol=1e-8,
+                  reduced_model=kept)
+    assert kept.basis.rhs is other and kept.factorizations > points
