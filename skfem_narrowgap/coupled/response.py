@@ -22,7 +22,8 @@ from ..physics.parameters import gap_validity_warnings
 from ..solvers.harmonic import sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
-from ..solvers.rom import DEFAULT_TOL, ReducedModel, reduced_sweep
+from ..solvers.reduced_basis import ReducedModel
+from ..solvers.rom import DEFAULT_TOL, reduced_sweep
 from ..solvers.threads import solver_threads
 from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce, omega_squared
@@ -182,8 +183,8 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
     ``stacklevel`` says where the validity warning (a reduced frequency ``k = omega h0 / c0``
     above 0.1 at the highest frequency, once per call) points: 1 the line calling this
     function, 2 its caller. ``reduced_model``
-    (:class:`~skfem_narrowgap.solvers.rom.ReducedModel`): the reduced model to start from and
-    extend, kept between calls of one load and one set of outputs (``method="rom"``).
+    (:class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel`): the reduced model to start
+    from and extend, kept between calls of one load and one set of outputs (``method="rom"``).
     """
     with solver_threads():
         f = np.atleast_1d(as_number_array("frequency_hz", frequency_hz))  # TypeError for "5"
@@ -206,20 +207,8 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
             h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
             gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
                                   g_max=np.inf, knudsen_max=np.inf)
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-        if method == "auto":
-            method = ("rom" if system.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
-                      else "direct")
-        if method == "rom":
-            result = reduced_sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
-                                   outputs=outputs, tol=tol, keep_states=fields,
-                                   progress=progress, label="harmonic response (reduced)",
-                                   reduced_model=reduced_model)
-        else:
-            result = sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
-                           outputs=outputs, keep_states=fields, progress=progress,
-                           label="harmonic response")
+        method, result = _solve(system, f, loads, outputs, method, fields, progress, tol,
+                                reduced_model)
         base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0
         U = P = None
         if fields:
@@ -242,6 +231,25 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
                                 error_estimate=result.error_estimate, method=method,
                                 factorizations=result.factorizations, roundoff=result.roundoff,
                                 hold_down_forces=held)
+
+
+def _solve(system: CoupledSystem, f: np.ndarray, loads: list, outputs: dict, method: str,
+           fields: bool, progress: ProgressLike, tol: float,
+           reduced_model: ReducedModel | None):
+    """``(method, Sweep)``: the sweep over ``f`` (Hz) by the reduced model or directly."""
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    if method == "auto":
+        method = ("rom" if system.operator.is_split and f.size >= ROM_MIN_FREQUENCIES
+                  else "direct")
+    if method == "rom":
+        return method, reduced_sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
+                                     outputs=outputs, tol=tol, keep_states=fields,
+                                     progress=progress, label="harmonic response (reduced)",
+                                     reduced_model=reduced_model)
+    return method, sweep(system.operator, 2 * np.pi * f, split_rhs(system, loads),
+                         outputs=outputs, keep_states=fields, progress=progress,
+                         label="harmonic response")
 
 
 def _hold_down_forces(system, loads: list, forces: dict, rigid: bool, y: dict,

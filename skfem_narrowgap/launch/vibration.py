@@ -26,7 +26,7 @@ import numpy as np
 from ..coupled.loads import BaseMotion
 from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
-from ..solvers.rom import ReducedModel
+from ..solvers.reduced_basis import ReducedModel
 from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
 from .spectra import AccelerationSpectrum

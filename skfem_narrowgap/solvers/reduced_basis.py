@@ -1,0 +1,254 @@
+"""The basis of a reduced model of a split-form operator (matrices only): Taylor moments at
+expansion points, orthonormalized, with the products and the residual factor the error
+estimate needs; and :class:`ReducedModel`, the basis kept between sweeps.
+
+The method (scaling, moments, projection, the error estimate) is described in
+:mod:`~skfem_narrowgap.solvers.rom`, whose :func:`~skfem_narrowgap.solvers.rom.reduced_sweep`
+uses these. ``exp(i omega t)``, omega in rad/s.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.sparse as sp
+from scipy.sparse.linalg import LinearOperator, onenormest
+
+from .linalg import ScaledLU
+from .operator import SplitOperator, SplitVector
+
+__all__ = ["taylor_coefficients", "evaluate", "ReducedBasis", "ReducedModel", "MOMENTS",
+           "CIRCLE_POINTS", "MAX_DUALS"]
+
+#: Taylor moments per expansion point.
+MOMENTS = 8
+#: Points on the circle for the Taylor coefficients of the scalar functions.
+CIRCLE_POINTS = 64
+#: Outputs up to which their dual problems enter the basis (the dual-weighted estimate);
+#: with more, the tolerance applies to the state.
+MAX_DUALS = 8
+
+
+def taylor_coefficients(f: Callable[[complex], complex], sigma: complex, radius: float,
+                        order: int, points: int = CIRCLE_POINTS) -> np.ndarray:
+    """Coefficients ``c_j`` of ``f(sigma + radius t) = sum_j c_j t^j``, j = 0..order.
+
+    The trapezoidal rule on ``|t| = 1`` (``points`` samples, an FFT): for f analytic in
+    ``|omega - sigma| < rho radius`` the error is about ``max|f| rho^-points``.
+    """
+    theta = 2 * np.pi * np.arange(points) / points
+    values = evaluate(f, sigma + radius * np.exp(1j * theta))
+    return (np.fft.fft(values) / points)[: order + 1]
+
+
+def evaluate(f: Callable[[complex], complex], omega: np.ndarray) -> np.ndarray:
+    """``f`` at every entry of the 1-D ``omega``: in one call where f takes arrays (the gap
+    coefficients do), else one call per entry."""
+    try:
+        v = np.asarray(f(omega), dtype=complex)
+    except (TypeError, ValueError):
+        v = None
+    if v is None or v.shape not in ((), omega.shape):
+        v = np.array([complex(f(w)) for w in omega])
+    return np.broadcast_to(v, omega.shape).copy()
+
+
+@dataclass
+class _Point:
+    sigma: complex
+    radius: float
+    conditioning: float = np.nan  # 1-norm condition estimate of the scaled T(sigma)
+
+
+def _condition_estimate(A: sp.spmatrix, lu: ScaledLU) -> float:
+    """``|A|_1 |A^-1|_1`` (Hager-Higham estimate of the inverse's norm, a few solves)."""
+    n = A.shape[0]
+    inv = LinearOperator((n, n), matvec=lu.solve, dtype=complex,
+                         rmatvec=lambda x: np.conj(lu.solve(np.conj(x), trans="T")))
+    return float(abs(A).sum(axis=0).max() * onenormest(inv))
+
+
+class ReducedBasis:
+    """The basis V (scaled coordinates) of a split operator and the quantities of its
+    reduced model: ``V^H A_k V``, ``A_k V``, ``V^H b_j``.
+
+    Parameters
+    ----------
+    operator : SplitOperator
+        Must be split (no remainder).
+    rhs : SplitVector
+    d : ndarray
+        The scaling (module docstring).
+    """
+
+    def __init__(self, operator: SplitOperator, rhs: SplitVector, d: np.ndarray,
+                 duals: np.ndarray | None = None) -> None:
+        if not operator.is_split:
+            raise ValueError("a reduced model needs a split operator (no remainder); use the "
+                             "direct sweep for a gap whose matrices change with frequency")
+        self.operator, self.rhs, self.d = operator, rhs, d
+        D = sp.diags(d)
+        self.A = [(D @ t.matrix @ D).tocsr() for t in operator.terms]
+        self.b = [d * np.asarray(v, dtype=complex) for v in rhs.vectors]
+        #: scaled output functionals l~ = D l (columns), whose dual solutions the basis holds
+        self.duals = np.zeros((operator.n, 0)) if duals is None else np.asarray(duals)
+        n = operator.n
+        self.V = np.zeros((n, 0), dtype=complex)
+        self.AV = [np.zeros((n, 0), dtype=complex) for _ in self.A]
+        self.points: list[_Point] = []
+        self._rq: tuple[int, np.ndarray] | None = None  # (basis size, residual factor)
+        self._reduced: tuple | None = None  # (basis size, reduced matrices, right-hand sides)
+
+    @property
+    def size(self) -> int:
+        """Number of basis vectors."""
+        return self.V.shape[1]
+
+    def add_point(self, sigma: complex, radius: float, moments: int = MOMENTS) -> int:
+        """Factorize T(sigma), add its Taylor moments (orthonormalized) to V; the number of
+        vectors added."""
+        op = self.operator
+        c = np.array([taylor_coefficients(t.coefficient, sigma, radius, moments)
+                      for t in op.terms])  # (terms, moments + 1)
+        g = np.array([taylor_coefficients(gj, sigma, radius, moments)
+                      for gj in self.rhs.coefficients])
+        T0 = sum(ck[0] * Ak for ck, Ak in zip(c, self.A, strict=True))
+        lu = ScaledLU(T0)
+        primal = self._moments(lu, T0, c, [g[:, m] @ np.array(self.b) for m in range(moments + 1)])
+        # the dual problems T^T q = l~ (T symmetric: the same LU), fixed right-hand sides
+        m_dual = max(2, moments // 2)  # the dual enters the estimate's second-order term only
+        duals = [self._moments(lu, T0, c[:, : m_dual + 1], [lj] + [np.zeros_like(lj)] * m_dual)
+                 for lj in self.duals.T.astype(complex)]
+        conditioning = _condition_estimate(T0, lu)
+        del lu
+        self.points.append(_Point(complex(sigma), float(radius), conditioning))
+        return self._extend(np.column_stack(primal + [x for q in duals for x in q]))
+
+    def _moments(self, lu: ScaledLU, T0: sp.spmatrix, c: np.ndarray, b: list[np.ndarray]
+                 ) -> list[np.ndarray]:
+        """Taylor moments x_m = T0^-1 (b_m - sum_i T_i x_(m-i)) (module docstring, step 2),
+        each solve refined once (on the 64 x 64 flexible panel the reduced outputs then agree
+        with a direct solve refined three times to 3.4e-9, closer than an unrefined direct
+        solve does, 7.5e-9)."""
+        xs: list[np.ndarray] = []
+        for m in range(len(b)):
+            rhs = b[m]
+            for i in range(1, m + 1):
+                rhs = rhs - sum(ck[i] * (Ak @ xs[m - i])
+                                for ck, Ak in zip(c, self.A, strict=True) if ck[i] != 0)
+            x = lu.solve(rhs)
+            xs.append(x + lu.solve(rhs - T0 @ x))  # one step of iterative refinement
+        return xs
+
+    def _extend(self, X: np.ndarray) -> int:
+        """Orthonormalize the columns of X against V and each other (twice), keep those
+        with a new direction; update the products."""
+        added = []
+        for x in X.T:
+            nrm0 = np.linalg.norm(x)
+            if nrm0 == 0:
+                continue
+            v = x / nrm0
+            for _ in range(2):
+                for W in (self.V, *([np.column_stack(added)] if added else [])):
+                    v = v - W @ (W.conj().T @ v)
+            nrm = np.linalg.norm(v)
+            if nrm > 1e-10:
+                added.append(v / nrm)
+        if not added:
+            return 0
+        Vn = np.column_stack(added)
+        self.V = np.hstack([self.V, Vn])
+        self.AV = [np.hstack([W, Ak @ Vn]) for W, Ak in zip(self.AV, self.A, strict=True)]
+        return Vn.shape[1]
+
+    def reduced(self) -> tuple[list[np.ndarray], list[np.ndarray]]:
+        """``[W^H A_k V]`` and ``[W^H b_j]`` with the test basis W: ``conj(V)`` for a
+        complex-symmetric operator (``V^T A V``: symmetric reduced matrices, and the reduced
+        dual problem is the primal one), else V (Galerkin)."""
+        if self._reduced is None or self._reduced[0] != self.size:  # once per basis
+            Wh = self.V.T if self.operator.symmetric else self.V.conj().T
+            self._reduced = (self.size, [Wh @ W for W in self.AV], [Wh @ b for b in self.b])
+        return self._reduced[1], self._reduced[2]
+
+    def coefficients(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``f_k(omega_i)`` (n_f x terms) and ``g_j(omega_i)`` (n_f x right-hand sides)."""
+        f = np.column_stack([evaluate(t.coefficient, omega) for t in self.operator.terms])
+        g = np.column_stack([evaluate(gj, omega) for gj in self.rhs.coefficients])
+        return f, g
+
+    def residual_factor(self) -> np.ndarray:
+        """R of the thin QR of ``S = [A_1 V, ..., A_K V, b_1, ..., b_J, l~_1, ...]``: for any
+        combination ``S c`` of those columns, ``|S c| = |R c|`` (the residual norms of every
+        frequency without n-sized products; as accurate as forming them). ``S`` itself when
+        it has at least as many columns as rows (a small model with a large basis)."""
+        if self._rq is None or self._rq[0] != self.size:  # computed once per basis
+            S = np.hstack([*self.AV, np.column_stack(self.b), self.duals.astype(complex)])
+            # with more columns than rows the factor would be no smaller than S itself
+            self._rq = (self.size, np.linalg.qr(S, mode="r") if S.shape[1] < S.shape[0] else S)
+        return self._rq[1]
+
+    def solve(self, omega: np.ndarray):
+        """Reduced solutions ``z`` (r x n_f), the coefficients, the reduced matrices
+        (n_f x r x r), ``|A_r^-1|_2`` and the reduced right-hand sides (n_f x r) at every
+        omega."""
+        Ar, br = self.reduced()
+        f, g = self.coefficients(omega)
+        M = np.einsum("fk,kij->fij", f, np.array(Ar))
+        rhs = np.einsum("fj,ji->fi", g, np.array(br))
+        Z = np.linalg.solve(M, rhs[..., None])[..., 0].T  # (r, n_f)
+        inv_norm = 1.0 / np.linalg.svd(M, compute_uv=False)[:, -1]
+        return Z, f, g, M, inv_norm, rhs
+
+
+#: Angular frequencies (rad/s) at which two right-hand sides' coefficients are compared.
+_PROBE_OMEGA = (1.0, 37.0, 1234.5)
+
+
+def _same_rhs(a: SplitVector, b: SplitVector) -> bool:
+    return (len(a.vectors) == len(b.vectors)
+            and all(np.array_equal(x, y) for x, y in zip(a.vectors, b.vectors, strict=True))
+            and all(np.allclose(evaluate(f, np.array(_PROBE_OMEGA)),
+                                evaluate(g, np.array(_PROBE_OMEGA)), rtol=1e-14, atol=0)
+                    for f, g in zip(a.coefficients, b.coefficients, strict=True)))
+
+
+def _same_outputs(a: sp.spmatrix | None, b: sp.spmatrix | None) -> bool:
+    if a is None or b is None:
+        return a is None and b is None
+    return a.shape == b.shape and (a != b).nnz == 0
+
+
+class ReducedModel:
+    """The reduced model of one operator, right-hand side and set of outputs, kept between
+    sweeps: pass the same object to every :func:`reduced_sweep` of a sequence (e.g. the
+    batches of an adaptive frequency sampling), and each sweep starts from the basis the
+    earlier ones built, adding expansion points only where its frequencies need them.
+
+    A sweep with another operator, right-hand side or outputs starts a new basis in it (the
+    object is a cache: it never changes a result beyond the tolerance).
+
+    Attributes
+    ----------
+    basis : ReducedBasis or None
+        The basis so far.
+    factorizations : int
+        Expansion points added over all sweeps.
+    """
+
+    def __init__(self) -> None:
+        self.basis: ReducedBasis | None = None
+        self.outputs: sp.spmatrix | None = None
+        self.factorizations = 0
+
+    def basis_for(self, operator: SplitOperator, rhs: SplitVector, L: sp.spmatrix | None,
+                  make) -> ReducedBasis:
+        """The kept basis if it was built for ``operator``, ``rhs`` and outputs ``L``, else a
+        new one from ``make()``."""
+        b = self.basis
+        if b is None or b.operator is not operator or not _same_rhs(b.rhs, rhs) \
+                or not _same_outputs(self.outputs, L):
+            self.basis, self.outputs = make(), L
+        return self.basis
