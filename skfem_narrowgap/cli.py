@@ -232,9 +232,9 @@ def _add_reproduce_command(sub) -> None:
     rep.add_argument("--n-sweep", type=int, default=30, metavar="N",
                      help="gap widths in the model curves of figures 5, 6, 8, 9 (default 30)")
     rep.add_argument("--workers", type=int, default=None, choices=(1, 2), metavar="{1,2}",
-                     help="processes: 2 runs the sweeps (Table III, the flexible panel, the "
-                          "model curves) on a worker process while this one computes the "
-                          "tables, the same numbers (default 2 on two cores or more, else 1)")
+                     help="processes: 2 runs the sweeps (the flexible panel, the model "
+                          "curves) on a worker process while this one computes the tables, "
+                          "the same numbers (default 2 on two cores or more, else 1)")
     rep.set_defaults(func=_reproduce)
 
 

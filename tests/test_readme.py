@@ -24,7 +24,7 @@ README = Path(__file__).resolve().parents[1] / "README.md"
 
 H0_MM, F_MEASURED, XI_MEASURED = TABLE_I[-1]  # Table I, 3 mm: 3.223 Hz, 44.1 %
 # The model's phase resonance lies 8-13 % above the measured one of Table I at every gap
-# (tests/test_experiments.py, the documented model-vs-experiment difference).
+# (tests/paper/test_experiments.py, the documented model-vs-experiment difference).
 F_OFFSET = (0.08, 0.13)
 
 
@@ -86,7 +86,7 @@ def test_rigid_panel_script_phase_resonance():
 
 def test_rigid_panel_script_damping_ratio():
     """Printed damping ratio: within a factor two of the measured 44.1 % (Table I, 3 mm; the
-    bound of the model against every measured gap up to 35 mm, tests/test_experiments.py) and
+    bound of the model against every measured gap up to 35 mm, tests/paper/test_experiments.py) and
     below critical ("For a gap of 3 mm the damping is almost critical", section 3.1)."""
     xi = rigid_line2()[0]
     assert XI_MEASURED / 2 < xi + 0.05 and xi - 0.05 < 2 * XI_MEASURED

@@ -97,7 +97,7 @@ def run(out: str | os.PathLike = "reproduction",
         Write into ``out`` although it holds files that no reproduction wrote: those are
         kept, files of the output names replaced.
     workers : int, optional
-        Processes: 1, or 2 (the sweeps, stages 3-6, on a worker process of the study
+        Processes: 1, or 2 (the sweeps, stages 4-6, on a worker process of the study
         layer while this one computes the tables; the same numbers); default 2 on a machine
         with two cores or more (:func:`~skfem_narrowgap.paper.stages.compute`).
 

@@ -23,10 +23,13 @@ and a re-run of the same study into the same directory computes only what is mis
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
 import pickle
+import threading
 import time
 import traceback
+import weakref
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
 from contextlib import contextmanager
@@ -149,11 +152,38 @@ class Study:
         return run_study(self, out, **kwargs)
 
 
+class _SpawnPool(ProcessPoolExecutor):
+    """A pool of spawned processes whose futures cancelled by ``shutdown(wait=True,
+    cancel_futures=True)`` are reported to whoever waits for them (``as_completed`` in
+    another thread's :func:`run_study`): ``Future.cancel`` alone does not wake the waiters,
+    which would then wait for ever."""
+
+    def __init__(self, workers: int) -> None:
+        super().__init__(max_workers=workers, mp_context=multiprocessing.get_context("spawn"))
+        self._futures: weakref.WeakSet = weakref.WeakSet()
+        self._futures_lock = threading.Lock()  # a submission is recorded before the wake-up
+
+    def submit(self, fn, /, *args, **kwargs):
+        with self._futures_lock:
+            future = super().submit(fn, *args, **kwargs)
+            self._futures.add(future)
+        return future
+
+    def shutdown(self, wait: bool = True, *, cancel_futures: bool = False) -> None:
+        super().shutdown(wait=wait, cancel_futures=cancel_futures)
+        with self._futures_lock:
+            for future in list(self._futures):
+                if future.cancelled():
+                    # the executor's part: a future cancelled and not yet notified wakes
+                    # its waiters (RuntimeError: it was, when it left the queue)
+                    with contextlib.suppress(RuntimeError):
+                        future.set_running_or_notify_cancel()
+
+
 def _spawn_pool(workers) -> ProcessPoolExecutor:
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer >= 1 (local processes), got {workers!r}")
-    return ProcessPoolExecutor(max_workers=workers,
-                               mp_context=multiprocessing.get_context("spawn"))
+    return _SpawnPool(workers)
 
 
 @contextmanager
@@ -163,8 +193,9 @@ def process_pool(workers: int) -> Iterator[ProcessPoolExecutor]:
     (or ``pool.submit(fn, ...)`` for other work), the processes started once.
 
     On leaving the ``with`` block, normally or by an exception (Ctrl-C included), the pool is
-    shut down: the tasks not started are cancelled (a study running on it reports them as
-    failed points), the running ones are waited for.
+    shut down: the tasks not started are cancelled (a study running on it, e.g. from another
+    thread, then reports them as failed points, ``CancelledError``, and returns), the running
+    ones are waited for.
 
     Parameters
     ----------

@@ -395,3 +395,23 @@ def test_on_point_sees_each_point_computed_in_the_run(tmp_path):
     run_study(Study(no_model, grid(h0_m=[1e-3]), RigidResponse()),
               on_point=lambda i, r: failed.append((i, r["status"], r["error_type"])))
     assert failed == [(0, "failed", "AttributeError")]
+
+
+def test_leaving_the_pool_ends_a_study_running_in_another_thread():
+    """A study running on a ``process_pool`` from another thread when the block is left (an
+    error, Ctrl-C): its points not started are cancelled and reported as failed
+    (``CancelledError``), and it returns instead of waiting for them for ever."""
+    import threading
+    from concurrent.futures import ThreadPoolExecutor
+
+    study = Study(build_rigid, grid(h0_m=list(np.linspace(3e-3, 50e-3, 60))), RigidResponse())
+    first = threading.Event()
+    with ThreadPoolExecutor(1) as thread:
+        with process_pool(1) as pool:
+            running = thread.submit(run_study, study, executor=pool,
+                                    on_point=lambda i, r: first.set())
+            assert first.wait(timeout=120)
+        result = running.result(timeout=120)
+    done = [r for r in result.records if r["status"] == "done"]
+    assert 1 <= len(done) < 60
+    assert {f["error_type"] for f in result.failures} == {"CancelledError"}

@@ -289,9 +289,9 @@ def submitted(monkeypatch):
 
 def test_the_worker_process_gives_the_same_numbers_and_report_every_stage(computed,
                                                                            submitted):
-    """workers=2 (the sweeps on a worker process of the study layer: Table III, and every
-    point of the studies through the pool) against the serial run of the module: every
-    number equal, the keys in the same order; every stage reported."""
+    """workers=2 (the sweeps on a worker process of the study layer: every point of their
+    studies through its pool) against the serial run of the module: every number equal, the
+    keys in the same order; every stage reported."""
     messages = []
     parallel = reproduce.compute(4, messages.append, workers=2)
     serial = computed[1]
@@ -299,7 +299,7 @@ def test_the_worker_process_gives_the_same_numbers_and_report_every_stage(comput
     stages_seen = sorted(int(m.split("/")[0].removeprefix("stage ")) for m in messages
                          if m.startswith("stage "))
     assert stages_seen == [1, 2, 3, 4, 5, 6]  # the 7th, the writing, is run()'s
-    assert sorted(submitted) == ["run_point"] * sum(STUDIES.values()) + ["table3"]
+    assert submitted == ["run_point"] * sum(STUDIES.values())
     assert any(m.startswith("mesh convergence: n = 32 done (2/2)") for m in messages)
 
 
