@@ -72,16 +72,22 @@ def test_layer_imports_only_what_it_may(layer):
     assert not bad, f"{layer} may import only {sorted(ALLOWED[layer])}: {bad}"
 
 
-def _readme_layers() -> dict[str, set[str]]:
-    """The README's Layout table: ``{layer: the package layers it may import}``."""
-    readme = PACKAGE.parent / "README.md"
-    out = {}
-    for line in readme.read_text().splitlines():
+def _readme_rows() -> list[tuple[str, set[str]]]:
+    """The README's Layout table: (path cell, the names in its "may import" cell) per row."""
+    rows = []
+    for line in (PACKAGE.parent / "README.md").read_text().splitlines():
         cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 3 and cells[0].startswith("`skfem_narrowgap/") and \
-                cells[0].endswith("/`") and cells[0].count("/") == 2:
-            layer = cells[0].strip("`").split("/")[1]
-            out[layer] = {c.strip() for c in cells[2].split(",")} & set(ALLOWED)
+        if len(cells) == 3 and cells[0].startswith("`skfem_narrowgap/"):
+            rows.append((cells[0], {c.strip() for c in cells[2].split(",") if c.strip()}))
+    return rows
+
+
+def _readme_layers() -> dict[str, set[str]]:
+    """The README's rows of layers: ``{layer: the package layers it may import}``."""
+    out = {}
+    for path, allowed in _readme_rows():
+        if path.endswith("/`") and path.count("/") == 2:
+            out[path.strip("`").split("/")[1]] = allowed & set(ALLOWED)
     return out
 
 
@@ -113,14 +119,10 @@ def test_fe_parts_import_only_what_they_may():
 
 def _readme_fe_parts() -> dict[str, set[str]]:
     """The README's rows of ``fe``'s parts: ``{part: the parts of fe it may import}``."""
-    readme = PACKAGE.parent / "README.md"
     out = {}
-    for line in readme.read_text().splitlines():
-        cells = [c.strip() for c in line.strip().strip("|").split("|")]
-        if len(cells) == 3 and cells[0].startswith("`skfem_narrowgap/fe/") and \
-                cells[0] != "`skfem_narrowgap/fe/`":
-            allowed = {c.strip() for c in cells[2].split(",") if c.strip()}
-            for name in cells[0].split(","):
+    for path, allowed in _readme_rows():
+        if path.startswith("`skfem_narrowgap/fe/") and path != "`skfem_narrowgap/fe/`":
+            for name in path.split(","):
                 name = name.strip().strip("`").removeprefix("skfem_narrowgap/fe/")
                 out[name.removesuffix("/").removesuffix(".py")] = allowed
     return out
@@ -130,9 +132,9 @@ def test_readme_layout_agrees_with_the_parts_of_fe():
     assert _readme_fe_parts() == FE_PARTS
 
 
-def _graph() -> dict[str, set[str]]:
+def _graph(typing: bool = False) -> dict[str, set[str]]:
     """The package's import graph, module -> the package modules it imports at run time
-    (function-level imports included, ``if TYPE_CHECKING:`` blocks left out)."""
+    (function-level imports included; ``if TYPE_CHECKING:`` blocks with ``typing``)."""
     root = PACKAGE.parent
     mods = {}
     for p in PACKAGE.rglob("*.py"):
@@ -141,9 +143,9 @@ def _graph() -> dict[str, set[str]]:
     graph = {}
     for name, p in mods.items():
         tree = ast.parse(p.read_text())
-        typing_only = {id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
-                       and getattr(node.test, "id", None) == "TYPE_CHECKING"
-                       for n in ast.walk(node)}
+        typing_only = set() if typing else {
+            id(n) for node in ast.walk(tree) if isinstance(node, ast.If)
+            and getattr(node.test, "id", None) == "TYPE_CHECKING" for n in ast.walk(node)}
         here = name.split(".") if p.name == "__init__.py" else name.split(".")[:-1]
         out = set()
         for node in ast.walk(tree):
@@ -160,10 +162,11 @@ def _graph() -> dict[str, set[str]]:
     return graph
 
 
-def test_no_import_circles():
+@pytest.mark.parametrize("typing", [False, True], ids=["run time", "with type-only imports"])
+def test_no_import_circles(typing):
     """No module imports, directly or through others, a module that imports it (package
-    __init__ files, which gather their modules' names, aside)."""
-    graph = _graph()
+    __init__ files, which gather their modules' names, aside), not even for type hints."""
+    graph = _graph(typing)
     inits = {m for m in graph if (PACKAGE.parent / m.replace(".", "/") / "__init__.py").exists()}
     circles = []
     for start in graph:

@@ -6,17 +6,22 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import Protocol
 
 import numpy as np
 
 from .store import ResultStore
 from .table import StudyTable
 
-if TYPE_CHECKING:
-    from .run import Study
-
 __all__ = ["StudyResult", "StudyError"]
+
+
+class DescribedStudy(Protocol):
+    """What a result needs of its :class:`~skfem_narrowgap.study.run.Study`: its name and
+    the names of its parameters (the table's columns)."""
+
+    name: str
+    parameter_names: list[str]
 
 
 class StudyError(RuntimeError):
@@ -30,6 +35,7 @@ class StudyResult:
     Attributes
     ----------
     study : Study
+        The study that was run (:class:`~skfem_narrowgap.study.run.Study`).
     directory : pathlib.Path or None
         The results directory (None for a run without ``out``).
     records : list of dict
@@ -43,7 +49,7 @@ class StudyResult:
         Wall time of the run, s.
     """
 
-    study: Study
+    study: DescribedStudy
     directory: Path | None
     records: list[dict]
     computed: int
