@@ -25,7 +25,7 @@ ALLOWED = {
     "study": {"physics", "reference", "solvers", "fe", "structures", "coupled", "io"},
     "launch": {"physics", "solvers", "fe", "structures", "coupled", "io"},
 }
-SHARED = {"_checks", "tables"}
+SHARED = {"_checks", "_copying", "tables"}
 
 #: the parts of ``fe`` (its folders and top modules) -> the parts of ``fe`` each may import
 FE_PARTS = {
@@ -186,5 +186,5 @@ def test_no_import_circles(typing):
 
 def test_shared_leaves_import_nothing_of_the_package():
     graph = _graph()
-    for leaf in ("skfem_narrowgap.tables", "skfem_narrowgap._checks"):
+    for leaf in ("skfem_narrowgap.tables", "skfem_narrowgap._checks", "skfem_narrowgap._copying"):
         assert graph[leaf] == set(), (leaf, graph[leaf])
