@@ -1,0 +1,78 @@
+"""Launch analyses of the stowed wing: GEVS random vibration in LU units, against the goal.
+
+The wing of ``docs/examples/stowed_wing.py``: three flexible panels of section 4.4 (BFS
+elements) stacked 5 mm apart against the wall, held at their four corners by rigid
+hold-downs, loss factor 0.02, the paper's air in the three gaps. ``random_vibration`` under the
+GEVS component qualification spectrum, the displacement at the centre of each panel, every
+RMS to ``--tol``. The yardstick (one LU unit) is a single-threaded symmetric-scaled SuperLU of
+the same coupled operator at 10 Hz, timed in the same process (the machines are shared and
+noisy).
+
+Usage: ``python benchmarks/launch_speed.py [--n 12] [--tol 1e-3]``. Prints the unknowns, the
+LU unit, the wall time, the time in LU units against the goal (<= 100 LU units), the
+frequencies sampled and the RMS values.
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+import warnings
+
+import numpy as np
+from threadpoolctl import threadpool_limits
+
+from skfem_narrowgap import GapFE, HoldDowns, PanelStack, Plate, rectangle_mesh
+from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
+from skfem_narrowgap.launch.vibration import random_vibration
+from skfem_narrowgap.paper.flexible_panel import panel_material
+from skfem_narrowgap.solvers.linalg import ScaledLU
+
+LX, LY = 0.8375, 0.625  # half-lengths of a panel, m
+H0 = 5e-3  # every gap, m
+GOAL_LU = 100.0
+
+
+def wing(n: int) -> PanelStack:
+    """The three-panel wing on n x n meshes."""
+    mesh = rectangle_mesh(LX, LY, n, n)
+    panels = [Plate(mesh, panel_material()) for _ in range(3)]
+    corners = [(-LX, -LY), (LX, -LY), (LX, LY), (-LX, LY)]
+    return PanelStack(panels, None, [GapFE(mesh, h0=H0) for _ in range(3)],
+                      hold_downs=HoldDowns(corners), loss_factor=0.02)
+
+
+def lu_unit(system: PanelStack, repeats: int = 5) -> float:
+    A = system.operator.matrix(2 * np.pi * 10.0).tocsc()
+    with threadpool_limits(1):
+        times = []
+        for _ in range(repeats):
+            t = time.perf_counter()
+            ScaledLU(A)
+            times.append(time.perf_counter() - t)
+    return min(times)
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("--n", type=int, default=12, help="elements per side of each panel")
+    ap.add_argument("--tol", type=float, default=1e-3, help="relative accuracy of every RMS")
+    args = ap.parse_args(argv)
+    system = wing(args.n)
+    unit = lu_unit(system)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="reduced frequency")
+        t = time.perf_counter()
+        r = random_vibration(system, GEVS_COMPONENT_QUALIFICATION, points=[(0.0, 0.0)],
+                             tol=args.tol)
+        seconds = time.perf_counter() - t
+    print(f"stowed wing, 3 panels {args.n} x {args.n} (BFS): {system.n} unknowns; "
+          f"LU unit {unit * 1e3:.1f} ms")
+    print(f"GEVS random vibration to {args.tol:g}: {seconds:.1f} s = {seconds / unit:.0f} LU "
+          f"units (goal <= {GOAL_LU:.0f}); {r.samples} frequencies")
+    for name in ("w 0", "w 1", "w 2"):
+        print(f"  RMS {name} at the centre: {r.rms[name][0]:.5e} m")
+
+
+if __name__ == "__main__":
+    main()
