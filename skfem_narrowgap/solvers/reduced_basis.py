@@ -252,3 +252,8 @@ class ReducedModel:
                 or not _same_outputs(self.outputs, L):
             self.basis, self.outputs = make(), L
         return self.basis
+
+    def restart(self, make) -> ReducedBasis:
+        """Replace the kept basis by ``make()`` (same operator, right-hand side and outputs)."""
+        self.basis = make()
+        return self.basis

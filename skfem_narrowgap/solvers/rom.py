@@ -167,7 +167,9 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
     keep_states : bool
         Keep every solution (n_f x n complex).
     max_points : int
-        Most expansion points (factorizations) before the rest is solved directly.
+        Most expansion points (factorizations) of a basis before the rest is solved directly;
+        a kept basis (``reduced_model``) that is full and does not serve these frequencies
+        is replaced by a new one for them.
     moments : int
         Taylor moments per expansion point.
     progress : None, bool or callable
@@ -202,10 +204,15 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         added = 0
         if basis.points:  # a kept basis: new points only where these frequencies need them
             Z, est = estimate(basis, om)
+            if np.max(est) > tol and len(basis.points) >= max_points:
+                # full, and not enough here: a new basis for these frequencies (a kept basis
+                # growing past max_points would make every later estimate dearer, O(r^3))
+                basis = holder.restart(lambda: _new_basis(operator, om, b_of, L))
+                d, est = basis.d, np.array([np.inf])
         else:
             est = np.array([np.inf])
         sigma = float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])
-        while np.max(est) > tol and added < max_points:
+        while np.max(est) > tol and len(basis.points) < max_points:
             if basis.points:
                 worst = int(np.argmax(est))
                 if any(abs(p.sigma - om[worst]) <= 1e-12 * om[worst] for p in basis.points):
