@@ -11,7 +11,6 @@ point goes through the executor given.
 """
 
 import math
-from concurrent.futures import Executor, Future
 
 import numpy as np
 import pytest
@@ -187,27 +186,14 @@ def test_inviscid_incompressible_added_inertia_of_the_rotating_panel():
     assert p.added_mass(2 * math.pi * 0.01) == pytest.approx(expected, rel=2e-5)
 
 
-class Recording(Executor):
-    """An executor that runs each submitted call at once, here, and keeps its arguments."""
-
-    def __init__(self):
-        self.calls = []
-
-    def submit(self, fn, /, *args, **kwargs):
-        self.calls.append(args)
-        future = Future()
-        future.set_result(fn(*args, **kwargs))
-        return future
-
-
 @pytest.mark.parametrize("kind", ["translating", "rotating"])
-def test_gap_sweep_points_equal_direct_calls_and_go_through_the_executor(kind):
+def test_gap_sweep_points_equal_direct_calls_and_go_through_the_executor(kind, recording):
     """The model curves (figures 5, 6, 8, 9) at three gap widths, one of them overdamped for
     the rotating panel (2.5 mm: no eigenvalue entries): every entry is the direct call's
     number, and each gap width is one point of the viscous study and one of the inviscid one,
     submitted to the executor."""
     h0 = [2.5e-3, 10e-3, 60e-3]
-    pool = Recording()
+    pool = recording()
     curves = gap_sweep(kind, np.array(h0), executor=pool)
     assert [(c[2]["h0_m"], c[2]["model"]) for c in pool.calls] == (
         [(h, "viscothermal") for h in h0] + [(h, "inviscid") for h in h0])

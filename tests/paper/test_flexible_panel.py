@@ -18,7 +18,6 @@ Time dependence exp(i omega t), SI units.
 """
 
 import re
-from concurrent.futures import Executor, Future
 from functools import cache
 
 import numpy as np
@@ -233,27 +232,14 @@ def test_bad_input_raises_a_clear_error(call, error, match):
         call()
 
 
-class Recording(Executor):
-    """An executor that runs each submitted call at once, here, and keeps its arguments."""
-
-    def __init__(self):
-        self.calls = []
-
-    def submit(self, fn, /, *args, **kwargs):
-        self.calls.append(args)
-        future = Future()
-        future.set_result(fn(*args, **kwargs))
-        return future
-
-
-def test_a_sweep_runs_its_points_on_the_executor_given():
+def test_a_sweep_runs_its_points_on_the_executor_given(recording):
     """Every point of the mesh refinement and of the ascent is submitted to the executor (the
     study's run_point with the point's parameters), and the rows are its results."""
-    pool = Recording()
+    pool = recording()
     rows = mesh_refinement((10,), (4, 8), executor=pool)
     assert [(c[2]["n_elements"], c[2]["h0_m"]) for c in pool.calls] == [(4, 10e-3), (8, 10e-3)]
     assert rows[1]["f1_hz"] == first_mode(panel_system(10e-3, 8))["f1_hz"]
-    pool = Recording()
+    pool = recording()
     ascent = ascent_pressure_sweep((101325.0, 300.0), n_elements=4, executor=pool)
     assert [c[2]["pressure_pa"] for c in pool.calls] == [101325.0, 300.0]
     assert ascent_pressure_study().points[-1]["pressure_pa"] == ASCENT_PRESSURES_PA[-1]
