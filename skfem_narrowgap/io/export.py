@@ -22,7 +22,16 @@ and :func:`write_response` names files ``<prefix>_plate.<fmt>`` (``_upper``/``_l
 plates; ``_plate_i`` and ``_gap_j`` for a stack) and ``<prefix>_gap.<fmt>``, or, for an
 existing directory, ``<prefix>/plate.<fmt>`` and ``<prefix>/gap.<fmt>``; a prefix ending in
 the format's suffix loses it (``"b.vtu"`` ->
-``b_plate.vtu``, not ``b.vtu_plate.vtu``).
+``b_plate.vtu``, not ``b.vtu_plate.vtu``). Missing folders on the way to a file are created
+(``write_modes("out/L_modes", ...)`` creates ``out/``).
+
+Mode files: :func:`write_modes` numbers the modes from 0, as ``print(modes)``,
+:meth:`~skfem_narrowgap.coupled.modes_result.CoupledModes.select` and
+:meth:`~skfem_narrowgap.coupled.modes_result.CoupledModes.to_csv` do (``mode_0``, ``mode_1``,
+...), and a VTU mode file carries each mode's numbers as VTK field data (one value per mode,
+in ParaView's *Information* panel): ``frequency_hz``, ``damped_frequency_hz`` (Hz),
+``damping_ratio`` (dimensionless, not %), ``added_mass_kg`` (kg) and ``vacuum_frequency_hz``
+(Hz).
 """
 
 from __future__ import annotations
@@ -31,6 +40,7 @@ import os
 from collections.abc import Mapping, Sequence
 from os import PathLike
 from pathlib import Path
+from xml.sax.saxutils import quoteattr
 
 import meshio
 import numpy as np
@@ -130,6 +140,44 @@ def _path(path, suffixes: Sequence[str], default_name: str) -> Path:
     return p
 
 
+def _create_folder(path: Path) -> Path:
+    """Create the folder ``path`` will be written in (and its parents), if missing; a file
+    where a folder is needed is an error naming both."""
+    folder = path.parent
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except (FileExistsError, NotADirectoryError):
+        raise ValueError(f"cannot write {str(path)!r}: a part of its folder {str(folder)!r} is "
+                         "a file, not a folder") from None
+    return path
+
+
+def _write_vtu(path: Path, mesh: skfem.Mesh, point_data: Mapping[str, np.ndarray],
+               field_data: Mapping[str, np.ndarray] | None = None) -> Path:
+    """Write a ``.vtu`` file of the vertex fields ``point_data`` and, as VTK ``FieldData``
+    (values that belong to the whole data set, one value per mode), ``field_data``.
+
+    meshio's VTU writer drops ``field_data``; the ``<FieldData>`` element (ASCII, full
+    precision) is put in the file after it, where VTK, ParaView and ``meshio.read`` read it.
+    """
+    points, cells = _cells(mesh)
+    meshio.write(_create_folder(path), meshio.Mesh(points, cells, point_data=point_data))
+    if field_data:
+        arrays = []
+        for name, values in field_data.items():
+            v = np.atleast_1d(np.asarray(values, dtype=float))
+            text = " ".join(repr(float(x)) for x in v)
+            arrays.append(f'<DataArray type="Float64" Name={quoteattr(name)} '
+                          f'NumberOfTuples="{v.size}" format="ascii">{text}</DataArray>')
+        xml = path.read_text()
+        tag = "<UnstructuredGrid>"
+        if xml.count(tag) != 1:  # meshio writes exactly one
+            raise RuntimeError(f"unexpected VTU layout in {str(path)!r}: no single {tag}")
+        path.write_text(xml.replace(tag, f"{tag}\n<FieldData>\n" + "\n".join(arrays)
+                                    + "\n</FieldData>", 1))
+    return path
+
+
 def write_fields(path: str | PathLike, mesh: skfem.Mesh, fields: Mapping[str, np.ndarray],
                  *, vector: bool = False) -> Path:
     """Write vertex fields (real or complex, one value per vertex) on ``mesh``.
@@ -153,10 +201,10 @@ def write_fields(path: str | PathLike, mesh: skfem.Mesh, fields: Mapping[str, np
         The file written.
     """
     p = _path(path, (".vtu", ".xdmf"), "fields")
-    points, cells = _cells(mesh)
+    _cells(mesh)  # the mesh type first: a MeshTri1 or MeshQuad1
     data = _point_data(mesh, fields, vector)
     if p.suffix.lower() == ".vtu":
-        meshio.write(p, meshio.Mesh(points, cells, point_data=data))
+        _write_vtu(p, mesh, data)
     else:
         write_series(p, mesh, [(0.0, fields)], vector=vector)
     return p
@@ -176,7 +224,7 @@ def write_series(path: str | PathLike, mesh: skfem.Mesh,
     if not steps:
         raise ValueError("steps must hold at least one (time, fields) pair")
     points, cells = _cells(mesh)
-    with TimeSeriesWriter(p, data_format="XML") as writer:
+    with TimeSeriesWriter(_create_folder(p), data_format="XML") as writer:
         writer.write_points_cells(points, cells)
         for t, fields in steps:
             writer.write_data(float(t), point_data=_point_data(mesh, fields, vector))
@@ -283,14 +331,19 @@ def write_modes(prefix: str | PathLike, system: CoupledSystem, modes: CoupledMod
     ``<prefix>/plate.<fmt>`` and ``<prefix>/gap.<fmt>``, and a prefix ending in ``.<fmt>``
     loses it (``"m.vtu"`` -> ``m_plate.vtu``; the other format's suffix is an error).
 
-    ``vtu``: one file per mesh with the fields ``mode_1``, ``mode_2``, ... in the order of
-    ``modes`` (w in m at unit mean-square displacement; pressure in Pa per unit RMS
-    displacement). ``xdmf``: a series whose steps hold one mode each as ``mode``, the step's
-    "time" being the mode's frequency ``|omega| / 2 pi`` in Hz. One mode alone:
+    ``vtu``: one file per mesh with the fields ``mode_0``, ``mode_1``, ... in the order of
+    ``modes`` and numbered as ``print(modes)`` numbers them (w in m at unit mean-square
+    displacement; pressure in Pa per unit RMS displacement), and each mode's
+    ``frequency_hz``, ``damped_frequency_hz``, ``damping_ratio`` (not %), ``added_mass_kg``
+    and ``vacuum_frequency_hz`` as field data (arrays over the modes,
+    ``meshio.read(file).field_data``; ParaView's *Information* panel). ``xdmf``: a series
+    whose steps hold one mode each as ``mode``, the step's "time" being the mode's frequency
+    ``|omega| / 2 pi`` in Hz. One mode alone:
     ``write_modes(prefix, system, modes.select([k]))``.
 
     ``modes.panel_fingerprint``, when set, must be ``system.fingerprint`` (``ValueError``
-    otherwise: the shapes belong to another panel).
+    otherwise: the shapes belong to another panel). Missing folders of ``prefix`` are
+    created.
     """
     if not isinstance(modes, CoupledModes):
         raise TypeError(f"modes must be CoupledModes, got {type(modes).__name__}")
@@ -303,12 +356,14 @@ def write_modes(prefix: str | PathLike, system: CoupledSystem, modes: CoupledMod
     targets += [(pth, g.mesh, vertex_values(g.basis, sh), False) for pth, g, sh in
                 zip(gap_paths, system.gaps, system.split_pressure(modes.pressure_shapes),
                     strict=True)]
+    numbers = {"frequency_hz": modes.frequency_hz,
+               "damped_frequency_hz": modes.damped_frequency_hz,
+               "damping_ratio": modes.damping_ratio, "added_mass_kg": modes.added_mass,
+               "vacuum_frequency_hz": modes.vacuum_frequency_hz}
     for pth, mesh, vals, vec in targets:
         if fmt == "vtu":
-            points, cells = _cells(mesh)
-            data = _point_data(mesh, {f"mode_{j + 1}": vals[:, j] for j in range(len(modes))},
-                               vec)
-            meshio.write(pth, meshio.Mesh(points, cells, point_data=data))
+            data = _point_data(mesh, {f"mode_{j}": vals[:, j] for j in range(len(modes))}, vec)
+            _write_vtu(pth, mesh, data, numbers)
         else:
             write_series(pth, mesh, [(modes.frequency_hz[j], {"mode": vals[:, j]})
                                      for j in range(len(modes))], vector=vec)

@@ -284,7 +284,7 @@ def test_stack_export_writes_one_file_per_plate_and_gap(tmp_path, panel_material
     gap1 = meshio.read(files[3])
     P1 = stack.split_pressure(m.pressure_shapes)[1]
     vertex = gaps[1].basis.get_dofs(nodes=np.arange(mesh.nvertices)).nodal["u"]
-    assert np.allclose(gap1.point_data["mode_1_re"], P1[vertex, 0].real, rtol=1e-12, atol=0)
+    assert np.allclose(gap1.point_data["mode_0_re"], P1[vertex, 0].real, rtol=1e-12, atol=0)
     r = stack.harmonic_response([5.0, 6.0], OuterPressure(1.0, plate=1))
     out = write_response(tmp_path / "sweep", stack, r)
     assert [f.name for f in out] == ["sweep_plate_0.xdmf", "sweep_plate_1.xdmf",

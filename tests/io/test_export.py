@@ -146,8 +146,27 @@ def test_write_modes_vtu_and_xdmf(tmp_path, paper_panel):
     assert [q.name for q in paths] == ["m_plate.vtu", "m_gap.vtu"]
     mp, mg = meshio.read(paths[0]), meshio.read(paths[1])
     for j in range(2):
-        check_complex(mp.point_data, f"mode_{j + 1}", w[:, j], vector=True, tol=1e-12)
-        check_complex(mg.point_data, f"mode_{j + 1}", p[:, j], tol=1e-12)
+        check_complex(mp.point_data, f"mode_{j}", w[:, j], vector=True, tol=1e-12)
+        check_complex(mg.point_data, f"mode_{j}", p[:, j], tol=1e-12)
+    # the modes are numbered as print(modes) numbers them (its first column)
+    printed = [int(line.split()[0]) for line in repr(modes).splitlines()[2:]]
+    assert printed == [0, 1]
+    assert sorted(k for k in mp.point_data if k.endswith("_re")) == [f"mode_{j}_re"
+                                                                      for j in printed]
+    # each file says each mode's frequency, damping and added mass (VTK field data)
+    for m in (mp, mg):
+        assert sorted(m.field_data) == ["added_mass_kg", "damped_frequency_hz",
+                                        "damping_ratio", "frequency_hz",
+                                        "vacuum_frequency_hz"]
+        np.testing.assert_allclose(m.field_data["frequency_hz"], np.abs(modes.omega) / 2 / np.pi,
+                                   rtol=1e-15)
+        np.testing.assert_allclose(m.field_data["damping_ratio"],
+                                   modes.omega.imag / np.abs(modes.omega), rtol=1e-15)
+        np.testing.assert_allclose(m.field_data["added_mass_kg"], modes.added_mass, rtol=1e-15)
+        np.testing.assert_allclose(m.field_data["damped_frequency_hz"],
+                                   modes.omega.real / 2 / np.pi, rtol=1e-15)
+        np.testing.assert_allclose(m.field_data["vacuum_frequency_hz"],
+                                   modes.vacuum_frequency_hz, rtol=1e-15)
     paths = write_modes(tmp_path / "m", system, modes, fmt="xdmf")
     _, _, steps = read_series(paths[0])
     np.testing.assert_allclose([t for t, _ in steps], modes.frequency_hz, rtol=1e-12)

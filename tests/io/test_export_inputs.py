@@ -104,7 +104,7 @@ def test_modes_carry_the_fingerprint_through_select(panels, tmp_path):
     assert one.panel_fingerprint == a.fingerprint and len(one) == 1
     files = write_modes(tmp_path / "first", a, one)
     assert [f.name for f in files] == ["first_plate.vtu", "first_gap.vtu"]
-    assert sorted(meshio.read(files[0]).point_data)[:2] == ["mode_1_abs", "mode_1_im"]
+    assert sorted(meshio.read(files[0]).point_data)[:2] == ["mode_0_abs", "mode_0_im"]
     with pytest.raises(ValueError, match=r"^these modes were computed on another panel: "
                                          r"modes.panel_fingerprint = "):
         write_modes(tmp_path / "bad", stretched, one)

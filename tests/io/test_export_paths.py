@@ -52,7 +52,7 @@ def test_write_modes_into_a_directory(tmp_path, system, modes):
     assert listing(tmp_path) == ["exp"]  # nothing beside the directory (no exp_plate.vtu)
     plate = meshio.read(out / "plate.vtu")
     np.testing.assert_array_equal(plate.points[:, :2], system.plates[0].mesh.p.T)
-    assert "mode_1_re" in plate.point_data
+    assert "mode_0_re" in plate.point_data
     paths = write_modes(out, system, modes, fmt="xdmf")
     assert paths == [out / "plate.xdmf", out / "gap.xdmf"]
     assert all(p.stat().st_size > 0 for p in paths)
@@ -131,3 +131,31 @@ def test_the_empty_string_is_not_the_current_directory(tmp_path, monkeypatch, sy
                                          r"got ''"):
         write_modes("", system, modes)
     assert listing(tmp_path) == []
+
+
+@pytest.mark.parametrize("fmt", ["vtu", "xdmf"])
+def test_write_modes_creates_missing_folders(tmp_path, fmt, system, modes):
+    paths = write_modes(tmp_path / "out" / "L" / "modes", system, modes, fmt=fmt)
+    assert paths == [tmp_path / "out" / "L" / f"modes_{n}.{fmt}" for n in ("plate", "gap")]
+    assert listing(tmp_path / "out" / "L") == sorted(p.name for p in paths)
+    assert all(p.stat().st_size > 0 for p in paths)
+    # a trailing separator names a folder to create
+    inside = write_modes(f"{tmp_path / 'new'}/", system, modes)
+    assert inside == [tmp_path / "new" / "plate.vtu", tmp_path / "new" / "gap.vtu"]
+
+
+def test_single_field_writers_and_response_create_missing_folders(tmp_path, system, response):
+    mesh = system.plates[0].mesh
+    values = np.arange(mesh.nvertices, dtype=float)
+    for path in (tmp_path / "a" / "f.vtu", tmp_path / "b" / "c" / "f.xdmf"):
+        assert write_fields(path, mesh, {"x": values}) == path and path.stat().st_size > 0
+    assert write_series(tmp_path / "d" / "s.xdmf", mesh, [(1.0, {"x": values})]).is_file()
+    out = write_response(tmp_path / "e" / "sweep", system, response)
+    assert [p.parent for p in out] == [tmp_path / "e"] * 2 and all(p.is_file() for p in out)
+
+
+def test_a_file_in_the_way_of_a_folder_is_named(tmp_path, system, modes):
+    (tmp_path / "out").write_text("not a folder")
+    with pytest.raises(ValueError, match=r"cannot write .*out.*a part of its folder .*out.* is "
+                                         r"a file, not a folder"):
+        write_modes(tmp_path / "out" / "modes", system, modes)
