@@ -259,12 +259,21 @@ class CoupledPanel(CoupledSystem):
                                           reduced_model=reduced_model)
 
     def __repr__(self) -> str:
+        """The system on one line (plates, gaps, unknowns n, non-zeros, outer air); for one
+        gap, below it one line for each structure and for the gap."""
+        outer = ", ".join(
+            f"{'free face' if r.free_face is not None else 'baffled'} on "
+            f"{self.plates[r.plate].name} {r.plate} ({r.n_modes} modes, "
+            f"p0 = {r.gas.mean_pressure:.5g} Pa)" for r in self.radiation_specs) or "none"
         if len(self.gaps) != 1 or type(self) is not CoupledPanel:
             air = f"{len(self.gaps)} gaps" if self.gaps else "in vacuum"
             return (f"{type(self).__name__}({len(self.plates)} plates, {air}, "
-                    f"n = {self.n}, nnz = {self.nnz})")
+                    f"n = {self.n}, nnz = {self.nnz}, outer air: {outer})")
         names = [pl.name for pl in self.plates]
         kind = (f"{names[0]} over a wall" if len(names) == 1 else
                 "two plates" if names == ["plate", "plate"] else f"{names[0]} over {names[1]}")
-        return f"CoupledPanel({kind}, n = {self.n}, nnz = {self.nnz}, {self.gap!r})"
+        parts = [f"  {'upper' if i == 0 and len(names) > 1 else 'lower' if i else names[0]}: "
+                 f"{pl!r}" for i, pl in enumerate(self.plates)]
+        return "\n".join([f"CoupledPanel({kind}, n = {self.n}, nnz = {self.nnz}, outer air: "
+                          f"{outer})", *parts, f"  gap: {self.gap!r}"])
 

@@ -74,6 +74,14 @@ class Gas:
                 f"C_p = {self.specific_heat_p}, C_v = {self.specific_heat_v}"
             )
 
+    def __repr__(self) -> str:
+        """One line: mean pressure (Pa), temperature (K), density (kg/m^3), speed of sound
+        (m/s), viscosity (Pa s), gamma and the Prandtl number, to 5 significant digits."""
+        return (f"Gas(p0 = {self.mean_pressure:.5g} Pa, T0 = {self.temperature:.5g} K, "
+                f"rho0 = {self.density:.5g} kg/m^3, c0 = {self.speed_of_sound:.5g} m/s, "
+                f"mu = {self.viscosity:.5g} Pa s, gamma = {self.gamma:.5g}, "
+                f"Pr = {self.prandtl_number:.5g})")
+
     @property
     def gamma(self) -> float:
         """Ratio of specific heats gamma = C_p / C_v (eq. 4), dimensionless."""

@@ -56,13 +56,25 @@ class CriticalDampingError(RuntimeError):
     """The mode is (over)critically damped: no complex root with Re omega > 0 exists."""
 
 
+#: The name and unit of the added mass for each motion of the panel.
+_ADDED = {"translation": ("added mass", "kg"), "rotation": ("added inertia", "kg m^2")}
+
+
+def _check_motion(motion) -> None:
+    if motion not in _ADDED:
+        raise ValueError(f"motion must be one of {list(_ADDED)}, got {motion!r} (translation: "
+                         "mass in kg, stiffness in N/m; rotation: inertia in kg m^2, stiffness "
+                         "in N m/rad)")
+
+
 @dataclass(frozen=True)
 class RigidPanelResponse:
     """Dynamic characteristics of a rigid panel with its gap (see the module docstring).
 
-    Frequencies in Hz, damping ratios dimensionless (not percent), added mass in kg (or
-    added inertia in kg m^2 for a rotating panel). The eigenvalue entries are None when the
-    mode is critically damped or overdamped (:class:`CriticalDampingError`).
+    Frequencies in Hz, damping ratios dimensionless (not percent), added mass in kg for a
+    translating panel, added inertia in kg m^2 for a rotating one (``motion``: the
+    :class:`RigidPanel`'s, ``"translation"`` or ``"rotation"``). The eigenvalue entries are
+    None when the mode is critically damped or overdamped (:class:`CriticalDampingError`).
     """
 
     f_vacuum_hz: float
@@ -74,6 +86,10 @@ class RigidPanelResponse:
     f_amplitude_hz: float | None
     added_mass: float
     omega_eig: complex | None
+    motion: str = "translation"
+
+    def __post_init__(self) -> None:
+        _check_motion(self.motion)
 
     def _columns(self) -> dict:
         we = self.omega_eig
@@ -87,8 +103,9 @@ class RigidPanelResponse:
 
     def __repr__(self) -> str:
         """A table of the characteristics: frequencies in Hz (6 significant digits), damping
-        ratios in percent (4 significant digits), the added mass (kg, or kg m^2 for a
-        rotating panel; 5 significant digits); ``-`` where the eigenvalue does not exist."""
+        ratios in percent (4 significant digits), the added mass in kg (translation) or the
+        added inertia in kg m^2 (rotation; 5 significant digits); ``-`` where the eigenvalue
+        does not exist."""
         def pct(x: float | None) -> float | None:
             return None if x is None else 100 * x
 
@@ -99,7 +116,7 @@ class RigidPanelResponse:
                 ("damped eigenfrequency", self.f_damped_hz, "Hz"),
                 ("damping ratio (eigenvalue)", pct(self.xi_eig), "%"),
                 ("amplitude resonance", self.f_amplitude_hz, "Hz"),
-                ("added mass (inertia)", self.added_mass, "kg (kg m^2)")]
+                (_ADDED[self.motion][0], self.added_mass, _ADDED[self.motion][1])]
         digits = {"Hz": ".6g", "%": ".4g"}
         cells = [(name, format_value(v, digits.get(unit, ".5g")), unit)
                  for name, v, unit in rows]
@@ -109,9 +126,9 @@ class RigidPanelResponse:
     def to_dict(self) -> dict:
         """The characteristics as plain, JSON-ready Python objects.
 
-        Keys are the field names (units in their suffixes; ``xi_*`` dimensionless, not %;
-        ``added_mass`` in kg, or kg m^2 for a rotating panel, a unit the result does not
-        know, hence no suffix), with ``omega_eig`` split into ``omega_eig_re_rad_s`` and
+        Keys are the field names but ``motion`` (units in their suffixes; ``xi_*``
+        dimensionless, not %; ``added_mass`` in kg, or kg m^2 for a rotating panel, hence no
+        suffix), with ``omega_eig`` split into ``omega_eig_re_rad_s`` and
         ``omega_eig_im_rad_s`` (rad/s, ``exp(i omega t)``). Missing values (a critically
         damped mode) and non-finite numbers are None, so ``json.dumps(d, allow_nan=False)``
         works.
@@ -134,7 +151,7 @@ class RigidPanelResponse:
           damped eigenfrequency             -  Hz
           damping ratio (eigenvalue)        -  %
           amplitude resonance               -  Hz
-          added mass (inertia)          15.25  kg (kg m^2)
+          added mass                    15.25  kg
         """
         return jsonable(self._columns())
 
@@ -158,13 +175,19 @@ class RigidPanel:
         ``Z(omega) -> complex``: generalized air force per unit generalized displacement
         (N/m or N m/rad), ``exp(i omega t)``. Must accept complex ``omega`` (analytic
         continuation) for the eigenfrequency.
+    motion : {"translation", "rotation"}
+        What the generalized displacement is: a heave in m (default; ``mass`` in kg) or a
+        rotation in rad (``mass`` an inertia in kg m^2); names the added mass (kg) or added
+        inertia (kg m^2) of :meth:`response`.
     """
 
     mass: float
     stiffness: float
     gap_load: Callable[[complex], complex]
+    motion: str = "translation"
 
     def __post_init__(self) -> None:
+        _check_motion(self.motion)
         check_positive("mass", self.mass, "kg (or kg m^2)")
         check_positive("stiffness", self.stiffness, "N/m (or N m/rad)")
         if not callable(self.gap_load):
@@ -172,12 +195,13 @@ class RigidPanel:
 
     @classmethod
     def from_vacuum_frequency(
-        cls, mass: float, f_vacuum_hz: float, gap_load: Callable[[complex], complex]
+        cls, mass: float, f_vacuum_hz: float, gap_load: Callable[[complex], complex],
+        motion: str = "translation",
     ) -> RigidPanel:
         """Panel whose stiffness gives the vacuum frequency ``f_vacuum_hz`` (Hz)."""
         check_positive("mass", mass, "kg (or kg m^2)")
         check_positive("f_vacuum_hz", f_vacuum_hz, "Hz")
-        return cls(mass, mass * (2 * math.pi * f_vacuum_hz) ** 2, gap_load)
+        return cls(mass, mass * (2 * math.pi * f_vacuum_hz) ** 2, gap_load, motion)
 
     @property
     def omega_vacuum(self) -> float:
@@ -338,4 +362,5 @@ class RigidPanel:
             f_amplitude_hz=None if wa is None else wa / two_pi,
             added_mass=self.stiffness / wp**2 - self.mass,
             omega_eig=we,
+            motion=self.motion,
         )

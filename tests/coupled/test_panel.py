@@ -445,3 +445,17 @@ def test_bad_input_raises_clear_errors(panel_supports, flexible_system):
         system.split(np.zeros(system.n + 1))
     with pytest.raises(ValueError, match="need 1 plate vectors"):
         system.join([np.zeros(plate.ndofs)] * 2)
+
+
+def test_the_repr_names_the_outer_air_the_plate_and_the_gap(panel_material, panel_supports):
+    from skfem_narrowgap.coupled.radiation_terms import OuterRadiation
+
+    mesh = rectangle_mesh(PLX, PLY, 4, 4)
+    plate, gap = Plate(mesh, panel_material), GapFE(mesh, h0=5e-3)
+    lines = repr(CoupledPanel(plate, panel_supports, gap)).splitlines()
+    assert lines[0].startswith("CoupledPanel(plate over a wall, n = ")
+    assert lines[0].endswith(", outer air: none)")
+    assert lines[1:] == [f"  plate: {plate!r}", f"  gap: {gap!r}"]
+    radiating = CoupledPanel(plate, panel_supports, gap, outer_air=OuterRadiation(0, n_modes=4))
+    assert repr(radiating).splitlines()[0].endswith(
+        ", outer air: baffled on plate 0 (4 modes, p0 = 98928 Pa))")

@@ -740,3 +740,16 @@ def test_point_values_need_a_scalar_basis():
     u = scalar.project(lambda p: 1 + p[0] - 2 * p[1])
     value = (probes_module.probes(scalar, np.array([[x], [y]])) @ u)[0]
     assert value == pytest.approx(1 + x - 2 * y, rel=1e-10)
+
+
+def test_the_repr_names_the_rarefaction_model_and_the_gas():
+    from skfem_narrowgap.physics.rarefaction import Rarefaction
+
+    mesh = rectangle_mesh(0.5, 0.4, 2, 2)
+    text = repr(GapFE(mesh, h0=1e-3))
+    assert ", h0 = 0.001 m, model = viscothermal, rarefaction = none, gas = PAPER_AIR (p0 = " \
+           "98928 Pa, T0 = 290 K), open = ('perimeter',)" in text
+    thin = GapFE(mesh, h0=1e-3, gas=air(100.0), rarefaction="slip")
+    assert "rarefaction = slip, gas = (p0 = 100 Pa, T0 = 288.15 K)" in repr(thin)
+    rough = GapFE(mesh, h0=1e-3, rarefaction=Rarefaction("slip", momentum_accommodation=0.8))
+    assert "rarefaction = slip (sigma_v = 0.8)," in repr(rough)

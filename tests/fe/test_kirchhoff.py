@@ -249,3 +249,17 @@ def test_plate_bad_input():
     oblique = oblique.with_boundaries({"rim": oblique.boundary_facets()})
     with pytest.raises(ValueError, match="oblique"):
         Plate(oblique, ALUMINIUM, ElementTriArgyris).dofs_for({"rim": "simply_supported"})
+
+
+def test_the_repr_says_mesh_element_size_mass_and_material():
+    mesh = MeshQuad.init_tensor(np.linspace(-LX, LX, 5), np.linspace(-LY, LY, 3))
+    plate = Plate(mesh, ALUMINIUM)
+    mass = 2 * LX * 2 * LY * RHO * T
+    assert repr(plate) == (
+        f"Plate(MeshQuad1, 8 cells, ElementQuadBFS, {plate.ndofs} DOFs, 1 x 0.75 m, area = "
+        f"0.75 m^2, mass = {mass:.4g} kg, PlateMaterial(D11 = {D_ALU:.5g}, D22 = {D_ALU:.5g}, "
+        f"D12 = {NU * D_ALU:.5g}, D66 = {(1 - NU) / 2 * D_ALU:.5g} N m, mass_per_area = "
+        f"{RHO * T:.5g} kg/m^2, thickness = 0.002 m))")
+    plate.add_point_mass((0.0, 0.0), 0.25)
+    assert f"mass = {mass + 0.25:.4g} kg" in repr(plate) and repr(plate).endswith(
+        ", 1 point mass)")

@@ -49,3 +49,10 @@ def test_bad_specific_heats_and_air():
         Gas(1.8e-5, 0.025, 1.2, 340.0, 700.0, 716.0)
     with pytest.raises(ValueError, match="pressure"):
         air(-5.0)
+
+
+def test_the_repr_says_the_pressure_and_temperature_in_si_units():
+    text = repr(air(100.0))
+    assert text.startswith("Gas(p0 = 100 Pa, T0 = 288.15 K, rho0 = 0.001209 kg/m^3, ")
+    assert "c0 = 340.3 m/s" in text and "mu = 1.7893e-05 Pa s" in text
+    assert repr(PAPER_AIR).startswith("Gas(p0 = 98928 Pa, T0 = 290 K, rho0 = 1.2 kg/m^3")

@@ -100,7 +100,8 @@ def test_rigid_response_critically_damped():
     assert float(values["vacuum frequency"]) == 10.0
     assert float(values["damping at phase resonance"]) == pytest.approx(120.0)
     assert values["damped eigenfrequency"] == "-"
-    assert float(values["added mass (inertia)"]) == 15.25
+    assert float(values["added mass"]) == 15.25
+    assert text.splitlines()[-1].split()[-1] == "kg"
     d = r.to_dict()
     json.dumps(d, allow_nan=False)
     assert d["f_eig_hz"] is None and d["omega_eig_re_rad_s"] is None
@@ -128,3 +129,19 @@ def test_rigid_response_real(tmp_path, read_csv):
     assert float(line.split()[2]) == pytest.approx(math.sqrt(k / m) / (2 * math.pi), rel=1e-5)
     assert json.loads(json.dumps(r.to_dict(), allow_nan=False))["f_phase_hz"] == \
         col["f_phase_hz"]
+
+
+def test_the_added_mass_has_the_unit_of_the_motion():
+    """kg for a translating panel (the default), kg m^2 for a rotating one; never both."""
+    heave = RigidPanel(M, K, lambda w: w**2 * 0.5).response()
+    rotation = RigidPanel(M, K, lambda w: w**2 * 0.5, motion="rotation").response()
+    assert rotation.motion == "rotation" and heave.motion == "translation"
+    assert repr(heave).splitlines()[-1].split() == ["added", "mass", "0.5", "kg"]
+    assert repr(rotation).splitlines()[-1].split() == ["added", "inertia", "0.5", "kg", "m^2"]
+    assert "kg (kg m^2)" not in repr(heave) + repr(rotation)
+    again = RigidPanel.from_vacuum_frequency(M, 3.0, lambda w: 0.0, motion="rotation")
+    assert again.response().motion == "rotation"
+    assert heave.to_dict().keys() == rotation.to_dict().keys()  # the same columns
+    with pytest.raises(ValueError, match=r"^motion must be one of \['translation', "
+                                         r"'rotation'\], got 'heave'"):
+        RigidPanel(M, K, lambda w: 0.0, motion="heave")

@@ -447,8 +447,23 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
             return P
 
     def __repr__(self) -> str:
+        """One line: mesh, element, pressure DOFs, gap width (m), model, rarefaction model
+        (with the accommodation coefficients when not 1), the gas (its mean pressure, Pa, and
+        temperature, K; ``PAPER_AIR`` named), open edges and end corrections."""
         h = f"{self.h0:g} m" if self.uniform else "field"
+        rare = self.rarefaction
+        if rare is None:
+            rarefaction = "none"
+        else:
+            coefficients = [f"{n} = {v:g}" for n, v in
+                            (("sigma_v", rare.momentum_accommodation),
+                             ("alpha_T", rare.thermal_accommodation)) if v != 1.0]
+            rarefaction = rare.kind + (f" ({', '.join(coefficients)})" if coefficients else "")
+        g = self.gas
+        gas = (f"{'PAPER_AIR ' if g == PAPER_AIR else ''}(p0 = {g.mean_pressure:.5g} Pa, "
+               f"T0 = {g.temperature:.5g} K)")
         return (f"GapFE({type(self.mesh).__name__}, {type(self.element).__name__}, N = "
-                f"{self.basis.N}, h0 = {h}, model = {self.model.value}, open = {self.open}, "
+                f"{self.basis.N}, h0 = {h}, model = {self.model.value}, rarefaction = "
+                f"{rarefaction}, gas = {gas}, open = {self.open}, "
                 f"end_correction = {self.end_correction})")
 

@@ -253,6 +253,21 @@ class Plate(SharedCopy):
         """Number of DOFs."""
         return self.dof_basis.N
 
+    def __repr__(self) -> str:
+        """One line: mesh, cells, element, DOFs, the outline's extent (m), area (m^2) and mass
+        (kg, distributed plus point masses), the material, the point masses and springs."""
+        p = self.mesh.p
+        lx, ly = np.ptp(p[0]), np.ptp(p[1])
+        area = float(np.sum(self.quadrature_values.dx))
+        mass = self.material.mass_per_area * area + sum(m for _, m in self.point_masses)
+        added = "".join(f", {len(items)} {one if len(items) == 1 else many}"
+                        for items, one, many in ((self.point_masses, "point mass",
+                                                  "point masses"),
+                                                 (self.springs, "spring", "springs")) if items)
+        return (f"Plate({type(self.mesh).__name__}, {self.mesh.nelements} cells, "
+                f"{type(self.element).__name__}, {self.ndofs} DOFs, {lx:.4g} x {ly:.4g} m, "
+                f"area = {area:.4g} m^2, mass = {mass:.4g} kg, {self.material!r}{added})")
+
     @cached_property
     def w_dofs(self) -> np.ndarray:
         """DOF index of the displacement w at each mesh vertex (``w_dofs[i]``: vertex i)."""

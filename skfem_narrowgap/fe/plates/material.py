@@ -31,6 +31,17 @@ class PlateMaterial:
         object.__setattr__(self, "D", D)
         check_positive("mass_per_area", self.mass_per_area, "kg/m^2")
 
+    def __repr__(self) -> str:
+        """One line: the entries of D (N m, 5 significant digits; D16 and D26 only when not
+        zero), the mass per area (kg/m^2) and the thickness (m, when known)."""
+        D = self.D
+        names = [("D11", 0, 0), ("D22", 1, 1), ("D12", 0, 1), ("D66", 2, 2)]
+        names += [(n, i, j) for n, i, j in (("D16", 0, 2), ("D26", 1, 2)) if D[i, j] != 0.0]
+        stiffness = ", ".join(f"{n} = {D[i, j]:.5g}" for n, i, j in names)
+        thickness = "" if self.thickness is None else f", thickness = {self.thickness:.5g} m"
+        return (f"PlateMaterial({stiffness} N m, mass_per_area = {self.mass_per_area:.5g} "
+                f"kg/m^2{thickness})")
+
     @classmethod
     def isotropic(cls, E: float, nu: float, thickness: float, density: float,
                   nonstructural_mass: float = 0.0) -> PlateMaterial:
