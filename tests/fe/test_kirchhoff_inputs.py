@@ -166,3 +166,45 @@ def test_a_2_by_2_array_is_two_rows_a_list_of_two_tuples_two_points(plate):
 def test_probes_bad_points(points, match, plate):
     with pytest.raises(ValueError, match=match):
         plate().probes(points)
+
+
+# ------------------------------------------------------------------ elements and cells
+def test_a_triangle_element_on_quads_says_which_elements_fit_which_cells(panel_material):
+    from skfem import ElementQuad1, ElementQuadBFS, ElementTriMorley
+
+    quads = rectangle_mesh(HALF, HALF, 2, 2)
+    with pytest.raises(ValueError) as info:
+        Plate(quads, panel_material, ElementTriMorley())
+    text = str(info.value)
+    assert text.startswith("element must fit the mesh's cells: ElementTriMorley is a triangle "
+                           "element and the mesh is a MeshQuad1 of quadrilaterals; the plate "
+                           "elements are ElementQuadBFS on quadrilaterals")
+    assert "ElementTriMorley (the default) or ElementTriArgyris on triangles" in text
+    assert "mesh.to_meshtri()" in text and "Mesh.RecombineAll = 0" in text
+    with pytest.raises(ValueError, match=r"^element must fit the mesh's cells: ElementQuad1 is "
+                                         r"not a plate element"):
+        Plate(quads, panel_material, ElementQuad1)
+    with pytest.raises(ValueError, match=r"ElementQuadBFS is a quadrilateral element and the "
+                                         r"mesh is a MeshTri1 of triangles; .*pass element="
+                                         r"None \(ElementTriMorley\), or ElementTriArgyris$"):
+        Plate(quads.to_meshtri(), panel_material, ElementQuadBFS)
+    # the fix the message names works, boundaries and all
+    tri = Plate(quads.to_meshtri(), panel_material, ElementTriMorley())
+    assert sorted(tri.mesh.boundaries) == sorted(quads.boundaries)
+
+
+def test_unstructured_quads_hint_at_triangles_or_a_separate_gap_mesh(panel_material):
+    """Quads that are not axis-parallel rectangles (a rotated rectangle mesh: every edge
+    oblique) say what to use instead."""
+    square = rectangle_mesh(HALF, HALF, 2, 2)
+    c, s = np.cos(0.3), np.sin(0.3)
+    quads = type(square)(np.array([[c, -s], [s, c]]) @ square.p, square.t)
+    with pytest.raises(ValueError) as info:
+        Plate(quads, panel_material)
+    text = str(info.value)
+    assert text.startswith(f"ElementQuadBFS needs a mesh of axis-parallel rectangles, but "
+                           f"{quads.nfacets} of the mesh's {quads.nfacets} edges are oblique "
+                           "(the first at (")
+    assert "Plate(mesh.to_meshtri(), material)" in text and "ElementTriArgyris" in text
+    assert "GapFE takes its own mesh, which may differ from the plate's" in text
+    Plate(quads.to_meshtri(), panel_material)  # the fix named works

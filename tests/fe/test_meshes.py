@@ -369,3 +369,17 @@ def test_require_boundaries_accepts_one_name_and_returns_the_mesh():
         require_boundaries(mesh, "lft")
     with pytest.raises(SubdomainNotFoundError, match="^the mesh has no subdomain named 'panel'"):
         mesh_area(mesh, "panel")
+
+
+def test_gmsh_recombination_that_leaves_triangles_is_explained():
+    """tests/meshes/gmsh_recombine_mixed.msh: Mesh.RecombineAll = 1 alone on a triangle with
+    3 segments a side (Gmsh 4.15 leaves 3 triangles beside 3 quads); the message counts the
+    cells of each type, names their Gmsh surface and the options that give one type."""
+    with pytest.raises(MeshFormatError) as info:
+        load_mesh(REFERENCE / "gmsh_recombine_mixed.msh")
+    text = str(info.value)
+    assert ("mixed 2-D cell types quad and triangle cannot form one scikit-fem mesh: 3 quad "
+            "cells (Gmsh surface 1) and 3 triangle cells (Gmsh surface 1)") in text
+    assert "even with Mesh.RecombineAll = 1" in text
+    assert "Mesh.SubdivisionAlgorithm = 1" in text and "Mesh.RecombineAll = 0" in text
+    assert "ElementTriMorley or ElementTriArgyris" in text

@@ -102,11 +102,38 @@ def check_face_type(m: meshio.Mesh, source: str, what: str) -> str:
     if len(faces) > 1:
         raise MeshFormatError(
             f"{source}: mixed 2-D cell types {' and '.join(faces)} cannot form one scikit-fem "
-            "mesh; mesh with one type (Gmsh: recombine all surfaces, or none); " + what)
+            f"mesh: {_where_cells_are(m, faces)}. Gmsh leaves triangles where its "
+            "recombination cannot pair them, even with Mesh.RecombineAll = 1 (every surface "
+            "recombined): add Mesh.SubdivisionAlgorithm = 1 for quadrilaterals only (it "
+            "splits every cell into quads, about 4 times as many: double the mesh size to "
+            "keep their number; gmsh -setnumber Mesh.SubdivisionAlgorithm 1), or mesh "
+            "triangles only (Mesh.RecombineAll = 0 and no Recombine Surface; a plate on an "
+            "unstructured outline needs triangles anyway: ElementTriMorley or "
+            "ElementTriArgyris); " + what)
     if faces[0] not in FACE_TYPES:
         raise MeshFormatError(f"{source}: cell type {faces[0]!r} is not supported; supported "
                               f"2-D types: {', '.join(FACE_TYPES)}; {what}")
     return faces[0]
+
+
+def _where_cells_are(m: meshio.Mesh, faces: list[str]) -> str:
+    """``"3 triangle cells (Gmsh surface 1) and 3 quad cells (Gmsh surface 1)"``: the count of
+    each 2-D cell type and, when the file has them (``gmsh:geometrical``), the Gmsh surfaces
+    its cells are in."""
+    entities = m.cell_data.get("gmsh:geometrical")
+    if entities is not None and len(entities) != len(m.cells):
+        entities = None
+    parts = []
+    for face in faces:
+        blocks = [i for i, b in enumerate(m.cells) if b.type == face]
+        n = sum(len(m.cells[i].data) for i in blocks)
+        text = f"{n} {face} cell{'s' if n != 1 else ''}"
+        if entities is not None:
+            tags = sorted({int(t) for i in blocks for t in np.asarray(entities[i]).ravel()})
+            shown = ", ".join(map(str, tags[:8])) + (", ..." if len(tags) > 8 else "")
+            text += f" (Gmsh surface{'s' if len(tags) != 1 else ''} {shown})"
+        parts.append(text)
+    return " and ".join(parts)
 
 
 def cell_geometry(p: np.ndarray, corners: np.ndarray) -> tuple[np.ndarray, np.ndarray]:

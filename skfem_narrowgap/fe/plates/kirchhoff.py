@@ -87,6 +87,42 @@ _EDGE_DOFS = {
 _INTORDER = {ElementQuadBFS: 6, ElementTriMorley: 4, ElementTriArgyris: 10}
 
 
+#: Which plate element fits which cells, for the error messages.
+_ELEMENTS_FOR_CELLS = ("the plate elements are ElementQuadBFS on quadrilaterals (axis-parallel "
+                       "rectangles only) and ElementTriMorley (the default) or "
+                       "ElementTriArgyris on triangles")
+
+
+def _element_error(element_type: type, mesh) -> str:
+    """The message for a plate element that does not fit the mesh's cells."""
+    quads = isinstance(mesh, MeshQuad1)
+    cells = "quadrilaterals" if quads else "triangles"
+    if element_type in (ElementQuadBFS, ElementTriMorley, ElementTriArgyris):
+        kind = "a quadrilateral" if element_type is ElementQuadBFS else "a triangle"
+        what = f"{element_type.__name__} is {kind} element"
+    else:
+        what = f"{element_type.__name__} is not a plate element"
+    fix = ("element=None (ElementQuadBFS) for these quads, or for ElementTriMorley or "
+           "ElementTriArgyris a triangle mesh: mesh.to_meshtri() (two triangles a quad, "
+           "boundaries kept) or Gmsh without recombination (Mesh.RecombineAll = 0)"
+           if quads else "element=None (ElementTriMorley), or ElementTriArgyris")
+    return (f"element must fit the mesh's cells: {what} and the mesh is a "
+            f"{type(mesh).__name__} of {cells}; {_ELEMENTS_FOR_CELLS}; pass {fix}")
+
+
+def _oblique_quads_error(mesh, oblique: np.ndarray) -> str:
+    """The message for ElementQuadBFS on quadrilaterals that are not axis-parallel
+    rectangles (``oblique``: a mask of the mesh's facets)."""
+    first = mesh.p[:, mesh.facets[:, np.flatnonzero(oblique)[0]]].mean(axis=1)
+    return (f"ElementQuadBFS needs a mesh of axis-parallel rectangles, but {int(oblique.sum())} "
+            f"of the mesh's {mesh.nfacets} edges are oblique (the first at ({first[0]:.4g}, "
+            f"{first[1]:.4g}) m); {_ELEMENTS_FOR_CELLS}. For an unstructured or curved outline "
+            "give the plate triangles: Plate(mesh.to_meshtri(), material) for these cells "
+            "(Morley, the default on triangles; ElementTriArgyris for higher accuracy), or a "
+            "triangle mesh from Gmsh (Mesh.RecombineAll = 0); the gap may keep these "
+            "quadrilaterals: GapFE takes its own mesh, which may differ from the plate's")
+
+
 class Plate(SharedCopy):
     r"""A Kirchhoff plate on a scikit-fem mesh: bases, matrices, supports, added masses/springs.
 
@@ -138,13 +174,12 @@ class Plate(SharedCopy):
         element_type = element if isinstance(element, type) else type(element)
         allowed = (ElementQuadBFS,) if is_quad else (ElementTriMorley, ElementTriArgyris)
         if element_type not in allowed:
-            raise ValueError(f"element must be one of {[e.__name__ for e in allowed]} on a "
-                             f"{type(mesh).__name__}, got {element_type.__name__}")
+            raise ValueError(_element_error(element_type, mesh))
         self.mesh = mesh
         self.material = material
         self._facet_direction = self._directions(mesh)
         if is_quad and np.any(self._facet_direction == ""):
-            raise ValueError("ElementQuadBFS needs a mesh of axis-parallel rectangles")
+            raise ValueError(_oblique_quads_error(mesh, self._facet_direction == ""))
         self.element = element_type()
         #: the quadrature ``(X, W)`` of the plate's forms, on the reference cell
         self.quadrature = get_quadrature(mesh.refdom, intorder or _INTORDER[element_type])
