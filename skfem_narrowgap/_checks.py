@@ -9,6 +9,7 @@ and the valid range for a number out of range.
 from __future__ import annotations
 
 import numbers
+import os
 import warnings
 
 import numpy as np
@@ -19,8 +20,15 @@ __all__ = [
     "check_finite",
     "check_in_range",
     "as_number_array",
+    "check_size",
+    "max_size",
+    "SizeLimitError",
     "ModelValidityWarning",
 ]
+
+#: The default of :func:`max_size`: the largest number of study points, sweep frequencies or
+#: mesh cells one call builds (``NARROWGAP_MAX_SIZE`` in the environment overrides it).
+DEFAULT_MAX_SIZE = 100_000
 
 
 class ModelValidityWarning(UserWarning):
@@ -125,3 +133,38 @@ def is_number(value) -> bool:
 def warn_validity(message: str, stacklevel: int = 3) -> None:
     """Emit a :class:`ModelValidityWarning`."""
     warnings.warn(message, ModelValidityWarning, stacklevel=stacklevel)
+
+
+class SizeLimitError(ValueError):
+    """A study, sweep or mesh larger than :func:`max_size` (``NARROWGAP_MAX_SIZE``)."""
+
+
+def max_size() -> int:
+    """The largest number of study points, sweep frequencies or mesh cells one call builds:
+    ``NARROWGAP_MAX_SIZE`` from the environment (read at every call), else 100 000."""
+    text = os.environ.get("NARROWGAP_MAX_SIZE", "").strip()
+    if not text:
+        return DEFAULT_MAX_SIZE
+    try:
+        value = int(float(text))
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise ValueError(f"NARROWGAP_MAX_SIZE must be a whole number >= 1, got {text!r}")
+    return value
+
+
+def check_size(name: str, count: int, what: str) -> int:
+    """Return ``count``; raise :class:`SizeLimitError` naming ``name`` when it exceeds
+    :func:`max_size`, before anything of that size is allocated.
+
+    ``what`` says what is counted (``"points"``, ``"frequencies"``, ``"mesh cells"``); the
+    message names the override, ``NARROWGAP_MAX_SIZE``.
+    """
+    limit = max_size()
+    if count > limit:
+        raise SizeLimitError(
+            f"{name} gives {count:,} {what}, more than the limit of {limit:,} (memory and "
+            f"time grow with it: nothing was computed); give fewer, or set the environment "
+            f"variable NARROWGAP_MAX_SIZE={count} to run it anyway")
+    return count

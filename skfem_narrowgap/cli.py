@@ -1,10 +1,11 @@
 """The ``narrowgap`` command line: reproduce the paper, or evaluate the gap parameters.
 
-Exit codes: 0 success; 1 the results could not be written (an operating system error); 2 bad
-input (one line ``narrowgap COMMAND: error: ...`` on stderr naming the option, its unit and
-its valid range); 3 ``narrowgap study`` finished but some points failed (each named on stderr;
-the others are written, and a re-run computes only the failed ones); 130 interrupted (Ctrl-C:
-one line on stderr, no traceback).
+Exit codes: 0 success; 1 the results could not be written (an operating system error
+while writing); 2 bad input (one line ``narrowgap COMMAND: error: ...`` on stderr naming the
+option, its unit and its valid range; also an ``--out`` directory that cannot be created,
+checked before anything is computed); 3 ``narrowgap study`` finished but some points failed
+(each named on stderr; the others are written, and a re-run computes only the failed ones);
+130 interrupted (Ctrl-C: one line on stderr, no traceback).
 """
 
 from __future__ import annotations
@@ -13,6 +14,9 @@ import argparse
 import math
 import os
 import sys
+import tempfile
+import warnings
+from pathlib import Path
 
 from . import __version__
 
@@ -56,6 +60,27 @@ def _check_positive_options(args: argparse.Namespace) -> None:
         if not math.isfinite(value) or value <= 0:
             raise UsageError(f"{option} must be a finite number > 0 {unit} ({meaning}; "
                              f"valid range (0, inf) {unit}), got {value:g}")
+
+
+def _check_out(option: str, out: str | os.PathLike) -> None:
+    """``--out``: a directory that exists or can be created, checked before anything is
+    computed (a probe directory is made and removed in its nearest existing folder)."""
+    path = Path(out).absolute()
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{option} {out} is a file, not a directory; choose a directory")
+    parent = path
+    while not parent.exists():
+        parent = parent.parent
+    if not parent.is_dir():
+        raise UsageError(f"{option} {out}: {parent} is a file, not a directory; choose a "
+                         f"directory")
+    try:
+        probe = Path(tempfile.mkdtemp(prefix=".narrowgap-probe-", dir=parent))
+    except OSError as exc:
+        raise UsageError(f"{option} {out}: cannot create a directory in {parent} "
+                         f"({exc.strerror or exc}); choose a directory you can write"
+                         ) from None
+    probe.rmdir()
 
 
 def _gas(args: argparse.Namespace):
@@ -119,6 +144,7 @@ def _reproduce(args: argparse.Namespace) -> int:
     if not args.out.strip():
         raise UsageError(f"--out must name a directory (for the current one: --out .), got "
                          f"{args.out!r}")
+    _check_out("--out", args.out)
     try:
         run(args.out, progress=not args.quiet, n_sweep=args.n_sweep, overwrite=args.overwrite,
             workers=args.workers)
@@ -128,10 +154,9 @@ def _reproduce(args: argparse.Namespace) -> int:
 
 
 def _study(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from .study.files.read import read_study
     from .study.report import write_outputs
+    from .study.result import StudyWarning
     from .study.run import SchedulerError
 
     if args.workers is not None and args.workers < 1:
@@ -147,6 +172,7 @@ def _study(args: argparse.Namespace) -> int:
                          f"{args.out!r}")
     out = Path(args.out) if args.out is not None else (
         spec.out if spec.out is not None else Path(f"{path.stem}_results"))
+    _check_out("--out" if args.out is not None else "the results directory", out)
     workers, scheduler = args.workers, args.scheduler
     if workers is None and scheduler is None:
         workers, scheduler = spec.workers, spec.scheduler
@@ -156,8 +182,10 @@ def _study(args: argparse.Namespace) -> int:
     print(f"study {spec.study.name!r}: {n} point{'s' if n != 1 else ''} "
           f"({', '.join(spec.swept) or 'nothing'} swept) {where}; results in {out}")
     try:
-        result = spec.study.run(out, workers=workers, scheduler=scheduler,
-                                progress=not args.quiet)
+        with warnings.catch_warnings():  # failed points are listed below, one line each
+            warnings.simplefilter("ignore", StudyWarning)
+            result = spec.study.run(out, workers=workers, scheduler=scheduler,
+                                    progress=not args.quiet)
     except (ImportError, SchedulerError) as exc:
         raise UsageError(str(exc)) from None
     files = write_outputs(result, fixed=spec.fixed, plots=not args.no_plots)

@@ -126,8 +126,14 @@ def test_reproduce_bad_options(tmp_path, monkeypatch, capsys):
     assert main(["reproduce", "--n-sweep", "1", "--quiet"]) == 2
     one_line_error(capsys, "--n-sweep must be an integer >= 2", "got 1")
     assert list(tmp_path.iterdir()) == []
-    assert main(["reproduce", "--out", "/proc/no-such-dir", "--quiet"]) == 1
-    one_line_error(capsys, "--out")
+    # a directory that cannot be created is a bad option (2), found before any computing
+    assert main(["reproduce", "--out", "/proc/no-such-dir", "--quiet"]) == 2
+    one_line_error(capsys, "narrowgap reproduce: error: --out /proc/no-such-dir: cannot "
+                           "create a directory in /proc")
+    (tmp_path / "a_file").write_text("")
+    assert main(["reproduce", "--out", "a_file/sub", "--quiet"]) == 2
+    one_line_error(capsys, "a_file is a file, not a directory")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a_file"]  # no probe left
 
 
 def test_reproduce_passes_overwrite(monkeypatch):

@@ -16,10 +16,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 import scipy.sparse as sp
 
-from .._checks import as_number_array, check_positive
 from ..fe.meshes.location import probe_matrix
 from ..physics.parameters import gap_validity_warnings
-from ..solvers.harmonic import sweep
+from ..solvers.harmonic import check_frequencies, check_tolerance, sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
 from ..solvers.reduced_basis import ReducedModel
@@ -187,11 +186,8 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
     from and extend, kept between calls of one load and one set of outputs (``method="rom"``).
     """
     with solver_threads():
-        f = np.atleast_1d(as_number_array("frequency_hz", frequency_hz))  # TypeError for "5"
-        if f.ndim != 1 or f.size == 0:
-            raise ValueError(f"frequency_hz must be a non-empty 1-D array (Hz), got shape "
-                             f"{f.shape}")
-        f = np.asarray(check_positive("frequency_hz", f, "Hz"), dtype=float)
+        f = check_frequencies("frequency_hz", frequency_hz)
+        tol = check_tolerance("tol", tol)  # whichever method the sweep takes
         system.check_plates_unchanged()
         loads = load_list(load, len(system.plates))
         outputs, rigid_w = probe_outputs(system, plate_points, pressure_points)

@@ -14,11 +14,47 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.sparse as sp
 
+from .._checks import as_number_array, check_positive, check_size
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
 from .threads import solver_threads
 
-__all__ = ["Sweep", "sweep"]
+__all__ = ["Sweep", "sweep", "check_frequencies", "check_tolerance", "FREQUENCY_RANGE_HZ"]
+
+#: The frequencies (Hz) a sweep takes: within them omega^2 and 1 / omega^2 are normal floats
+#: (the gap's coefficients divide by omega^2); outside, they underflow or overflow.
+FREQUENCY_RANGE_HZ = (1e-50, 1e50)
+
+
+def check_frequencies(name: str, frequency_hz) -> np.ndarray:
+    """The frequencies of a sweep (Hz) as a 1-D float array, checked: numbers (``TypeError``
+    for ``"5"``), a non-empty 1-D array, each real and in :data:`FREQUENCY_RANGE_HZ`, and no
+    more than :func:`~skfem_narrowgap._checks.max_size` of them (``ValueError`` naming
+    ``name``, the value and the valid range)."""
+    f = np.atleast_1d(as_number_array(name, frequency_hz))
+    if f.ndim != 1 or f.size == 0:
+        raise ValueError(f"{name} must be a non-empty 1-D array (Hz), got shape {f.shape}")
+    check_size(name, f.size, "frequencies")
+    f = np.asarray(check_positive(name, f, "Hz"), dtype=float)
+    lo, hi = FREQUENCY_RANGE_HZ
+    bad = np.flatnonzero((f < lo) | (f > hi))
+    if bad.size:
+        j = int(bad[0])
+        at = name if f.size == 1 else f"{name}[{j}]"
+        raise ValueError(f"{at} = {float(f[j])!r} Hz is not valid: valid range [{lo:g}, {hi:g}] Hz "
+                         f"(outside it omega^2 underflows or overflows in the gap's "
+                         f"coefficients)")
+    return f
+
+
+def check_tolerance(name: str, tol, high: float = 1e-2) -> float:
+    """A relative tolerance in (0, ``high``], checked whatever method later uses it."""
+    text = f"{name} must be a number in (0, {high:g}] (relative), got {tol!r}"
+    if isinstance(tol, bool) or not isinstance(tol, int | float | np.floating | np.integer):
+        raise TypeError(text)
+    if not (np.isfinite(tol) and 0 < tol <= high):
+        raise ValueError(text)
+    return float(tol)
 
 
 @dataclass
@@ -102,6 +138,7 @@ def sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
         om = np.atleast_1d(np.asarray(omega))
         if om.ndim != 1 or om.size == 0:
             raise ValueError(f"omega must be a non-empty 1-D array (rad/s), got shape {om.shape}")
+        check_size("omega", om.size, "frequencies")
         b_of = rhs if isinstance(rhs, SplitVector) else SplitVector.fixed(np.asarray(rhs))
         outputs = dict(outputs or {})
         report = Progress(progress, label, total=om.size, unit="Hz")

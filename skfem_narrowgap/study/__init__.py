@@ -20,12 +20,13 @@ SI units throughout, time dependence ``exp(i omega t)``.
 from __future__ import annotations
 
 from .points import grid, point_key, point_list, zipped
-from .result import StudyError, StudyResult
+from .result import StudyError, StudyResult, StudyWarning
 from .run import SchedulerError, Study, run_study
 from .store import ResultStore
 from .table import StudyTable
 from .tasks import Harmonic, Modes, PointResult, RigidResponse, run_point
 
 __all__ = ["grid", "zipped", "point_list", "point_key", "Study", "StudyResult", "StudyError",
+           "StudyWarning",
            "SchedulerError", "run_study", "ResultStore", "StudyTable", "Modes", "Harmonic",
            "RigidResponse", "PointResult", "run_point"]

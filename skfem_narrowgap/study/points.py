@@ -17,6 +17,8 @@ import math
 import numbers
 from collections.abc import Iterable, Mapping, Sequence
 
+from .._checks import check_size
+
 __all__ = ["grid", "zipped", "point_list", "check_point", "describe", "canonical_json",
            "point_key"]
 
@@ -55,7 +57,10 @@ def check_point(params: Mapping, where: str = "") -> dict:
 def _axis(name: str, values) -> list:
     if isinstance(values, str | bytes) or not isinstance(values, Iterable):
         values = [values]
+    if isinstance(values, Sequence):  # a range of 1e12 values is refused before its list
+        check_size(f"axis {name!r}", len(values), "values")
     values = list(values)
+    check_size(f"axis {name!r}", len(values), "values")
     if not values:
         raise ValueError(f"axis {name!r} has no values (give at least one)")
     return values
@@ -76,6 +81,12 @@ def grid(**axes) -> list[dict]:
     list of dict
         The points, ``prod(len(values))`` of them.
 
+    Raises
+    ------
+    SizeLimitError
+        More points than :func:`~skfem_narrowgap._checks.max_size` (100 000 unless
+        ``NARROWGAP_MAX_SIZE`` says otherwise), raised before any point is built.
+
     Examples
     --------
     >>> from skfem_narrowgap.study import grid
@@ -86,6 +97,8 @@ def grid(**axes) -> list[dict]:
         raise ValueError("grid needs at least one axis, e.g. grid(h0_m=[3e-3, 1e-2])")
     names = list(axes)
     values = [_axis(n, axes[n]) for n in names]
+    sizes = " x ".join(f"{len(v)} values of {n}" for n, v in zip(names, values, strict=True))
+    check_size(f"grid ({sizes})", math.prod(len(v) for v in values), "points")
     return [check_point(dict(zip(names, combo, strict=True)))
             for combo in itertools.product(*values)]
 
@@ -110,6 +123,8 @@ def zipped(**axes) -> list[dict]:
 def point_list(points: Iterable[Mapping]) -> list[dict]:
     """Checked copies of an explicit list of points (dicts of parameter name -> value, SI
     units, the unit in the name: ``[{"h0_m": 3e-3, "pressure_pa": 1e5}, ...]``)."""
+    if isinstance(points, Sequence):
+        check_size("point_list", len(points), "points")
     out = [check_point(p, f" (point {i})") for i, p in enumerate(points)]
     if not out:
         raise ValueError("a study needs at least one point")

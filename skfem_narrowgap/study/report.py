@@ -4,8 +4,10 @@
 
 * ``table.csv``, ``table.json``: the tidy table
   (:class:`~skfem_narrowgap.study.table.StudyTable`);
-* ``report.md``: what was computed, the fixed values, the first mode (or the first row) of
-  every point, the failed points with their errors, and the warnings;
+* ``report.md``: what was computed, the fixed values, every mode of every point (its
+  frequency, damping ratio and added mass; for a rigid panel its characteristics), the
+  failed points with their errors, and the warnings; any table, also one whose every
+  point failed;
 * ``first_mode_vs_<parameter>.png`` (matplotlib, the ``figures`` extra): for modes the
   first mode's frequency and damping ratio against each swept parameter, one line per
   combination of the others (parameters that vary together, as in a zipped list, give one
@@ -24,7 +26,8 @@ from ..tables import format_value
 from .result import StudyResult
 from .table import StudyTable
 
-__all__ = ["write_outputs", "write_report", "write_plots", "FIRST_ROW_COLUMNS"]
+__all__ = ["write_outputs", "write_report", "write_plots", "describe_task", "parameter_label",
+           "FIRST_ROW_COLUMNS", "RESULT_COLUMNS"]
 
 #: Per task kind: the table's columns of the first mode (frequency, damping ratio), the
 #: rows that hold it, and their titles.
@@ -35,6 +38,25 @@ FIRST_ROW_COLUMNS = {
               "eigenfrequency |omega_e|/2 pi (Hz)", "damping ratio xi_eig (%)"),
 }
 
+#: Per task kind: the table's columns in the report's results, their titles and the factor
+#: (damping ratios in percent); every row of a done point is listed (all its modes).
+RESULT_COLUMNS = {
+    "modes": (("mode", "mode", 1.0), ("frequency_hz", "f = |omega|/2 pi (Hz)", 1.0),
+              ("damping_ratio", "damping ratio Im omega/|omega| (%)", 100.0),
+              ("added_mass_kg", "added mass (kg)", 1.0)),
+    "rigid": (("f_eig_hz", "eigenfrequency |omega_e|/2 pi (Hz)", 1.0),
+              ("xi_eig", "damping ratio xi_eig (%)", 100.0),
+              ("added_mass", "added mass (kg, or kg m^2)", 1.0)),
+}
+
+#: Units of the parameter names' suffixes (``pressure_pa`` -> Pa), for legends.
+UNIT_SUFFIXES = (("_kg_m3", "kg/m^3"), ("_kg_m2", "kg/m^2"), ("_n_m", "N/m"),
+                 ("_pa", "Pa"), ("_hz", "Hz"), ("_kg", "kg"), ("_k", "K"), ("_m", "m"),
+                 ("_s", "s"))
+
+#: Fixed values of a study file that say how it is built, not what it is (left out).
+INTERNAL_KEYS = ("what",)
+
 
 def _kind(result: StudyResult) -> str:
     return str(getattr(result.study.task, "kind", "custom"))
@@ -44,6 +66,22 @@ def _swept(result: StudyResult) -> list[str]:
     """The parameters with more than one value."""
     names = result.study.parameter_names
     return [n for n in names if len({repr(p.get(n)) for p in result.study.points}) > 1]
+
+
+def _select(table: StudyTable, **values) -> StudyTable:
+    """``table.where(**values)``, or no rows when a column is missing (no point done)."""
+    if any(name not in table.names for name in values):
+        return StudyTable({n: [] for n in table.names})
+    return table.where(**values)
+
+
+def parameter_label(name: str, value) -> str:
+    """``pressure_pa``, 101325.0 -> ``"pressure = 101325 Pa"``: the unit of the name's suffix
+    after the value (SI), numbers to 6 digits."""
+    for suffix, unit in UNIT_SUFFIXES:
+        if name.endswith(suffix) and len(name) > len(suffix):
+            return f"{name[:-len(suffix)]} = {format_value(value)} {unit}"
+    return f"{name} = {format_value(value)}"
 
 
 def _ranges(points: list[int]) -> str:
@@ -58,49 +96,88 @@ def _ranges(points: list[int]) -> str:
     return ", ".join(out)
 
 
+def _cell(value) -> str:
+    """A value for a report cell: numbers to 6 digits, text as it is, lists and tables of
+    numbers the same way."""
+    if isinstance(value, list | tuple):
+        return "[" + ", ".join(_cell(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return ", ".join(f"{k} = {_cell(v)}" for k, v in value.items()) or "-"
+    return format_value(value)
+
+
+def describe_task(request: dict) -> str:
+    """A task's request as one line: ``modes: n_modes = 3, tol = 1e-10`` (unset and false
+    options left out, long lists as their count and range, a load by its type)."""
+    if not isinstance(request, dict):
+        return str(request)
+    parts = []
+    for key, value in request.items():
+        if key == "kind" or value is None or value is False:
+            continue
+        if isinstance(value, dict) and "type" in value:
+            fields = {k: v for k, v in value.items() if k != "type"}
+            value = f"{str(value['type']).rsplit('.', 1)[-1]}({_cell(fields)})"
+        elif (isinstance(value, list) and len(value) > 4
+              and all(isinstance(v, int | float) for v in value)):
+            value = f"{len(value)} values from {format_value(min(value))} to " \
+                    f"{format_value(max(value))}"
+        else:
+            value = _cell(value)
+        parts.append(f"{key} = {value}")
+    kind = request.get("kind", "task")
+    return f"{kind}: {', '.join(parts)}" if parts else str(kind)
+
+
 def _header_md(result: StudyResult, fixed: dict | None) -> list[str]:
     study = result.study
     n = len(result.records)
     done = sum(r["status"] == "done" for r in result.records)
+    task = study.task.request() if hasattr(study.task, "request") else {}
     lines = [f"# Study: {study.name}", "",
              f"{n} points: {done} done, {n - done} failed; {result.computed} computed in "
              f"this run ({result.seconds:.3g} s), {result.skipped} from an earlier run.", "",
-             f"Task: `{study.task.request()}`", "",
+             f"Task: {describe_task(task)}", "",
              "SI units; time dependence exp(i omega t); damping ratios Im omega / |omega| "
              "(percent below, fractions in the table).", ""]
-    if fixed:
+    shown = {k: v for k, v in (fixed or {}).items()
+             if v is not None and k not in INTERNAL_KEYS}
+    if shown:
         lines += ["## Fixed values", "", "| key | value |", "|---|---|"]
-        lines += [f"| {k} | {v!r} |" for k, v in fixed.items() if v is not None]
+        lines += [f"| {k} | {_cell(v)} |" for k, v in shown.items()]
         lines.append("")
     return lines
 
 
 def _results_md(result: StudyResult) -> list[str]:
-    """The results section: a point's first mode (or rigid characteristics) per row."""
+    """The results section: every row of a done point (all its modes, or the rigid panel's
+    characteristics), one row per failed point; any table (no point done included)."""
     table, kind, params = result.table, _kind(result), result.study.parameter_names
     lines = ["## Results", ""]
-    if kind not in FIRST_ROW_COLUMNS:
+    if kind not in RESULT_COLUMNS:
         return lines + [f"{len(table)} rows in table.csv (columns: {', '.join(table.names)}).",
                         ""]
-    fcol, xcol, where, ftitle, xtitle = FIRST_ROW_COLUMNS[kind]
-    first = table.where(**where) if where else table
-    head = ["point", *params, *(t.replace("|", "\\|") for t in (ftitle, xtitle))]
+    shown = [c for c in RESULT_COLUMNS[kind] if c[0] in table.names]
+    head = ["point", *params, *(t.replace("|", "\\|") for _, t, _ in shown)]
+    if not shown:
+        head.append("status")
     lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
-    seen = set()
-    for row in first.rows():
-        seen.add(row["point"])
-        xi = row[xcol]
-        lines.append("| " + " | ".join(
-            [str(row["point"]), *[format_value(row[p]) for p in params],
-             format_value(row[fcol], ".6g"),
-             format_value(None if xi is None else 100 * xi, ".4g")]) + " |")
-    for row in table.rows():  # failed points, and done points without a first row
-        if row["point"] not in seen:
-            seen.add(row["point"])
-            state = "failed" if row["status"] == "failed" else "-"
-            lines.append("| " + " | ".join([str(row["point"]),
-                                            *[format_value(row[p]) for p in params],
-                                            state, state]) + " |")
+    for row in table.rows():
+        done = row["status"] == "done"
+        cells = []
+        for name, _, factor in shown:
+            v = row[name]
+            if not done:
+                cells.append("failed")
+            elif isinstance(v, int | float) and not isinstance(v, bool) and factor != 1.0:
+                cells.append(format_value(factor * v, ".4g"))
+            else:
+                cells.append(format_value(v))
+        if not shown:  # no point done: no task columns
+            cells = [row["status"]]
+        lines.append("| " + " | ".join([str(row["point"]),
+                                        *[format_value(row[p]) for p in params],
+                                        *cells]) + " |")
     return lines + [""]
 
 
@@ -161,10 +238,10 @@ def _response_plot(plt, result: StudyResult, directory: Path) -> list[Path]:
         return []
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
     for i, p in enumerate(result.study.points):
-        sub = table.where(point=i, status="done")
+        sub = _select(table, point=i, status="done")
         if len(sub):
             ax.semilogy(sub.column("frequency_hz"), sub.column(cols[0]),
-                        label=", ".join(f"{k} = {v}" for k, v in p.items()))
+                        label=", ".join(parameter_label(k, v) for k, v in p.items()))
     unit = cols[0].removeprefix("transfer_w0_p0_abs_").replace("_per_", "/")
     ax.set_xlabel("frequency f (Hz)")
     ax.set_ylabel(f"|w| per unit load at plate 0, point 0 ({unit})")
@@ -198,7 +275,7 @@ def _first_mode_plot(plt, result: StudyResult, first, x: str, directory: Path) -
     for g, idx in groups.items():
         xs = [xvals[j] if numeric else cats.index(xvals[j]) for j in idx]
         order = sorted(range(len(idx)), key=lambda k: xs[k])
-        label = ", ".join(f"{p} = {v}" for p, v in zip(others, g, strict=True)) or None
+        label = ", ".join(parameter_label(p, v) for p, v in zip(others, g, strict=True)) or None
         a1.plot([xs[k] for k in order], [fv[idx[k]] for k in order], "o-", ms=4, label=label)
         a2.plot([xs[k] for k in order], [100 * xv[idx[k]] for k in order], "o-", ms=4,
                 label=label)
@@ -238,10 +315,21 @@ def write_plots(result: StudyResult, directory: Path) -> list[Path]:
     if kind not in FIRST_ROW_COLUMNS:
         return []
     where = FIRST_ROW_COLUMNS[kind][2]
-    first = result.table.where(status="done", **where)
+    first = _select(result.table, status="done", **where)
     if not len(first):
         return []
     return [_first_mode_plot(plt, result, first, x, directory) for x in _swept(result)]
+
+
+def _no_plot_note(result: StudyResult) -> str:
+    """Why there are no plots."""
+    if not any(r["status"] == "done" for r in result.records):
+        return "no plots: no point is done"
+    if _kind(result) == "harmonic":
+        return "no plots: the harmonic response has no plate points (plate_points_m) to plot"
+    if _kind(result) not in FIRST_ROW_COLUMNS:
+        return "no plots: the task is not one the report knows how to plot"
+    return "no plots: nothing is swept"
 
 
 def write_outputs(result: StudyResult, directory=None, fixed: dict | None = None,
@@ -272,7 +360,7 @@ def write_outputs(result: StudyResult, directory=None, fixed: dict | None = None
             note = ('no plots: matplotlib is not installed (pip install '
                     '"skfem-narrowgap[figures]")')
         if not pngs and not note:
-            note = "no plots: nothing is swept (or no point is done)"
+            note = _no_plot_note(result)
     report = write_report(result, directory / "report.md", fixed, pngs, note)
     return {"table_csv": csv_path, "table_json": json_path, "report": report,
             "plots": pngs, "plot_note": note}

@@ -13,7 +13,7 @@ import numpy as np
 from .store import ResultStore
 from .table import StudyTable
 
-__all__ = ["StudyResult", "StudyError"]
+__all__ = ["StudyResult", "StudyError", "StudyWarning"]
 
 
 class DescribedStudy(Protocol):
@@ -26,6 +26,11 @@ class DescribedStudy(Protocol):
 
 class StudyError(RuntimeError):
     """Points of a study failed (:meth:`StudyResult.check`); the message lists them."""
+
+
+class StudyWarning(UserWarning):
+    """Every point of a study failed (:func:`~skfem_narrowgap.study.run.run_study`): the
+    message gives the first error; :meth:`StudyResult.check` raises with all of them."""
 
 
 @dataclass

@@ -23,12 +23,15 @@ and a re-run of the same study into the same directory computes only what is mis
 
 from __future__ import annotations
 
+import ast
 import contextlib
 import multiprocessing
 import pickle
+import sys
 import threading
 import time
 import traceback
+import warnings
 import weakref
 from collections.abc import Callable, Iterator, Mapping, Sequence
 from concurrent.futures import Executor, ProcessPoolExecutor, as_completed
@@ -36,13 +39,14 @@ from contextlib import contextmanager
 from dataclasses import dataclass, field
 from os import PathLike
 
+from .._checks import check_size
 from ..solvers.progress import Progress, ProgressLike
 from .points import check_point, describe, point_key
-from .result import StudyResult
+from .result import StudyError, StudyResult, StudyWarning
 from .store import ResultStore
 from .tasks import run_point
 
-__all__ = ["Study", "SchedulerError", "run_study", "process_pool",
+__all__ = ["Study", "SchedulerError", "run_study", "process_pool", "main_guard_hint",
            "RESERVED_NAMES"]
 
 #: Column names of the table that parameters may not take.
@@ -111,6 +115,8 @@ class Study:
         if isinstance(self.points, Mapping):
             raise TypeError("points must be a sequence of dicts (one per point); for one "
                             "point write [point]")
+        if isinstance(self.points, Sequence):  # before a billion keys are hashed
+            check_size("Study points", len(self.points), "points")
         self.points = [check_point(p, f" (point {i})") for i, p in enumerate(self.points)]
         if not self.points:
             raise ValueError("a study needs at least one point")
@@ -147,9 +153,12 @@ class Study:
             names += [n for n in p if n not in names]
         return names
 
-    def run(self, out: str | PathLike | None = None, **kwargs) -> StudyResult:
-        """``run_study(self, out, **kwargs)``: see :func:`run_study`."""
-        return run_study(self, out, **kwargs)
+    def run(self, out: str | PathLike | None = None, *,
+            executor: Executor | None = None, workers: int | None = None,
+            scheduler: str | None = None, progress: ProgressLike = None,
+            on_point: Callable[[int, dict], object] | None = None) -> StudyResult:
+        """``run_study(self, out, ...)``: see :func:`run_study`."""
+        return _run(self, out, executor, workers, scheduler, progress, on_point)
 
 
 class _SpawnPool(ProcessPoolExecutor):
@@ -267,11 +276,48 @@ def _check_picklable(study: Study) -> None:
                             f"nested function), or run serially") from None
 
 
-def _lost(key: str, params: dict, exc: BaseException) -> dict:
+def _has_main_guard(source: str) -> bool:
+    """True if ``source`` compares ``__name__`` with something (``if __name__ ==
+    "__main__":``), or cannot be parsed (then nothing is claimed)."""
+    try:
+        tree = ast.parse(source)
+    except (SyntaxError, ValueError):
+        return True
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Compare):
+            names = [node.left, *node.comparators]
+            if any(isinstance(n, ast.Name) and n.id == "__name__" for n in names):
+                return True
+    return False
+
+
+def main_guard_hint() -> str:
+    """What to do when the running script has no ``if __name__ == "__main__":`` guard (empty
+    when it has one, or runs interactively): spawned workers import the script again, and
+    a study at its top level then starts processes inside each of them, which ends them."""
+    path = getattr(sys.modules.get("__main__"), "__file__", None)
+    if not path:
+        return ""
+    try:
+        with open(path, encoding="utf-8") as fh:
+            source = fh.read()
+    except (OSError, UnicodeDecodeError):
+        return ""
+    if _has_main_guard(source):
+        return ""
+    return (f'the script {path} has no `if __name__ == "__main__":` guard: each worker '
+            f"process (started by 'spawn') imports the script again, runs the study at its "
+            f"top level and dies starting processes of its own; put the code that runs the "
+            f'study under `if __name__ == "__main__":` (see docs/study.rst, "Where the points '
+            f'run"), or run serially (no workers=)')
+
+
+def _lost(key: str, params: dict, exc: BaseException, guard_hint: str = "") -> dict:
     """The outcome of a task that never returned: the executor's exception."""
     name = type(exc).__name__
-    hint = {"BrokenProcessPool": " (a worker process died; every point still running in "
-                                 "the pool is lost with it)",
+    hint = {"BrokenProcessPool": (f" ({guard_hint})" if guard_hint else
+                                  " (a worker process died; every point still running in "
+                                  "the pool is lost with it)"),
             "KilledWorker": " (Dask: the workers running this point died, more often than "
                             "distributed.scheduler.allowed-failures allows)"}.get(name, "")
     return {"key": key, "params": dict(params), "status": "failed", "error_type": name,
@@ -351,13 +397,14 @@ def _run_on_pool(pool: Executor, study: Study, keys: list[str], todo: list[int],
     extra = {"pure": False} if dask else {}
     futures = {pool.submit(run_point, study.build, study.task, study.points[i],
                            keys[i], **extra): i for i in todo}
+    guard = main_guard_hint() if isinstance(pool, ProcessPoolExecutor) else ""
     try:
         for fut in as_completed(futures):
             i = futures[fut]
             try:
                 outcome = fut.result()
             except Exception as exc:  # the task never returned: a lost worker
-                outcome = _lost(keys[i], study.points[i], exc)
+                outcome = _lost(keys[i], study.points[i], exc, guard)
             finish(i, outcome)
     except BaseException:
         for fut in futures:
@@ -403,7 +450,9 @@ def run_study(study: Study, out: str | PathLike | None = None, *,
     -------
     StudyResult
         The records of all points in the study's order, the table and the failures. Failed
-        points do not raise: call :meth:`StudyResult.check` for that.
+        points do not raise: call :meth:`StudyResult.check` for that. When every point
+        failed, a :class:`~skfem_narrowgap.study.result.StudyWarning` says so, with the
+        first error.
 
     Raises
     ------
@@ -413,7 +462,29 @@ def run_study(study: Study, out: str | PathLike | None = None, *,
         The scheduler at ``scheduler`` cannot be reached (a ``ConnectionError``).
     TypeError
         ``build`` or ``task`` does not pickle and the points run on worker processes.
+    StudyError
+        Every worker process died because the script that runs the study has no
+        ``if __name__ == "__main__":`` guard (the message says so and what to do).
     """
+    return _run(study, out, executor, workers, scheduler, progress, on_point)
+
+
+def _all_failed(result: StudyResult) -> None:
+    """Say loudly that every point failed: raise for a script without the ``__main__``
+    guard on worker processes (nothing can work), else warn with the first error."""
+    first = result.failures[0]
+    n = len(result.records)
+    if first["error_type"] == "BrokenProcessPool" and "__main__" in first["error"]:
+        raise StudyError(f"all {n} points of the study failed: {first['error']}")
+    where = "" if result.directory is None else f"; tracebacks in {result.directory / 'failed'}"
+    warnings.warn(f"every point of the study failed ({n} of {n}); the first, point "
+                  f"{first['point']} {first['params']}: {first['error_type']}: "
+                  f"{first['error']}{where}; StudyResult.check() raises with all of them",
+                  StudyWarning, stacklevel=4)
+
+
+def _run(study, out, executor, workers, scheduler, progress, on_point) -> StudyResult:
+    """:func:`run_study` (two frames below the user's call, for the warning)."""
     if not isinstance(study, Study):
         raise TypeError(f"study must be a Study, got {type(study).__name__}")
     t0 = time.perf_counter()
@@ -433,5 +504,8 @@ def run_study(study: Study, out: str | PathLike | None = None, *,
         elif todo:
             _run_on_pool(pool, study, keys, todo, finish)
     report.close()
-    return StudyResult(study, None if store is None else store.directory, records,
-                       finish.count, skipped, time.perf_counter() - t0, finish.arrays)
+    result = StudyResult(study, None if store is None else store.directory, records,
+                         finish.count, skipped, time.perf_counter() - t0, finish.arrays)
+    if records and all(r["status"] != "done" for r in records):
+        _all_failed(result)
+    return result

@@ -32,6 +32,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._checks import check_size
 from ..coupled.modes import coupled_modes
 
 __all__ = ["PointResult", "Modes", "Harmonic", "RigidResponse", "run_point"]
@@ -146,6 +147,7 @@ class Modes:
 
     def __post_init__(self) -> None:
         _check_int("Modes.n_modes", self.n_modes, 1)
+        check_size("Modes.n_modes", int(self.n_modes), "modes")
         if self.target_hz is not None:
             _check_float("Modes.target_hz", self.target_hz, 0.0, math.inf, "Hz")
         _check_float("Modes.tol", self.tol, 0.0, 1e-3, "(relative)")
@@ -235,6 +237,7 @@ class Harmonic:
         if f.ndim != 1 or f.size == 0 or not np.all(np.isfinite(f) & (f > 0)):
             raise ValueError(f"Harmonic.frequency_hz must be one or more frequencies > 0 Hz "
                              f"(valid range (0, inf) Hz), got {self.frequency_hz!r}")
+        check_size("Harmonic.frequency_hz", f.size, "frequencies")
         object.__setattr__(self, "frequency_hz", tuple(float(x) for x in f))
         object.__setattr__(self, "plate_points",
                            _as_points("Harmonic.plate_points", self.plate_points))

@@ -63,7 +63,7 @@ def test_flexible_panel_example(tmp_path, capsys, paper_panel):
     assert table["n_rows"] == 6 and "frequency_hz" in table["columns"]
     report = (out / "report.md").read_text()
     assert "6 points: 6 done, 0 failed" in report
-    assert "| 2 | 0.01 | viscothermal | 10.3227 |" in report
+    assert "| 2 | 0.01 | viscothermal | 0 | 10.3227 | 3.367 | 21.7909 |" in report
     for png in ("first_mode_vs_h0_m.png", "first_mode_vs_model.png"):
         assert (out / png).stat().st_size > 10_000
     text = capsys.readouterr().out
@@ -105,7 +105,7 @@ def test_launch_ascent_example(tmp_path, capsys):
     report = (out / "report.md").read_text()
     # 100 Pa: outside the no-slip range, reported with the point that gave it
     assert "* point 4: ModelValidityWarning: Knudsen number" in report
-    assert "| point | pressure_pa | temperature_k | first mode f = \\|omega\\|/2 pi (Hz) |" \
+    assert "| point | pressure_pa | temperature_k | mode | f = \\|omega\\|/2 pi (Hz) |" \
         in report  # the pipes of |omega| escaped in the markdown table
     text = capsys.readouterr()
     assert "1 point gave warnings" in text.out and "no plots" not in text.err
@@ -231,17 +231,22 @@ method = "direct"
     assert [float(r["frequency_hz"]) for r in rows] == [5.0, 10.0, 15.0, 20.0] * 2
     assert (tmp_path / "h" / "response.png").exists()
     capsys.readouterr()
-    # a plate point off the plate (x = 0.9 m > 0.5 m): every point fails, none is dropped
-    path = write(tmp_path, harmonic.replace("plate_points_m = [[0.2, 0.1]]",
-                                            "plate_points_m = [[0.9, 0.1]]"))
+    # more modes than the 4 x 4 plate has: every point fails, none is dropped, and the
+    # report lists the failures (it used to die on the table without a "mode" column)
+    path = write(tmp_path, BASE.replace('what = "modes"', 'what = "modes"\nn_modes = 300'))
     assert main(["study", str(path), "--out", str(tmp_path / "bad"), "--quiet"]) == \
         EXIT_POINTS_FAILED
     err = capsys.readouterr().err
-    assert "point 0 {'h0_m': 0.003} failed: ValueError:" in err
-    assert "lies outside the plate mesh" in err and "2 of 2 points failed" in err
+    assert "point 0 {'h0_m': 0.003} failed: ValueError: n_modes = 300 exceeds" in err
+    assert "2 of 2 points failed" in err and "StudyWarning" not in err
     rows = read_table(tmp_path / "bad" / "table.csv")
     assert [r["status"] for r in rows] == ["failed", "failed"]
     assert len(list((tmp_path / "bad" / "failed").glob("*.json"))) == 2
+    report = (tmp_path / "bad" / "report.md").read_text()
+    assert "2 points: 0 done, 2 failed" in report
+    assert "| 0 | 0.003 | failed |" in report and "| 1 | 0.005 | failed |" in report
+    assert "* point 1 `{'h0_m': 0.005}`" in report and "n_modes = 300 exceeds" in report
+    assert "no plots: no point is done" in report
     rigid = """
 [mesh]
 rectangle_m = [0.49, 0.49]

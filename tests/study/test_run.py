@@ -33,6 +33,7 @@ from skfem_narrowgap.study import (
     Study,
     StudyError,
     StudyTable,
+    StudyWarning,
     grid,
     point_key,
     run_study,
@@ -248,6 +249,8 @@ def test_failing_point_is_reported_and_rerun_alone(tmp_path):
                                 for h in GAPS], rtol=1e-12)
 
 
+# all three points may be lost with the pool (then the run warns that every point failed)
+@pytest.mark.filterwarnings("ignore::skfem_narrowgap.study.StudyWarning")
 def test_dead_pool_worker_loses_only_running_points(tmp_path):
     """A local pool worker that dies breaks the pool (BrokenProcessPool): the points it
     takes with it are reported as failed, the finished ones are kept, and the re-run
@@ -329,8 +332,9 @@ def test_unstorable_columns_fail_their_point_not_the_run(tmp_path):
     """A task column that cannot be stored (complex) fails its point, with its parameters,
     when the task returns; a point without rows and a column named like a reserved one are
     kept in the table."""
-    bad = run_study(Study(no_model, grid(h0_m=[1e-3, 2e-3]), Rows((("x", (1j,)),))),
-                    tmp_path / "bad")
+    with pytest.warns(StudyWarning, match=r"every point of the study failed \(2 of 2\)"):
+        bad = run_study(Study(no_model, grid(h0_m=[1e-3, 2e-3]), Rows((("x", (1j,)),))),
+                        tmp_path / "bad")
     assert [f["params"] for f in bad.failures] == [{"h0_m": 1e-3}, {"h0_m": 2e-3}]
     assert "split it into x_re and x_im" in bad.failures[0]["error"]
     assert len(list((tmp_path / "bad" / "failed").glob("*.json"))) == 2
@@ -392,8 +396,9 @@ def test_on_point_sees_each_point_computed_in_the_run(tmp_path):
     assert run_study(study, tmp_path / "out", on_point=lambda i, r: again.append(i)).skipped == 3
     assert again == []
     failed = []
-    run_study(Study(no_model, grid(h0_m=[1e-3]), RigidResponse()),
-              on_point=lambda i, r: failed.append((i, r["status"], r["error_type"])))
+    with pytest.warns(StudyWarning, match="AttributeError"):
+        run_study(Study(no_model, grid(h0_m=[1e-3]), RigidResponse()),
+                  on_point=lambda i, r: failed.append((i, r["status"], r["error_type"])))
     assert failed == [(0, "failed", "AttributeError")]
 
 

@@ -36,12 +36,14 @@ def _frequencies(c: KeyChecker, f) -> list[float]:
                                  "stop = F1, count = N } (equally spaced, F1 > F0 > 0)")
         f0 = c.number(f"{key}.start", f["start"], "Hz", 0.0, True)
         count = c.number(f"{key}.count", f["count"], "", 1, False, integer=True)
+        c.size(f"{key}.count", count, count, "frequencies")
         if count == 1:
             c.number(f"{key}.stop", f["stop"], "Hz", f0, False)
         else:
             c.number(f"{key}.stop", f["stop"], "Hz", f0, True)
         return np.linspace(f0, f["stop"], count).tolist()
     if isinstance(f, list) and f:
+        c.size(key, f"<a list of {len(f)}>", len(f), "frequencies")
         freqs = [c.number(f"{key}[{i}]", x, "Hz", 0.0, True) for i, x in enumerate(f)]
         if len(set(freqs)) != len(freqs):
             raise c.fail(key, f, "the frequencies must differ")
@@ -95,6 +97,7 @@ def compute_task(c: KeyChecker, compute: dict, what: str):
         return RigidResponse()
     if what == "modes":
         n = c.number("compute.n_modes", compute.get("n_modes", 1), "", 1, False, integer=True)
+        c.size("compute.n_modes", n, n, "modes")
         target = compute.get("target_hz")
         if target is not None:
             target = float(c.number("compute.target_hz", target, "Hz", 0.0, True))

@@ -14,6 +14,7 @@ import math
 from pathlib import Path
 from typing import NamedTuple
 
+from ..._checks import SizeLimitError, check_size
 from ...physics.narrow_gap import Model
 
 __all__ = ["StudyFileError", "Sweepable", "KeyChecker", "SECTIONS", "SWEEPABLE", "SUPPORTS",
@@ -149,6 +150,15 @@ class KeyChecker:
             interval = f"{'(' if open_low or low is None else '['}{lo}, {hi}){_unit(unit)}"
             raise self.fail(key, value, f"must be {kind}{rng}; valid range {interval}")
         return value
+
+    def size(self, key: str, value, count: int, what: str) -> int:
+        """``count`` (of ``what``: points, frequencies, mesh cells), checked against the size
+        limit (:func:`~skfem_narrowgap._checks.check_size`) before anything of that size is
+        built."""
+        try:
+            return check_size("it", count, what)
+        except SizeLimitError as exc:
+            raise self.fail(key, value, str(exc)) from None
 
     def nonzero(self, key: str, value, unit: str) -> float:
         """A finite, nonzero number in ``unit`` (an amplitude)."""

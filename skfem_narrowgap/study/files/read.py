@@ -14,12 +14,15 @@ the file, the key, its value and what is valid. The keys and their checks are in
 
 from __future__ import annotations
 
+import math
 import tomllib
 from dataclasses import dataclass, field
 from os import PathLike
 from pathlib import Path
 
+from ...fe.meshes.location import locate_points
 from ...fe.meshes.read import load_mesh
+from ...fe.meshes.rectangle import rectangle_mesh
 from ..points import grid, zipped
 from ..run import Study
 from .builder import PanelBuilder
@@ -35,10 +38,6 @@ from .keys import (
 )
 
 __all__ = ["StudyFile", "read_study"]
-
-#: The edges of a ``rectangle_m`` mesh
-#: (:func:`~skfem_narrowgap.fe.meshes.rectangle.rectangle_mesh`).
-RECTANGLE_EDGES = ("bottom", "left", "perimeter", "right", "top")
 
 
 @dataclass
@@ -98,8 +97,8 @@ class _Values:
         return self.axes.get(name, [self.fixed.get(name)])
 
 
-def _mesh_edges(c: KeyChecker, files: list[str]) -> dict[str, set]:
-    """Per mesh file, the names of its edges (its boundaries)."""
+def _mesh_files(c: KeyChecker, files: list[str]) -> dict:
+    """Per mesh file, its mesh (read and checked)."""
     out = {}
     for i, name in enumerate(files):
         key = "mesh.file" if len(files) == 1 else f"mesh.file[{i}]"
@@ -108,15 +107,16 @@ def _mesh_edges(c: KeyChecker, files: list[str]) -> dict[str, set]:
             raise c.fail(key, name, f"no such file {path} (a relative path is read from the "
                                     f"study file's folder)")
         try:
-            out[name] = set(load_mesh(path).boundaries or {})
+            out[name] = load_mesh(path)
         except Exception as exc:  # any reader's error: the file is not a usable mesh
             raise c.fail(key, name, f"the mesh does not read ({type(exc).__name__}: "
                                     f"{exc})") from None
     return out
 
 
-def _mesh(c: KeyChecker, v: _Values, mesh: dict) -> tuple[dict[str, bytes], dict[str, set]]:
-    """The ``[mesh]`` table: the mesh files' bytes and the edges of every mesh."""
+def _mesh(c: KeyChecker, v: _Values, mesh: dict) -> tuple[dict[str, bytes], dict]:
+    """The ``[mesh]`` table: the mesh files' bytes and every mesh (for a rectangle, one of
+    its outline), by name."""
     if ("file" in mesh) == ("rectangle_m" in mesh):
         raise c.error(f"[mesh] needs either file = \"panel.msh\" (any format meshio reads) "
                       f"or rectangle_m = [lx, ly] (half-lengths, m), not "
@@ -128,9 +128,9 @@ def _mesh(c: KeyChecker, v: _Values, mesh: dict) -> tuple[dict[str, bytes], dict
                                                    "has its own elements)")
         v.take("mesh", mesh)
         files = v.all("mesh")
-        edges = _mesh_edges(c, files)
+        meshes = _mesh_files(c, files)
         v.fixed.update(rectangle_m=None, elements=None, elements_y=None, element_kind=None)
-        return {f: (c.path.parent / f).read_bytes() for f in files}, edges
+        return {f: (c.path.parent / f).read_bytes() for f in files}, meshes
     rect = mesh["rectangle_m"]
     if not (isinstance(rect, list) and len(rect) == 2):
         raise c.fail("mesh.rectangle_m", rect, "must be the half-lengths [lx, ly] in m, each "
@@ -143,18 +143,25 @@ def _mesh(c: KeyChecker, v: _Values, mesh: dict) -> tuple[dict[str, bytes], dict
                              else c.number("mesh.elements_y", ey, "", 1, False, integer=True))
     v.fixed["element_kind"] = c.text("mesh.kind", mesh.get("kind", "quad"), ("quad", "tri"))
     v.fixed["mesh"] = None
-    return {}, {"rectangle": set(RECTANGLE_EDGES)}
+    per_cell = 2 if v.fixed["element_kind"] == "tri" else 1
+    for nx in v.all("elements"):
+        ny = nx if ey is None else ey
+        key = "mesh.elements" if ey is None else "mesh.elements x mesh.elements_y"
+        c.size(key, nx if ey is None else [nx, ey], per_cell * nx * ny, "mesh cells")
+    lx, ly = v.fixed["rectangle_m"]
+    return {}, {"rectangle": rectangle_mesh(lx, ly, 1, 1)}
 
 
-def _check_edge(c: KeyChecker, edges: dict[str, set], key: str, value, edge: str) -> None:
-    for mesh_name, have in edges.items():
+def _check_edge(c: KeyChecker, meshes: dict, key: str, value, edge: str) -> None:
+    for mesh_name, m in meshes.items():
+        have = set(m.boundaries or {})
         if edge not in have:
             raise c.fail(key, value, f"the mesh {mesh_name} has no edge {edge!r}; its edges: "
                                      f"{', '.join(sorted(have)) or 'none'}")
 
 
 def _panel(c: KeyChecker, v: _Values, plate: dict, rigid: dict, what: str,
-           edges: dict[str, set]) -> None:
+           edges: dict) -> None:
     """``[plate]`` (a coupled panel) or ``[rigid]`` (a rigid panel on springs)."""
     if what == "rigid":
         if plate:
@@ -178,8 +185,7 @@ def _panel(c: KeyChecker, v: _Values, plate: dict, rigid: dict, what: str,
     v.fixed["supports"] = dict(supports)
 
 
-def _gap_and_gas(c: KeyChecker, v: _Values, gap: dict, gas: dict,
-                 edges: dict[str, set]) -> None:
+def _gap_and_gas(c: KeyChecker, v: _Values, gap: dict, gas: dict, edges: dict) -> None:
     """``[gap]`` and ``[gas]``."""
     v.take("h0_m", gap)
     v.take("model", gap, default="viscothermal", required=False)
@@ -213,13 +219,45 @@ def _gap_and_gas(c: KeyChecker, v: _Values, gap: dict, gas: dict,
 def _points(c: KeyChecker, axes: dict, grid_kind: str) -> list[dict]:
     if not axes:
         return [{}]
-    if grid_kind == "product":
-        return grid(**axes)
     lengths = {KeyChecker.key_of(k): len(x) for k, x in axes.items()}
+    if grid_kind == "product":
+        c.size("study.grid", grid_kind, math.prod(lengths.values()),
+               f"points ({' x '.join(f'{n} values of {k}' for k, n in lengths.items())})")
+        return grid(**axes)
     if len(set(lengths.values())) > 1:
         raise c.error(f"study.grid = 'zip' needs the swept keys to have one length, got "
                       f"{', '.join(f'{k}: {n} values' for k, n in lengths.items())}")
     return zipped(**axes)
+
+
+def _check_models(c: KeyChecker, fixed: dict, points: list[dict]) -> None:
+    """Every point's model option and rarefaction model go together (the transition regime
+    is a flow factor of the Reynolds model only)."""
+    for i, p in enumerate(points):
+        v = {**fixed, **p}
+        if v.get("rarefaction") == "transition" and v.get("model") != "reynolds":
+            where = "" if len(points) == 1 else f" (point {i}: {p})"
+            raise c.error(f"gap.rarefaction = 'transition' needs gap.model = 'reynolds' "
+                          f"(Veijola's flow factor of the squeeze-film model), got "
+                          f"gap.model = {v.get('model')!r}{where}; use rarefaction = 'slip' "
+                          f"with the other models, or grid = 'zip' to pair 'transition' with "
+                          f"'reynolds' only")
+
+
+def _check_points_on_plate(c: KeyChecker, compute: dict, meshes: dict) -> None:
+    """The force and the output points of ``[compute]`` lie on every mesh of the study."""
+    for key, what in (("force_at_m", "the plate mesh"), ("plate_points_m", "the plate mesh"),
+                      ("pressure_points_m", "the gap mesh")):
+        if key not in compute:
+            continue
+        value = compute[key]
+        points = [tuple(p) for p in ([value] if key == "force_at_m" else value)]
+        for name, m in meshes.items():
+            label = "the rectangle" if name == "rectangle" else f"the mesh {name}"
+            try:
+                locate_points(m, points, f"compute.{key}", f"{what} ({label})")
+            except ValueError as exc:
+                raise c.error(str(exc)) from None
 
 
 def _run_defaults(c: KeyChecker, run: dict) -> tuple[int | None, str | None, Path | None]:
@@ -286,7 +324,9 @@ def read_study(path: str | PathLike) -> StudyFile:
     _panel(c, v, plate, rigid, what, edges)
     _gap_and_gas(c, v, gap, gas, edges)
     task = compute_task(c, compute, what)
+    _check_points_on_plate(c, compute, edges)
     points = _points(c, v.axes, grid_kind)
+    _check_models(c, v.fixed, points)
     workers, scheduler, out = _run_defaults(c, run)
     study = Study(PanelBuilder(v.fixed, mesh_files), points, task, name=name, tag=tag)
     return StudyFile(path, study, list(v.axes), v.fixed, workers, scheduler, out)
