@@ -10,11 +10,6 @@ import inspect
 import sys
 from pathlib import Path
 
-from docutils import nodes
-from docutils.parsers.rst import Directive
-from docutils.statemachine import StringList
-from sphinx.util.nodes import nested_parse_with_titles
-
 # Document the package of this checkout, installed or not.
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -27,6 +22,9 @@ version = release = skfem_narrowgap.__version__
 
 extensions = [
     "sphinx.ext.autodoc",
+    # one page per module (docs/api/<module>.rst, generated from the lists in api.rst with
+    # docs/_templates/autosummary/module.rst), as scikit-fem and scipy document theirs
+    "sphinx.ext.autosummary",
     "sphinx.ext.napoleon",
     "sphinx.ext.mathjax",
     # MathJax served with the pages instead of from a CDN, so that the formulas render
@@ -39,13 +37,27 @@ extensions = [
 
 # docs/examples/ holds the example scripts (Python, CSV), not pages of this site.
 exclude_patterns = ["_build", "examples"]
-templates_path = []
-html_static_path = []
+templates_path = ["_templates"]
+html_static_path = ["_static"]
+# custom.css: long signatures, doctest output and tables wrap in the text column (no sideways
+# scrolling at 1280 px)
+html_css_files = ["custom.css"]
 html_theme = "alabaster"
-html_theme_options = {"description": "Viscothermal narrow-gap air layers for scikit-fem"}
+html_theme_options = {
+    "description": "Viscothermal narrow-gap air layers for scikit-fem",
+    # 1140 px fits a 1280 px window with its scroll bar; the sidebar holds "fe.meshes.read"
+    "page_width": "1140px",
+    "sidebar_width": "240px",
+}
 pygments_style = "sphinx"
 
+# -- autosummary: the per-module pages of api.rst ---------------------------------------------
+autosummary_generate = True
+autosummary_imported_members = False
+
 # -- autodoc and napoleon (numpydoc-style docstrings) ------------------------------------------
+# A signature longer than this is written one parameter a line (instead of one wide line).
+maximum_signature_line_length = 88
 autodoc_default_options = {
     "members": True,
     "member-order": "bysource",
@@ -67,26 +79,6 @@ doctest_global_setup = """
 import numpy as np
 np.set_printoptions(precision=6, suppress=True)
 """
-
-
-# -- ``.. api-modules::``: one module name a line -> a section with its autodoc -------------
-class ApiModules(Directive):
-    """For each module named in the content, a section titled by the name with its automodule."""
-
-    has_content = True
-
-    def run(self):
-        source = self.state.document.current_source
-        lines = StringList()
-        for name in (line.strip() for line in self.content):
-            if not name:
-                continue
-            for text in (f"``{name}``", "-" * (len(name) + 4), "", f".. automodule:: {name}", ""):
-                lines.append(text, source)
-        container = nodes.section()
-        container.document = self.state.document
-        nested_parse_with_titles(self.state, lines, container)
-        return container.children
 
 
 # -- attribute, data and property docstrings are kept as written -----------------------------
@@ -140,7 +132,6 @@ def _skip_listed_properties(app, what, name, obj, skip, options):
 
 
 def setup(app):
-    app.add_directive("api-modules", ApiModules)
     app.connect("autodoc-skip-member", _skip_listed_properties)
     app.connect("autodoc-process-docstring", _stash_docstring, priority=100)
     app.connect("autodoc-process-docstring", _restore_docstring, priority=900)
