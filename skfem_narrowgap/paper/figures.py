@@ -19,7 +19,8 @@ FIGURE_FILES = ("fig3_velocity_profiles.png", "fig5_translating_frequency.png",
                 "fig6_translating_damping.png", "fig8_rotating_frequency.png",
                 "fig9_rotating_damping.png", "fig11_flexible_frequency.png",
                 "fig12_flexible_damping.png", "fig13_flexible_shear_wave_number.png",
-                "fig_outer_air.png")
+                "fig_outer_air.png", "fig_validation_translating.png",
+                "fig_validation_rotating.png")
 
 #: The rigid panels: (key, measured table, figure numbers, label, table name).
 _RIGID = (
@@ -66,7 +67,8 @@ def write_figures(out: Path, results: dict,
         return []
     written = []
     for fig, name, caption in _drawn(plt, results):
-        fig.tight_layout()
+        if fig.get_layout_engine() is None:  # a figure may bring its own (constrained)
+            fig.tight_layout()
         fig.savefig(out / name, dpi=120)
         plt.close(fig)
         written.append((name, caption))
@@ -90,6 +92,9 @@ def _drawn(plt, results: dict) -> Iterator[_Drawn]:
         yield _flexible_curve(plt, fp, *curve)
     if "outer_air" in results:
         yield _outer_air(plt, results["outer_air"])
+    if "validation" in results:
+        for key, _, _, label, table in _RIGID:
+            yield _validation(plt, results["validation"], results, key, label, table)
 
 
 def _max_rel_diff(a, b) -> float:
@@ -181,7 +186,9 @@ def _flexible_frequency(plt, fp: dict) -> _Drawn:
     fig, ax = plt.subplots(figsize=(5.5, 4))
     ax.plot(fp["h0_mm"], fp["f1_hz"], "o-", label="viscothermal")
     ax.plot(fp["h0_mm"], fp["f1_inviscid_hz"], "s--", mfc="none", label="inviscid (B = 1, n = γ)")
-    ax.axhline(fp["f_vacuum_hz"][0], color="0.5", lw=0.8, label="vacuum")
+    # the vacuum frequency (33 Hz) lies far above the curves (5-20 Hz): named, not drawn
+    f_vac = fp["f_vacuum_hz"][0]
+    ax.plot([], [], " ", label=f"vacuum: {f_vac:.4g} Hz (above the axis)")
     ax.set_xlabel("h0 (mm)")
     ax.set_ylabel("f_1 (Hz)")
     ax.set_title("Figure 11: first eigenfrequency, flexible panel")
@@ -189,7 +196,8 @@ def _flexible_frequency(plt, fp: dict) -> _Drawn:
     return (fig, "fig11_flexible_frequency.png",
             "Figure 11: first eigenfrequency f1 = |ω1|/2π of the flexible panel (16 x 16 "
             "elements) against the gap width: viscothermal model (circles) and inviscid model "
-            "(B = 1, n = γ; squares), with the vacuum frequency (line).")
+            f"(B = 1, n = γ; squares). The vacuum frequency, {f_vac:.4g} Hz, lies above the "
+            "axis and is named in the legend only.")
 
 
 def _flexible_curve(plt, fp: dict, key: str, log: bool, ylabel: str, title: str, name: str,
@@ -203,42 +211,128 @@ def _flexible_curve(plt, fp: dict, key: str, log: bool, ylabel: str, title: str,
     return fig, name, caption
 
 
-#: The six models of the outer-air figure: (key, label, line style).
-_OUTER_MODELS = (("paper", "paper's model", "o-"),
-                 ("radiation", "+ outer face, baffled", "v--"),
-                 ("radiation_unbaffled", "+ outer face, unbaffled", "<--"),
-                 ("end_correction", "+ end correction", "^-."),
-                 ("both", "baffled face + end correction", "s-"),
-                 ("both_unbaffled", "unbaffled face + end correction", "D-"))
+def _gap_axis(plt, ax) -> None:
+    """The gap width on a log axis from 3 to 50 mm, labelled in mm at round values only."""
+    ax.set_xscale("log")
+    ax.set_xticks([3, 5, 10, 20, 50], ["3", "5", "10", "20", "50"])
+    ax.xaxis.set_minor_formatter(plt.NullFormatter())
+    ax.set_xlabel("h0 (mm)")
+
+
+#: The six models of the outer-air figure: (key, label, colour, marker, line style).
+_OUTER_MODELS = (("paper", "paper's model", "C0", "o", "-"),
+                 ("radiation", "+ outer face, baffled", "C1", "v", "--"),
+                 ("radiation_unbaffled", "+ outer face, unbaffled", "C2", "<", "--"),
+                 ("end_correction", "+ end correction", "C3", "^", "-."),
+                 ("both", "baffled face + end correction", "C4", "s", "-"),
+                 ("both_unbaffled", "unbaffled face + end correction", "C5", "D", ":"))
 
 
 def _outer_air(plt, study: dict) -> _Drawn:
-    """Tables I and II six ways: frequency and damping against the gap width."""
-    fig, axes = plt.subplots(2, 2, figsize=(10, 7.5))
+    """Tables I and II six ways: the frequency's and the damping's difference from the
+    measured against the gap width (differences, so that the six curves come apart)."""
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8.5), layout="constrained")
     for row, (key, label) in enumerate((("table1", "translating panel (Table I)"),
                                         ("table2", "rotating panel (Table II)"))):
         rows = study[key]
         h0 = np.array([r["h0_mm"] for r in rows])
-        for col, (q, unit) in enumerate((("f", "f_n (Hz)"), ("xi", "ξ (%)"))):
+        xi_meas = np.array([r["xi_measured_pct"] for r in rows])
+        for col in (0, 1):
             ax = axes[row, col]
-            plot = ax.plot if q == "f" else ax.semilogy
-            for m, name, style in _OUTER_MODELS:
-                y = np.array([r[f"{q}_{m}_{'hz' if q == 'f' else 'pct'}"] for r in rows],
-                             dtype=float)
-                plot(h0, y, style, ms=4, mfc="none", label=name)
-            meas = np.array([r[f"{q}_measured_{'hz' if q == 'f' else 'pct'}"] for r in rows])
-            plot(h0, meas, "k*", ms=8, label="measured")
-            ax.set_xlabel("h0 (mm)")
-            ax.set_ylabel(unit)
-            ax.set_title(f"{'frequency' if q == 'f' else 'damping'}, {label}", fontsize="medium")
-            if row == 0 and col == 0:
-                ax.legend(fontsize="small")
-    return (fig, FIGURE_FILES[-1],
-            "Tables I and II with the air outside the gap (not the paper's model): "
-            "phase resonance (left) and damping ratio of the complex eigenvalue (right) of "
-            "the translating (top) and rotating (bottom) panels at the measured gap widths, "
-            "six ways: the paper's model; plus the air on the outer face, baffled (Rayleigh "
-            "integral) or unbaffled (half the free plate's added mass and radiation); plus "
-            "Veijola's end correction at the open edges (finite element gap); and each face "
-            "with the end correction; stars: measured. Points are missing where the mode is "
-            "overdamped.")
+            for m, name, colour, marker, style in _OUTER_MODELS:
+                if col == 0:
+                    y = np.array([r[f"f_{m}_diff_pct"] for r in rows], dtype=float)
+                else:
+                    y = np.array([r[f"xi_{m}_pct"] for r in rows], dtype=float) / xi_meas
+                ax.plot(h0, y, marker=marker, ls=style, color=colour, ms=5, mfc="none",
+                        label=name)
+            ax.axhline(0.0 if col == 0 else 1.0, color="k", lw=0.8)
+            _gap_axis(plt, ax)
+            ax.set_ylabel("f_model / f_measured − 1 (%)" if col == 0
+                          else "ξ_model / ξ_measured")
+            ax.set_title(f"{'frequency' if col == 0 else 'damping'}, {label}",
+                         fontsize="medium")
+    handles, labels = axes[0, 0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", ncol=3, fontsize="small")
+    return (fig, "fig_outer_air.png",
+            "Tables I and II with the air outside the gap (not the paper's model), drawn as "
+            "differences from the measurements so that the six models come apart: the "
+            "phase resonance's relative difference (left, %; 0 = measured) and the damping "
+            "ratio of the complex eigenvalue over the measured one (right; 1 = measured) of "
+            "the translating (top) and rotating (bottom) panels at the measured gap widths "
+            "(log scale): the paper's model; plus the air on the outer face, baffled "
+            "(Rayleigh integral) or unbaffled (half the free plate's added mass and "
+            "radiation); plus Veijola's end correction at the open edges (finite element "
+            "gap); and each face with the end correction. Points are missing where the mode "
+            "is overdamped.")
+
+
+#: The validation's models: (key, label, colour, marker).
+_VALIDATION_MODELS = (("paper", "paper's model", "C0", "o"),
+                      ("both", "+ baffled face + end corr.", "C4", "s"),
+                      ("both_unbaffled", "+ unbaffled face + end corr.", "C5", "D"))
+
+
+def _validation(plt, val: dict, results: dict, key: str, label: str,
+                table: str) -> _Drawn:
+    """One rig's validation: the residuals of the predictions from the widest gap's
+    calibration, the vacuum frequency each gap implies, and the one-parameter fits."""
+    rig = val[key]
+    rows = rig["rows"]
+    fig, axes = plt.subplots(2, 2, figsize=(10, 8))
+    nominal = results["table1" if key == "translating" else "table2"]
+    h_nom = np.array([r["h0_mm"] for r in nominal])
+    ax_f, ax_x, ax_v, ax_fit = axes.ravel()
+    ax_f.plot(h_nom, [r["f_phase_diff_pct"] for r in nominal], "x:", color="0.4",
+              label="paper's model, stated suspension")
+    ax_x.plot(h_nom, [r["xi_eig_pct"] / r["xi_measured_pct"] if r["xi_eig_pct"] else np.nan
+                      for r in nominal], "x:", color="0.4",
+              label="paper's model, stated suspension")
+    for m, name, colour, marker in _VALIDATION_MODELS:
+        mr = [r for r in rows if r["model"] == m]
+        h0 = np.array([r["h0_mm"] for r in mr])
+        f_res = np.array([r["f_residual_pct"] for r in mr])
+        band = np.abs([r["f_dh0_pct"] for r in mr]) * (1 + f_res / 100)
+        ax_f.errorbar(h0, f_res, yerr=band, marker=marker, color=colour, mfc="none",
+                      capsize=3, label=f"{name}, calibrated")
+        xi = np.array([np.nan if r["xi_pct"] is None else r["xi_pct"] / r["xi_measured_pct"]
+                       for r in mr])
+        xi_band = np.abs([0.0 if r["xi_dh0_pct"] is None else r["xi_dh0_pct"] / 100
+                          for r in mr]) * xi
+        ax_x.errorbar(h0, xi, yerr=xi_band, marker=marker, color=colour, mfc="none",
+                      capsize=3, label=f"{name}, calibrated")
+        ax_v.plot(h0, [r["f_vacuum_alone_hz"] for r in mr], marker=marker, color=colour,
+                  mfc="none", label=name)
+        for p, style in (("stiffness", "-"), ("mass", "--")):
+            ax_fit.plot(h0, [r[f"f_fit_{p}_residual_pct"] for r in mr], marker=marker,
+                        ls=style, color=colour, mfc="none", ms=4,
+                        label=f"{name}, {p} only")
+    cal = rig["calibration_h0_mm"]
+    ax_v.axhline(rig["f_vacuum_stated_hz"], color="k", lw=0.8, ls="--",
+                 label=f"stated vacuum frequency {rig['f_vacuum_stated_hz']:g} Hz")
+    for ax in (ax_f, ax_fit):
+        ax.axhline(0.0, color="k", lw=0.8)
+    ax_x.axhline(1.0, color="k", lw=0.8)
+    titles = ("frequency: predicted / measured − 1 (%)", "damping: predicted / measured",
+              "vacuum frequency each gap alone implies (Hz)",
+              "least squares over all gaps: f / measured − 1 (%)")
+    for ax, title in zip(axes.ravel(), titles, strict=True):
+        _gap_axis(plt, ax)
+        ax.set_title(title, fontsize="medium")
+        ax.legend(fontsize="x-small")
+    ax_f.axvline(cal, color="0.7", lw=4, alpha=0.5, zorder=0)
+    ax_x.axvline(cal, color="0.7", lw=4, alpha=0.5, zorder=0)
+    fig.suptitle(f"Validation, {label} ({table}): suspension from the {cal:g} mm gap alone")
+    dh = val["dh0_mm"]
+    return (fig, f"fig_validation_{key}.png",
+            f"Validation of the {label} ({table}; data in validation_{key}.csv). Top: the "
+            f"suspension's stiffness identified from the measured frequency at {cal:g} mm "
+            "alone (grey band; the mass as stated), every other gap predicted with nothing "
+            "fitted: the frequency's relative residual (left) and the damping over the "
+            "measured (right), for the paper's gap model and with the outer air (baffled or "
+            "unbaffled face) and the end correction; the bars are the change for a gap "
+            f"±{dh:g} mm off; crosses: the paper's model with the stated suspension. Bottom "
+            "left: the vacuum frequency sqrt(K/m)/2π of the stiffness each gap's measurement "
+            "alone gives (flat if one stiffness explains every gap). Bottom right: the "
+            "one-parameter least-squares fits over all gaps, stiffness only (solid) or mass "
+            "only (dashed).")

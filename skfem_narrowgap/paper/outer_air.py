@@ -43,6 +43,7 @@ SI units, ``exp(i omega t)``.
 
 from __future__ import annotations
 
+import functools
 import math
 import warnings
 from collections.abc import Callable
@@ -57,6 +58,7 @@ from .experiments import fe_gap_load_factory, rotating_panel, translating_panel
 
 __all__ = ["MODELS", "RADIATION_ELEMENTS", "SERIES_TERMS", "END_CORRECTION_GAP",
            "FREE_PLATE_ELEMENTS", "panel_radiation", "panel_free_radiation", "with_radiation",
+           "outer_air_loads", "outer_faces", "end_corrected",
            "outer_air_table", "outer_air_study"]
 
 #: The six models, in the order of the tables.
@@ -120,6 +122,34 @@ def with_radiation(gap_load: Callable,
     return load
 
 
+def end_corrected(kind: str, gas: Gas = PAPER_AIR) -> Callable:
+    """``(h0, model) -> Z(omega)``: the finite element gap of the translating or rotating
+    panel with the end correction (:data:`END_CORRECTION_GAP`), each gap width assembled
+    once however often it is asked for."""
+    return functools.cache(fe_gap_load_factory(kind, gas=gas, end_correction=True,
+                                               **END_CORRECTION_GAP))
+
+
+def outer_faces(gas: Gas = PAPER_AIR) -> dict:
+    """``{kind: (panel_radiation(kind), panel_free_radiation(kind))}`` for both panels."""
+    return {kind: (panel_radiation(kind, gas=gas), panel_free_radiation(kind, gas=gas))
+            for kind in _MOTION}
+
+
+def outer_air_loads(series: Callable, lengthened: Callable, radiation: RigidFaceRadiation,
+                    free_radiation: FreeRigidFaceRadiation) -> dict[str, Callable]:
+    """The air loads ``Z(omega)`` (N/m or N m/rad) of the six models (:data:`MODELS`) over one
+    gap: from the gap's ``series`` load (``p = 0`` at the open edges) and its ``lengthened``
+    one (the end correction), with the outer face ``radiation`` (baffled) or
+    ``free_radiation`` (unbaffled)."""
+    return {"paper": series,
+            "radiation": with_radiation(series, radiation),
+            "radiation_unbaffled": with_radiation(series, free_radiation),
+            "end_correction": lengthened,
+            "both": with_radiation(lengthened, radiation),
+            "both_unbaffled": with_radiation(lengthened, free_radiation)}
+
+
 def _characteristics(panel: RigidPanel) -> tuple[float, float | None]:
     """Phase resonance (Hz) and the eigenvalue's damping ratio (%, None if overdamped)."""
     f = panel.phase_resonance() / (2 * math.pi)
@@ -133,7 +163,8 @@ def _characteristics(panel: RigidPanel) -> tuple[float, float | None]:
 def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
                     paper_rows: list[dict] | None = None, gas: Gas = PAPER_AIR,
                     progress: Callable[[str], None] | None = None,
-                    free_radiation: FreeRigidFaceRadiation | None = None) -> list[dict]:
+                    free_radiation: FreeRigidFaceRadiation | None = None,
+                    lengthened: Callable | None = None) -> list[dict]:
     """Table I (``kind`` "translating") or II ("rotating") six ways (:data:`MODELS`).
 
     Parameters
@@ -149,6 +180,11 @@ def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
     progress : callable(str), optional
     free_radiation : FreeRigidFaceRadiation, optional
         The outer face without a baffle; default ``panel_free_radiation(kind)``.
+    lengthened : callable, optional
+        ``lengthened(h0, model)``: the gap load with the end correction; default
+        :func:`~skfem_narrowgap.paper.experiments.fe_gap_load_factory` with
+        :data:`END_CORRECTION_GAP` (a cached one may be shared with
+        :mod:`~skfem_narrowgap.paper.validation`).
 
     Returns
     -------
@@ -165,7 +201,7 @@ def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
     make = translating_panel if kind == "translating" else rotating_panel
     rad = panel_radiation(kind, gas=gas) if radiation is None else radiation
     free = panel_free_radiation(kind, gas=gas) if free_radiation is None else free_radiation
-    fe = fe_gap_load_factory(kind, gas=gas, end_correction=True, **END_CORRECTION_GAP)
+    fe = lengthened or end_corrected(kind, gas)
     by_h0 = {r["h0_mm"]: r for r in paper_rows or []}
     rows = []
     for i, (h0_mm, f_meas, xi_meas) in enumerate(measured):
@@ -179,17 +215,12 @@ def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
             warnings.simplefilter("ignore", ModelValidityWarning)
             panel = make(h0, Model.VISCOTHERMAL, gas)
             lengthened = fe(h0, Model.VISCOTHERMAL)
-        series = panel.gap_load
-        loads = {"radiation": with_radiation(series, rad),
-                 "radiation_unbaffled": with_radiation(series, free),
-                 "end_correction": lengthened,
-                 "both": with_radiation(lengthened, rad),
-                 "both_unbaffled": with_radiation(lengthened, free)}
+        loads = outer_air_loads(panel.gap_load, lengthened, rad, free)
         if float(h0_mm) in by_h0:
             p = by_h0[float(h0_mm)]
             results = {"paper": (p["f_phase_hz"], p["xi_eig_pct"])}
+            del loads["paper"]
         else:
-            loads = {"paper": series, **loads}
             results = {}
         for m, load in loads.items():
             results[m] = _characteristics(RigidPanel(panel.mass, panel.stiffness, load))
@@ -202,7 +233,8 @@ def outer_air_table(kind: str, radiation: RigidFaceRadiation | None = None,
 
 
 def outer_air_study(paper_tables: dict | None = None, gas: Gas = PAPER_AIR,
-                    progress: Callable[[str], None] | None = None) -> dict:
+                    progress: Callable[[str], None] | None = None, faces: dict | None = None,
+                    lengthened: dict | None = None) -> dict:
     """Tables I and II six ways (:func:`outer_air_table`) with the radiation's data.
 
     Parameters
@@ -212,6 +244,10 @@ def outer_air_study(paper_tables: dict | None = None, gas: Gas = PAPER_AIR,
         :func:`outer_air_table`'s ``paper_rows``).
     gas : Gas
     progress : callable(str), optional
+    faces : dict, optional
+        The outer faces already built (:func:`outer_faces`).
+    lengthened : dict, optional
+        ``{kind: end_corrected(kind, gas)}`` to share (:func:`end_corrected`).
 
     Returns
     -------
@@ -230,8 +266,8 @@ def outer_air_study(paper_tables: dict | None = None, gas: Gas = PAPER_AIR,
     for key, kind, measured in (("table1", "translating", TABLE_I),
                                 ("table2", "rotating", TABLE_II)):
         e = _experiment(kind)
-        rad = panel_radiation(kind, gas=gas)
-        free = panel_free_radiation(kind, gas=gas)
+        rad, free = (faces or {}).get(kind) or (panel_radiation(kind, gas=gas),
+                                                 panel_free_radiation(kind, gas=gas))
         omega = 2 * math.pi * max(f for _, f, _ in measured)
         series, direct = complex(rad.load(omega)), rad.direct_load(omega)
         unit = "kg" if kind == "translating" else "kg m^2"
@@ -252,5 +288,6 @@ def outer_air_study(paper_tables: dict | None = None, gas: Gas = PAPER_AIR,
                                        if kind == "translating" else None),
             "resistance_ratio": float(free.resistance(omega) / (-series.imag / omega)),
         }
-        out[key] = outer_air_table(kind, rad, paper_tables.get(key), gas, progress, free)
+        out[key] = outer_air_table(kind, rad, paper_tables.get(key), gas, progress, free,
+                                   (lengthened or {}).get(kind))
     return out

@@ -37,7 +37,7 @@ _WRITER = "skfem-narrowgap reproduce"
 _TMP_INSIDE = ".narrowgap-tmp-"
 #: Data files of every reproduction (figures come on top, when matplotlib is installed).
 DATA_FILES = ("results.json", "report.md", "table1.csv", "table2.csv", "table3.csv",
-              "flexible_panel.csv")
+              "flexible_panel.csv", "validation_translating.csv", "validation_rotating.csv")
 
 
 class OutputDirectoryError(ValueError):

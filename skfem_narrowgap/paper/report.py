@@ -350,6 +350,169 @@ def _drop(rows: list[dict], model: str = "both") -> str:
     return f"{min(d):.1f} to {max(d):.1f}"
 
 
+#: The validation's models: (key, name in the report).
+_VALIDATION_MODELS = (("paper", "paper's model"),
+                      ("both", "+ baffled face + end correction"),
+                      ("both_unbaffled", "+ unbaffled face + end correction"))
+#: The validation's rigs: (key, title, table).
+_VALIDATION_RIGS = (("translating", "translating panel", "Table I"),
+                    ("rotating", "rotating panel", "Table II"))
+
+
+def _validation_md(results: dict) -> list[str]:
+    """The validation section: each rig's suspension from its widest gap, the other gaps
+    predicted; the one-parameter fits; the sensitivities; what it confirms."""
+    val = results.get("validation")
+    if not val:
+        return []
+    lines = [
+        "## Validation: each rig calibrated on its widest gap, the other gaps predicted", "",
+        "Not the paper's comparison. The paper's vacuum frequency of the translating rig, "
+        "9.74 Hz, is calculated from the nominal springs (section 3.1), not measured, and "
+        "the rotating rig's stated springs contradict its stated 2.96 Hz "
+        "(docs/corrections.rst item 4): the suspension is the least certain input of "
+        "Tables I and II. Here each rig's spring stiffness K is identified from one "
+        "measurement only, the phase resonance at the widest gap, where the gap air "
+        "matters least: K = ω²m + Re Z(ω) at the measured ω (Re D = 0), with the mass "
+        "(inertia) m as stated. Every other gap's frequency and damping is then predicted; "
+        "nothing of the gap model is fitted. Three gap models: the paper's, and the paper's "
+        "with the outer air (baffled or unbaffled face) and the end correction, as in the "
+        "previous section.", ""]
+    for key, title, table in _VALIDATION_RIGS:
+        lines += _validation_rig_md(val, key, title, table)
+    lines += _validation_verdict(val, results)
+    return lines + [""]
+
+
+def _validation_rig_md(val: dict, key: str, title: str, table: str) -> list[str]:
+    """One rig's calibration table and residual table."""
+    rig = val[key]
+    unit = rig["stiffness_unit"]
+    calib = []
+    for m, name in _VALIDATION_MODELS:
+        d = rig["models"][m]
+        calib.append({
+            "model": name, "f_vac": d["f_vacuum_hz"], "k": d["stiffness"],
+            "dk": 100 * (d["stiffness"] / rig["stiffness_stated"] - 1),
+            "rms": d["rms_pct"], "max": d["max_abs_pct"],
+            "ls_k": d["fit_stiffness"]["f_vacuum_hz"], "ls_k_rms": d["fit_stiffness"]["rms_pct"],
+            "ls_m": d["fit_mass"]["mass"], "ls_m_rms": d["fit_mass"]["rms_pct"]})
+    lines = [f"### {title.capitalize()} ({table})", "",
+             f"Stated: m = {rig['mass']:.4g} {rig['mass_unit']}, K = "
+             f"{rig['stiffness_stated']:.4g} {unit}, vacuum frequency "
+             f"{rig['f_vacuum_stated_hz']:g} Hz. Calibrated on {rig['calibration_h0_mm']:g} mm "
+             "(residuals of the predicted gaps); the least-squares columns fit one parameter "
+             "to the frequencies of all gaps instead, the stiffness (the mass as stated) or "
+             "the mass (the stiffness as stated):", "",
+             _table_md(calib, [
+                 ("model", "gap model"), ("f_vac", "calibrated f_vac (Hz)"),
+                 ("k", f"K ({unit})"), ("dk", "K vs stated (%)", 3),
+                 ("rms", "rms Δf (%)", 3), ("max", "max |Δf| (%)", 3),
+                 ("ls_k", "LS stiffness: f_vac (Hz)"), ("ls_k_rms", "rms (%)", 3),
+                 ("ls_m", f"LS mass: m ({rig['mass_unit']})"), ("ls_m_rms", "rms (%)", 3)])]
+    by_h: dict[float, dict] = {}
+    for r in rig["rows"]:
+        d = by_h.setdefault(r["h0_mm"], {"h0_mm": r["h0_mm"], "f_meas": r["f_measured_hz"],
+                                        "xi_meas": r["xi_measured_pct"]})
+        d[f"df_{r['model']}"] = r["f_residual_pct"]
+        d[f"xr_{r['model']}"] = None if r["xi_pct"] is None else r["xi_pct"] / r[
+            "xi_measured_pct"]
+        if r["model"] == "paper":
+            d["dh_f"], d["dh_xi"] = r["f_dh0_pct"], r["xi_dh0_pct"]
+            d["cal_f"] = r["f_per_calibration"]
+            if r["calibration"]:
+                d["h0_mm"] = f"{r['h0_mm']:g} (calibration)"
+    cols = [("h0_mm", "h0 (mm)"), ("f_meas", "f meas (Hz)"), ("xi_meas", "ξ meas (%)")]
+    cols += [(f"df_{m}", f"Δf {n} (%)", 3) for m, n in _VALIDATION_MODELS]
+    cols += [(f"xr_{m}", f"ξ/ξ meas {n}", 3) for m, n in _VALIDATION_MODELS]
+    cols += [("dh_f", f"Δf per +{val['dh0_mm']:g} mm (%)", 2),
+             ("dh_xi", f"Δξ per +{val['dh0_mm']:g} mm (%)", 2),
+             ("cal_f", "Δf per 1 % of f_cal (%)", 3)]
+    lines += ["", "Residuals of the predictions (Δf = f/f_meas − 1; the sensitivities for the "
+              "paper's model: the relative change of f and ξ for the gap 0.1 mm wider, the "
+              "suspension unchanged, and of f for a 1 % higher calibration frequency):", "",
+              _table_md(list(by_h.values()), cols), ""]
+    return lines
+
+
+def _validation_verdict(val: dict, results: dict) -> list[str]:
+    """What the experiments confirm, what they cannot tell apart, what remains (numbers from
+    the run)."""
+    t, r = val["translating"], val["rotating"]
+    tp = [x for x in t["rows"] if x["model"] == "paper"]
+    rp = [x for x in r["rows"] if x["model"] == "paper"]
+    f_t = _span(x["f_residual_pct"] for x in tp if not x["calibration"])
+    f_t_nom = _span(x["f_phase_diff_pct"] for x in results["table1"][1:])
+    x_t = _span(x["xi_pct"] / x["xi_measured_pct"] for x in tp
+                if 4 <= x["h0_mm"] <= 15 and x["xi_pct"])
+    t3 = next(x for x in tp if x["h0_mm"] == min(y["h0_mm"] for y in tp))
+    r3 = next(x for x in rp if x["h0_mm"] == min(y["h0_mm"] for y in rp))
+    tm, rm = t["models"], r["models"]
+    dh3 = abs(t3["f_dh0_pct"])
+    unb = [x for x in t["rows"] if x["model"] == "both_unbaffled"]
+    bfl = [x for x in t["rows"] if x["model"] == "both"]
+    cal_el = _span(x["f_per_calibration"] for x in t["rows"] + r["rows"])
+    best = min(rm["paper"]["fit_stiffness"]["max_abs_pct"], rm["paper"]["fit_mass"]["max_abs_pct"])
+
+    def prefer(models: dict) -> str:
+        k, m = models["fit_stiffness"]["rms_pct"], models["fit_mass"]["rms_pct"]
+        return (f"{k:.2g} % (stiffness only) against {m:.2g} % (mass only)")
+
+    return [
+        "**What the experiments confirm.** With the translating rig's stiffness taken "
+        f"from its {t['calibration_h0_mm']:g} mm measurement (vacuum frequency "
+        f"{tm['paper']['f_vacuum_hz']:.3g} Hz instead of the calculated "
+        f"{t['f_vacuum_stated_hz']:g} Hz), the paper's gap model predicts the other "
+        f"{len(tp) - 1} frequencies within {f_t[0]:+.1f} to {f_t[1]:+.1f} % (with the stated "
+        f"suspension {f_t_nom[0]:+.1f} to {f_t_nom[1]:+.1f} %) and the damping within "
+        f"{x_t[0]:.2f} to {x_t[1]:.2f} times the measured from 15 to 4 mm, where the gap "
+        "dominates the damping. The offset of Table I is therefore the rig's suspension, "
+        "not the gap model: the model's dependence on the gap width, the added mass and the "
+        "damping growing as h0 falls, is what the measurements show. The least squares over "
+        "all gaps prefer a wrong stiffness to a wrong mass: rms "
+        f"{prefer(tm['paper'])} with the paper's model, {prefer(tm['both_unbaffled'])} with "
+        "the unbaffled face and the end correction.",
+        "",
+        "**What they cannot tell apart.** The outer air moves the calibrated vacuum "
+        f"frequency (to {tm['both_unbaffled']['f_vacuum_hz']:.3g} Hz unbaffled, "
+        f"{tm['both']['f_vacuum_hz']:.3g} Hz baffled) more than it moves the predictions' "
+        "shape; the predictions with and without it differ by less than the data's own "
+        f"spread at the wide gaps, and at {t3['h0_mm']:g} mm a gap {val['dh0_mm']:g} mm off "
+        f"moves the prediction by {dh3:.1f} %, which is of the order of the differences "
+        f"between the models there ({t3['f_residual_pct']:+.1f} % paper, "
+        f"{unb[-1]['f_residual_pct']:+.1f} % unbaffled, {bfl[-1]['f_residual_pct']:+.1f} % "
+        "baffled). The rms residuals rank the paper's model "
+        f"({tm['paper']['rms_pct']:.2g} %) ahead of the unbaffled "
+        f"({tm['both_unbaffled']['rms_pct']:.2g} %) and baffled "
+        f"({tm['both']['rms_pct']:.2g} %) outer air, but the outer air's mass is real, so "
+        "this says that the gap model without it happens to fit better, not that the outer "
+        "air is absent: the experiments cannot separate the outer air from a stiffness "
+        "error of a few percent. Each prediction moves by "
+        f"{cal_el[0]:.3g} to {cal_el[1]:.3g} % per 1 % of the calibration frequency: the "
+        "one measurement sets the level, the gap model the shape. For the rotating rig the "
+        "least squares cannot choose between stiffness and mass "
+        f"(rms {prefer(rm['paper'])}); its calibrated vacuum frequency is "
+        f"{rm['paper']['f_vacuum_hz']:.3g} Hz with the paper's model and "
+        f"{rm['both_unbaffled']['f_vacuum_hz']:.3g} Hz with the unbaffled face and the end "
+        f"correction, close to the stated {r['f_vacuum_stated_hz']:g} Hz, as it would be if "
+        "that frequency was measured in air.",
+        "",
+        "**What remains.** No calibration of the suspension reconciles the rotating rig: "
+        f"calibrated on {r['calibration_h0_mm']:g} mm, the paper's model is "
+        f"{r3['f_residual_pct']:+.1f} % off at {r3['h0_mm']:g} mm and its damping "
+        f"{r3['xi_pct'] / r3['xi_measured_pct']:.2f} times the measured (near critical), and "
+        "the best one-parameter fit still leaves "
+        f"{best:.1f} % at the narrowest gap: the rotating panel's narrow-gap added inertia "
+        "and damping are too large in the model, which no stiffness or mass error explains "
+        "(the axis of rotation, the panel's flatness or a gap that is not uniform across 1.67 m "
+        "would, but the paper gives no data on them). For the translating rig the damping "
+        f"at {t3['h0_mm']:g} mm stays {t3['xi_pct'] / t3['xi_measured_pct']:.2f} times the "
+        "measured, and at the widest gaps the measured damping exceeds the model's by a few "
+        "tenths of a percent, a loss of the rig itself (springs, shaker) that the model "
+        "does not contain.",
+        ""]
+
+
 def _table3_md(rows: list[dict]) -> list[str]:
     """The section of Table III: the vacuum modes of the flexible panel."""
     lines = ["## Table III: flexible panel in vacuum (section 4.4)", "",
@@ -383,6 +546,7 @@ def report_markdown(results: dict, figures: list[tuple[str, str]]) -> str:
     for key, title, mass_key, mass_label in _RIGID_TABLES:
         lines += _rigid_md(results[key], key, title, mass_key, mass_label)
     lines += _outer_air_md(results)
+    lines += _validation_md(results)
     lines += _table3_md(results["table3"])
     lines += _flexible_md(results)
     lines += _launch_md(results)

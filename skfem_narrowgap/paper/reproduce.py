@@ -133,6 +133,8 @@ def run(out: str | os.PathLike = "reproduction",
         _write_csv(tmp / "flexible_panel.csv", results["flexible_panel"])
         _write_csv(tmp / "table1.csv", results["table1"])
         _write_csv(tmp / "table2.csv", results["table2"])
+        for kind in ("translating", "rotating"):
+            _write_csv(tmp / f"validation_{kind}.csv", results["validation"][kind]["rows"])
         _write_json(tmp / "results.json", results)
         (tmp / "report.md").write_text(report_markdown(results, figures))
         names = list(DATA_FILES) + results["meta"]["figures"]
@@ -143,7 +145,8 @@ def run(out: str | os.PathLike = "reproduction",
         stages.close()
         raise
     stages.end(len(STAGES) - 1)
-    stages.say(f"wrote {target / 'report.md'}, results.json, table1-3.csv, flexible_panel.csv "
+    stages.say(f"wrote {target / 'report.md'}, results.json, table1-3.csv, flexible_panel.csv, "
+               "validation_translating.csv, validation_rotating.csv "
                f"and {len(figures)} figures (listed in {MANIFEST})")
     stages.close()
     return results

@@ -39,8 +39,9 @@ from .flexible_panel import (
     flexible_panel_sweep,
     mesh_refinement,
 )
-from .outer_air import outer_air_study
+from .outer_air import end_corrected, outer_air_study, outer_faces
 from .table3 import table3
+from .validation import validation
 
 __all__ = ["compute", "STAGES", "Stages", "FE_GAP", "FLEXIBLE_REFINEMENT", "FE_KEYS",
            "figure3_data", "check_n_sweep", "default_workers"]
@@ -57,7 +58,8 @@ STAGES = (
     "Tables I and II: rigid panels, series solution",
     "Tables I and II: rigid panels, finite element gap "
     f"({FE_GAP['n_elements']} x {FE_GAP['n_elements']} {FE_GAP['element']}), and with the "
-    "air outside the gap (outer-face radiation, open-edge end correction)",
+    "air outside the gap (outer-face radiation, open-edge end correction); the validation: "
+    "each rig's suspension from its widest gap, the other gaps predicted",
     "Table III: vacuum modes of the flexible panel (16, 32, 64 elements and Levy exact)",
     "flexible panel (section 4.4): first coupled mode against gap width, and at 3 mm "
     "against the ambient pressure (launch ascent, with and without slip), 16 x 16",
@@ -251,9 +253,15 @@ def _tables(results: dict, stages: Stages) -> None:
             for k in FE_KEYS:
                 row[f"{k.removesuffix('_hz').removesuffix('_pct')}_fe"
                     + ("_hz" if k.endswith("_hz") else "_pct")] = fe[k]
-    # not the paper's model
+    # not the paper's model; the outer faces and the end-corrected gaps built once for both
+    faces = outer_faces()
+    lengthened = {kind: end_corrected(kind) for kind in faces}
     results["outer_air"] = outer_air_study(
-        {k: results[k] for k in ("table1", "table2")}, progress=say)
+        {k: results[k] for k in ("table1", "table2")}, progress=say, faces=faces,
+        lengthened=lengthened)
+    say("validation: each rig's suspension identified at its widest gap, the other gaps "
+        "predicted")
+    results["validation"] = validation(faces=faces, lengthened=lengthened)
     stages.end(1)
     stages.start(2)
     results["table3"] = [{**r, "label": list(r["label"]),
