@@ -70,8 +70,9 @@ def main(argv=None) -> None:
           f"LU unit {unit * 1e3:.1f} ms")
     print(f"GEVS random vibration to {args.tol:g}: {seconds:.1f} s = {seconds / unit:.0f} LU "
           f"units (goal <= {GOAL_LU:.0f}); {r.samples} frequencies")
-    for name in ("w 0", "w 1", "w 2"):
-        print(f"  RMS {name} at the centre: {r.rms[name][0]:.5e} m")
+    for name, rms in r.rms.items():
+        values = ", ".join(f"{v:.6e}" for v in np.atleast_1d(rms))
+        print(f"  RMS {name}: {values} {r.units[name]}")
 
 
 if __name__ == "__main__":

@@ -32,6 +32,9 @@ from .random_result import RandomResponse
 from .spectra import AccelerationSpectrum
 from .spectral_response import random_response
 
+#: ``rom_tol`` of :func:`random_vibration` per unit of its ``tol``.
+DEFAULT_ROM_TOL_FACTOR = 1e-3
+
 __all__ = ["plate_point_sets", "base_transfer", "default_gaps", "default_gap_widths",
            "random_vibration", "panel_random_response"]
 
@@ -158,7 +161,8 @@ def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_poin
                      velocity: bool = False, acceleration: bool = False,
                      springs: bool = True, band: tuple[float, float] | None = None,
                      tol: float = 1e-3, points_per_decade: int = 24,
-                     max_samples: int = 20000, method: str = "auto", rom_tol: float = 1e-8,
+                     max_samples: int = 20000, method: str = "auto",
+                     rom_tol: float | None = None,
                      progress: ProgressLike = None) -> RandomResponse:
     """The random response of ``system`` to the base acceleration spectrum ``asd``.
 
@@ -194,6 +198,10 @@ def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_poin
         ``method`` and ``tol`` of the harmonic response per batch of frequencies; a gap
         closure below ``10 rom_tol`` of the plates' motion counts as zero
         (``relative_floor`` of :func:`~skfem_narrowgap.launch.spectral_response.random_response`).
+        Default ``rom_tol``: ``tol / 1000`` (1e-6 for the default ``tol``): a closure of 1 %
+        of the plates' motion is then still accurate to ``tol / 10``. Much smaller values
+        cost direct solves: near lightly damped resonances the reduced model's estimate
+        has a round-off floor of about 1e-8.
 
     Returns
     -------
@@ -205,6 +213,8 @@ def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_poin
     with solver_threads():
         if not isinstance(asd, AccelerationSpectrum):
             raise TypeError(f"asd must be an AccelerationSpectrum, got {type(asd).__name__}")
+        if rom_tol is None:
+            rom_tol = DEFAULT_ROM_TOL_FACTOR * tol
         sets = plate_point_sets(system, points)
         transfer = base_transfer(system, sets, pressure_points, springs=springs, method=method,
                                  rom_tol=rom_tol)

@@ -13,14 +13,15 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 from scipy.sparse.linalg import LinearOperator, onenormest
 
 from .linalg import ScaledLU
 from .operator import SplitOperator, SplitVector
 
-__all__ = ["taylor_coefficients", "evaluate", "ReducedBasis", "ReducedModel", "MOMENTS",
-           "CIRCLE_POINTS", "MAX_DUALS"]
+__all__ = ["taylor_coefficients", "evaluate", "inverse_norm", "ReducedBasis", "ReducedModel",
+           "MOMENTS", "CIRCLE_POINTS", "MAX_DUALS"]
 
 #: Taylor moments per expansion point.
 MOMENTS = 8
@@ -98,7 +99,8 @@ class ReducedBasis:
         self.V = np.zeros((n, 0), dtype=complex)
         self.AV = [np.zeros((n, 0), dtype=complex) for _ in self.A]
         self.points: list[_Point] = []
-        self._rq: tuple[int, np.ndarray] | None = None  # (basis size, residual factor)
+        # (basis size, frequencies estimated at that size, residual factor or None)
+        self._rq: tuple[int, int, np.ndarray | None] | None = None
         self._reduced: tuple | None = None  # (basis size, reduced matrices, right-hand sides)
 
     @property
@@ -179,28 +181,80 @@ class ReducedBasis:
         g = np.column_stack([evaluate(gj, omega) for gj in self.rhs.coefficients])
         return f, g
 
-    def residual_factor(self) -> np.ndarray:
-        """R of the thin QR of ``S = [A_1 V, ..., A_K V, b_1, ..., b_J, l~_1, ...]``: for any
-        combination ``S c`` of those columns, ``|S c| = |R c|`` (the residual norms of every
-        frequency without n-sized products; as accurate as forming them). ``S`` itself when
-        it has at least as many columns as rows (a small model with a large basis)."""
-        if self._rq is None or self._rq[0] != self.size:  # computed once per basis
-            S = np.hstack([*self.AV, np.column_stack(self.b), self.duals.astype(complex)])
-            # with more columns than rows the factor would be no smaller than S itself
-            self._rq = (self.size, np.linalg.qr(S, mode="r") if S.shape[1] < S.shape[0] else S)
-        return self._rq[1]
+    def residual_factor(self, frequencies: int) -> np.ndarray:
+        """A matrix ``R`` with ``|S c| = |R c|`` for any combination ``S c`` of the columns
+        ``S = [A_1 V, ..., A_K V, b_1, ..., b_J, l~_1, ...]`` (n x m): the residual norms
+        of every frequency.
+
+        ``R`` is the factor of the thin QR of S (m x m: as accurate as forming the
+        residuals) once the QR's cost (``n m^2``) is repaid by the products it saves
+        (``(n - m) m`` per frequency) over the ``frequencies`` about to be estimated or the
+        earlier estimates at this basis size; else S itself. While a basis grows by a point
+        every few estimates, a QR per size cost more than every product it saved (the
+        12 x 12 stowed wing: 3-5 s a point against 29 ms for a factorization).
+        """
+        if self._rq is not None and self._rq[0] == self.size and self._rq[2] is not None:
+            return self._rq[2]
+        seen = frequencies + (self._rq[1] if self._rq is not None and self._rq[0] == self.size
+                              else 0)
+        S = np.hstack([*self.AV, np.column_stack(self.b), self.duals.astype(complex)])
+        n, m = S.shape
+        if m >= n or seen * (n - m) < n * m:
+            self._rq = (self.size, seen, None)
+            return S
+        self._rq = (self.size, seen, np.linalg.qr(S, mode="r"))
+        return self._rq[2]
 
     def solve(self, omega: np.ndarray):
-        """Reduced solutions ``z`` (r x n_f), the coefficients, the reduced matrices
-        (n_f x r x r), ``|A_r^-1|_2`` and the reduced right-hand sides (n_f x r) at every
-        omega."""
+        """Reduced solutions ``z`` (r x n_f), the coefficients, the reduced matrices ``M``
+        (n_f x r x r) and their LU factors, ``|A_r^-1|_2`` (:func:`inverse_norm`) and the
+        reduced right-hand sides (n_f x r) at every omega."""
         Ar, br = self.reduced()
         f, g = self.coefficients(omega)
-        M = np.einsum("fk,kij->fij", f, np.array(Ar))
-        rhs = np.einsum("fj,ji->fi", g, np.array(br))
-        Z = np.linalg.solve(M, rhs[..., None])[..., 0].T  # (r, n_f)
-        inv_norm = 1.0 / np.linalg.svd(M, compute_uv=False)[:, -1]
-        return Z, f, g, M, inv_norm, rhs
+        r = self.size
+        M = (f @ np.array(Ar).reshape(len(Ar), r * r)).reshape(-1, r, r)  # sum_k f_k A_r,k
+        rhs = g @ np.array(br)  # (n_f, r)
+        # one LU per frequency serves the primal, the dual solutions and the norm (an SVD
+        # per frequency for the norm alone cost 6 times as much)
+        lu = scipy.linalg.lu_factor(M, check_finite=False)
+        Z = scipy.linalg.lu_solve(lu, rhs[:, :, None], check_finite=False)[:, :, 0].T
+        return Z, f, g, M, lu, inverse_norm(lu, rhs), rhs
+
+
+def inverse_norm(lu: tuple[np.ndarray, np.ndarray], start: np.ndarray, *, rtol: float = 1e-2,
+                 max_iter: int = 12) -> np.ndarray:
+    """``|M^-1|_2`` of a stack of matrices (n_f x r x r) from their LU factors
+    (:func:`scipy.linalg.lu_factor` of the stack) by power iteration on ``M^-H M^-1``.
+
+    A lower bound that increases to the norm with each step, at the rate
+    ``(s_2 / s_1)^2`` of the two largest singular values of ``M^-1``: quick where one mode
+    resonates (``s_1 >> s_2``: within 1 %); where they cluster it may stop up to 10-15 %
+    below the norm, as every singular value of the cluster is near it. Starts from
+    ``start`` (n_f x r; the reduced load, which excites the resonant mode) plus a fixed
+    pseudo-random vector, so that no start is orthogonal to the largest singular vector.
+    Each estimate stops when a step changes it by less than ``rtol``. It stands for
+    ``|A^-1|`` in an estimate of the error, not a bound.
+    """
+    LU, piv = lu
+    nf, r = LU.shape[:2]
+    x = np.random.default_rng(0).standard_normal((nf, r)) * (1 + 1j) / np.sqrt(2 * r)
+    scale = np.linalg.norm(start, axis=1, keepdims=True)
+    x = x + np.divide(start, scale, out=np.zeros_like(x), where=scale > 0)
+    x /= np.linalg.norm(x, axis=1, keepdims=True)
+    est = np.zeros(nf)
+    active = np.arange(nf)  # the estimates still changing
+    for _ in range(max_iter):
+        part = (LU[active], piv[active])
+        y = scipy.linalg.lu_solve(part, x[:, :, None], check_finite=False)
+        new = np.linalg.norm(y[:, :, 0], axis=1)
+        x = scipy.linalg.lu_solve(part, y, trans=2, check_finite=False)[:, :, 0]
+        x /= np.maximum(np.linalg.norm(x, axis=1, keepdims=True), 1e-300)
+        changing = np.abs(new - est[active]) > rtol * new
+        est[active] = new
+        active, x = active[changing], x[changing]
+        if active.size == 0:
+            break
+    return est
 
 
 #: Angular frequencies (rad/s) at which two right-hand sides' coefficients are compared.

@@ -30,19 +30,24 @@ For :math:`T(\omega) x = b(\omega)` with :math:`T = \sum_k f_k(\omega) A_k` and
    (largest over the outputs; for the state, :math:`\|\tilde A_r^{-1}\| \|\tilde r\| /
    \|\tilde x\|`). :math:`\|\tilde A_r^{-1}\|` stands for :math:`\|\tilde A^{-1}\|`, which it
    matches once the basis holds the modes that resonate near :math:`\omega`: an estimate, not
-   a bound (its effectivity is tested against direct solves).
+   a bound (its effectivity is tested against direct solves). It is found by power iteration
+   with the LU of :math:`\tilde A_r` that gives the solution
+   (:func:`~skfem_narrowgap.solvers.reduced_basis.inverse_norm`), the residual norms from
+   the kept products (or their QR factor, once it pays).
    The estimate is of the error the reduction adds. The factorizations that build the basis
    (and those of a direct solve alike) carry the round-off of the operator's conditioning,
    reported per frequency as ``roundoff`` = eps times a 1-norm condition estimate of the
    scaled ``T(sigma)`` at the nearest expansion point (Hager-Higham, a few solves): a
    worst-case figure, typically 10-50 times the error a direct solve actually has (64 x 64
    flexible panel: 1e-7 against 3e-9).
-5. **Greedy enrichment.** While some frequency's estimate exceeds the tolerance, a new
-   expansion point is placed at the worst one (at most ``max_points``); frequencies still
-   above the tolerance then are solved directly, and marked so.
+5. **Greedy enrichment.** While some frequency's estimate exceeds the tolerance, new
+   expansion points are placed at the worst one and the other peaks of the estimate (up to
+   :data:`PER_PASS` a pass, at most ``max_points`` in all); frequencies still above the
+   tolerance then are solved directly, and marked so.
 
 Cost: one factorization per expansion point plus a few solves per moment; the frequencies
-themselves cost dense r x r solves and n x r products.
+themselves cost dense r x r factorizations and n x (K r) products. Memory: the K products
+``A_k V`` (16 K n r bytes) and blocks of reduced matrices of at most :data:`BLOCK_BYTES`.
 """
 
 from __future__ import annotations
@@ -52,6 +57,7 @@ import time
 from collections.abc import Mapping
 
 import numpy as np
+import scipy.linalg
 import scipy.sparse as sp
 
 from .harmonic import Sweep
@@ -64,20 +70,38 @@ __all__ = ["estimate", "reduced_sweep", "DEFAULT_TOL"]
 
 #: Default relative tolerance on the requested outputs.
 DEFAULT_TOL = 1e-8
+#: Most expansion points added per pass of the greedy enrichment.
+PER_PASS = 4
+#: Bytes of one stack of reduced matrices (n_f x r x r complex) in an estimate.
+BLOCK_BYTES = 64 * 2**20
 #: Unit round-off of double precision.
 EPS = float(np.finfo(float).eps)
 
 
 def _residual_norms(Rq: np.ndarray, Z: np.ndarray, f: np.ndarray, tail: np.ndarray
                     ) -> np.ndarray:
-    """``|sum_k f_k A_k V z + [b, l~] tail|`` per frequency from the QR factor ``Rq``:
+    """``|sum_k f_k A_k V z + [b, l~] tail|`` per frequency from the residual factor ``Rq``:
     coefficient vectors ``[f_1 z; ...; f_K z; tail]`` (tail: n_f x (J + k))."""
     c = np.vstack([Z * f[:, k] for k in range(f.shape[1])] + [tail.T])
     return np.linalg.norm(Rq @ c, axis=0)
 
 
 def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The reduced solutions and the error estimate of the module docstring (step 4).
+    """The reduced solutions (r x n_f) and the error estimate of the module docstring
+    (step 4), in blocks of frequencies whose reduced matrices take at most
+    :data:`BLOCK_BYTES` (the memory of a sweep does not grow with its frequencies).
+    """
+    step = max(1, BLOCK_BYTES // (16 * max(basis.size, 1) ** 2))
+    Rq = basis.residual_factor(omega.size)
+    if omega.size <= step:
+        return _estimate(basis, omega, Rq)
+    parts = [_estimate(basis, omega[i: i + step], Rq) for i in range(0, omega.size, step)]
+    return np.hstack([z for z, _ in parts]), np.concatenate([e for _, e in parts])
+
+
+def _estimate(basis: ReducedBasis, omega: np.ndarray, Rq: np.ndarray
+              ) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`estimate` for one block of frequencies (``Rq``: the residual factor).
 
     With outputs (the basis' ``duals``), the dual-weighted residual: for output i, with the
     reduced dual solution ``q_i = V w_i`` (``A_r^T w_i = V^T l~_i``; T symmetric and the
@@ -87,8 +111,7 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     ``|A_r^-1|``; relative to the largest ``|y|``. Without outputs,
     ``|A_r^-1| |r~| / |x~|``.
     """
-    Z, f, g, M, inv_norm, rhs = basis.solve(omega)
-    Rq = basis.residual_factor()
+    Z, f, g, M, lu, inv_norm, rhs = basis.solve(omega)
     nj, nd = len(basis.b), basis.duals.shape[1]
     res = _residual_norms(Rq, Z, f, np.hstack([-g, np.zeros((omega.size, nd))]))
     if nd == 0:
@@ -98,11 +121,11 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     y = VtL.T @ Z  # (k, n_f): l~^T V z
     scale = np.maximum(np.abs(y).max(axis=0), 1e-300)
     worst = np.zeros(omega.size)
-    Mt = np.transpose(M, (0, 2, 1))
     # V^T r~ = V^T A V z - V^T b: zero with the V^T projection, but for round-off
-    reduced_residual = np.einsum("fij,jf->if", M, Z) - rhs.T
-    # the reduced dual solutions of every output at once (one LU of each A_r^T)
-    W_all = np.linalg.solve(Mt, np.broadcast_to(VtL, (omega.size, *VtL.shape)))
+    reduced_residual = np.matmul(M, Z.T[:, :, None])[:, :, 0].T - rhs.T
+    # the reduced dual solutions of every output at once: A_r^-T V^T l~
+    W_all = scipy.linalg.lu_solve(lu, np.broadcast_to(VtL, (omega.size, *VtL.shape)), trans=1,
+                                  check_finite=False)
     for i in range(nd):
         Wd = W_all[:, :, i].T
         tail = np.zeros((omega.size, nj + nd), dtype=complex)
@@ -117,6 +140,31 @@ def _radius(sigma: float, omega: np.ndarray) -> float:
     """Expansion radius: the band's half-width, at most half the distance to omega = 0."""
     span = 0.5 * float(omega.max() - omega.min()) if omega.size > 1 else 0.25 * sigma
     return max(min(0.5 * sigma, span), 1e-3 * sigma)
+
+
+def _new_points(om: np.ndarray, est: np.ndarray, tol: float, basis: ReducedBasis,
+                room: int) -> list[float]:
+    """The next expansion points of the greedy enrichment: the frequency of the largest
+    estimate and those of the other peaks of the estimate above ``tol`` (local maxima over
+    the sorted frequencies, each a resonance the basis misses), at most :data:`PER_PASS`
+    and ``room``, none at an existing point. Several points a pass: every pass re-estimates
+    all frequencies (``n_f r^3``), which over a wide band with many resonances cost more
+    than the factorizations."""
+    order = np.argsort(om)
+    e = est[order]
+    peak = np.ones(e.size, dtype=bool)
+    peak[1:] &= e[1:] >= e[:-1]
+    peak[:-1] &= e[:-1] >= e[1:]
+    candidates = order[peak & (e > tol)]
+    candidates = candidates[np.argsort(-est[candidates])]
+    if int(np.argmax(est)) not in candidates:
+        candidates = np.concatenate([[int(np.argmax(est))], candidates])
+    have = [p.sigma.real for p in basis.points]
+    chosen: list[float] = []
+    for i in candidates[: min(PER_PASS, room)]:
+        if all(abs(s - om[i]) > 1e-12 * om[i] for s in have):
+            chosen.append(float(om[i]))
+    return chosen
 
 
 def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
@@ -145,7 +193,7 @@ def _new_basis(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
 
 def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
                   outputs: Mapping[str, sp.spmatrix] | None = None, tol: float = DEFAULT_TOL,
-                  keep_states: bool = True, max_points: int = 12, moments: int = MOMENTS,
+                  keep_states: bool = True, max_points: int = 40, moments: int = MOMENTS,
                   progress: ProgressLike = None, label: str = "frequency sweep (reduced)",
                   reduced_model: ReducedModel | None = None) -> Sweep:
     """Solve ``T(omega_i) x_i = b(omega_i)`` at every omega_i by a reduced model (module
@@ -167,7 +215,9 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
     keep_states : bool
         Keep every solution (n_f x n complex).
     max_points : int
-        Most expansion points (factorizations) of a basis before the rest is solved directly;
+        Most expansion points (factorizations) of a basis before the rest is solved directly
+        (a wide band with many resonances needs many: the stowed wing's 20-2000 Hz, 30;
+        each point saves the direct solves of the frequencies it serves);
         a kept basis (``reduced_model``) that is full and does not serve these frequencies
         is replaced by a new one for them.
     moments : int
@@ -211,19 +261,19 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
                 d, est = basis.d, np.array([np.inf])
         else:
             est = np.array([np.inf])
-        sigma = float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])
+        sigmas = [float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])]
         while np.max(est) > tol and len(basis.points) < max_points:
             if basis.points:
-                worst = int(np.argmax(est))
-                if any(abs(p.sigma - om[worst]) <= 1e-12 * om[worst] for p in basis.points):
+                sigmas = _new_points(om, est, tol, basis, max_points - len(basis.points))
+                if not sigmas:
                     break  # no better point to add: the rest is solved directly
-                sigma = float(om[worst])
-            report.note(f"expansion point {len(basis.points) + 1} at "
-                        f"{sigma / (2 * math.pi):.4g} Hz")
-            basis.add_point(sigma, _radius(sigma, om), moments)
-            added += 1
+            for sigma in sigmas:
+                report.note(f"expansion point {len(basis.points) + 1} at "
+                            f"{sigma / (2 * math.pi):.4g} Hz")
+                basis.add_point(sigma, _radius(sigma, om), moments)
+                added += 1
+                report(len(basis.points), None, sigma / (2 * math.pi))
             Z, est = estimate(basis, om)
-            report(len(basis.points), None, sigma / (2 * math.pi))
         holder.factorizations += added
         X = (basis.V @ Z) * d[:, None]  # (n, n_f)
         direct = np.flatnonzero(est > tol)

@@ -248,6 +248,7 @@ def _three_panel_stack(lx: float, ly: float, stiffness):
                        hold_downs=HoldDowns(corners, stiffness), loss_factor=0.02)
     return stack, corners
 
+
 def test_a_stack_with_spring_hold_downs():
     """Three panels on a wall joined by spring hold-downs at the corners: the gaps follow the
     stack (gap j between plate j - 1, or the wall, and plate j), and the hold-down spring
@@ -269,6 +270,22 @@ def test_a_stack_with_spring_hold_downs():
         np.testing.assert_allclose(res.rms[spring], abs(1 + 0.02j) * k * res.rms[gap],
                                    rtol=1e-8)
     assert res.converged
+
+
+def test_the_default_reduced_tolerance_against_direct_solves():
+    """The stack under GEVS-like base motion with the default rom_tol (tol / 1000) and with
+    every frequency solved directly: every RMS (the plates, the gap closures, the hold-down
+    reactions) agrees to tol / 10."""
+    tol = 1e-2
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        stack, _ = _three_panel_stack(0.4, 0.3, None)
+        asd = AccelerationSpectrum([20.0, 50.0, 800.0, 2000.0], [0.013, 0.08, 0.08, 0.013])
+        rom = random_vibration(stack, asd, points=[(0.1, 0.05)], tol=tol)
+        direct = random_vibration(stack, asd, points=[(0.1, 0.05)], tol=tol, method="direct")
+    assert rom.rms.keys() == direct.rms.keys() and rom.samples == direct.samples
+    for name, value in direct.rms.items():
+        np.testing.assert_allclose(rom.rms[name], value, rtol=tol / 10, err_msg=name)
 
 
 def test_acoustic_transfer_of_a_stack_against_outer_pressure():

@@ -177,3 +177,82 @@ def test_a_kept_reduced_model_serves_later_sweeps(panel):
     reduced_sweep(panel.operator, OMEGA[::2], other, outputs=outputs, tol=1e-8,
                   reduced_model=kept)
     assert kept.basis.rhs is other and kept.factorizations > points
+
+
+@pytest.mark.parametrize("spread", [1.0, 1e-3, 1e-8], ids=["clustered", "resonant", "sharp"])
+def test_inverse_norm_against_the_smallest_singular_value(spread):
+    """|M^-1|_2 by power iteration against numpy's SVD (1 / s_min), for stacks whose
+    smallest singular values are clustered (the slowest case: a lower bound within 15 %) or
+    one well apart (a mode at resonance: within 1 %)."""
+    import scipy.linalg
+
+    from skfem_narrowgap.solvers.reduced_basis import inverse_norm
+
+    rng = np.random.default_rng(3)
+    r, nf = 40, 12
+    Q1 = np.linalg.qr(rng.standard_normal((nf, r, r)) + 1j * rng.standard_normal((nf, r, r)))[0]
+    Q2 = np.linalg.qr(rng.standard_normal((nf, r, r)) + 1j * rng.standard_normal((nf, r, r)))[0]
+    s = np.linspace(1.0, 3.0, r)
+    s[0] = spread  # the smallest singular value
+    M = Q1 @ (s[:, None] * Q2)
+    start = rng.standard_normal((nf, r)) + 0j
+    est = inverse_norm(scipy.linalg.lu_factor(M), start)
+    exact = 1.0 / np.linalg.svd(M, compute_uv=False)[:, -1]
+    assert np.all(est <= exact * (1 + 1e-6))  # a lower bound, but for round-off (eps cond)
+    assert np.all(est >= (0.85 if spread == 1.0 else 0.99) * exact)
+
+
+def test_the_residual_factor_gives_the_residual_norms(panel):
+    """|S c| = |R c| whether the basis returns S itself (few frequencies) or its QR factor
+    (many): against residuals formed from the assembled operator."""
+    from skfem_narrowgap.solvers.rom import _new_basis, estimate
+
+    rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
+    basis = _new_basis(panel.operator, OMEGA, rhs, None)
+    basis.add_point(OMEGA[30], 0.5 * OMEGA[30])
+    few = basis.residual_factor(1)
+    many = basis.residual_factor(10**6)
+    assert few.shape[0] == panel.operator.n and many.shape[0] == many.shape[1] < few.shape[0]
+    Z, _ = estimate(basis, OMEGA[:3])
+    f, g = basis.coefficients(OMEGA[:3])
+    c = np.vstack([Z * f[:, k] for k in range(f.shape[1])] + [-g.T])
+    for i, w in enumerate(OMEGA[:3]):
+        x = basis.d * (basis.V @ Z[:, i])
+        exact = np.linalg.norm(basis.d * (panel.operator.matrix(w) @ x - rhs(w)))
+        assert np.isclose(np.linalg.norm(few @ c[:, i]), exact, rtol=1e-8)
+        assert np.isclose(np.linalg.norm(many @ c[:, i]), exact, rtol=1e-8)
+
+
+def test_estimates_in_blocks_equal_one_block(panel, monkeypatch):
+    """Frequencies estimated in blocks of a bounded memory give the sweep of one block; both
+    agree with refined direct solves."""
+    from skfem_narrowgap.solvers import rom
+
+    rhs, outputs = _problem(panel, BaseMotion())
+    one = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8)
+    monkeypatch.setattr(rom, "BLOCK_BYTES", 1)  # one frequency a block
+    blocks = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8)
+    assert np.allclose(blocks.outputs["w 0"], one.outputs["w 0"], rtol=1e-12, atol=0)
+    ref = _direct(panel, rhs, outputs["w 0"])
+    assert np.max(np.abs(blocks.outputs["w 0"][:, 0] - ref)) < 1e-7 * np.abs(ref).max()
+
+
+def test_the_greedy_adds_a_point_at_each_peak_of_the_estimate():
+    """Several expansion points a pass: the largest estimate and the other peaks above the
+    tolerance, the largest first, at most PER_PASS, none at an existing point."""
+    from types import SimpleNamespace
+
+    from skfem_narrowgap.solvers.reduced_basis import _Point
+    from skfem_narrowgap.solvers.rom import PER_PASS, _new_points
+
+    om = np.linspace(1.0, 20.0, 20)
+    est = np.full(om.size, 1e-12)
+    peaks = {3: 1e-3, 8: 1e-5, 12: 1e-2, 16: 1e-9}  # the last below the tolerance
+    for i, v in peaks.items():
+        est[i] = v
+        est[i - 1] = est[i + 1] = v / 10
+    basis = SimpleNamespace(points=[_Point(complex(om[8]), 1.0)])
+    chosen = _new_points(om[::-1], est[::-1], 1e-8, basis, room=10)  # any frequency order
+    assert chosen == [om[12], om[3]]  # 8 has a point already, 16 is below the tolerance
+    assert len(_new_points(om, est, 1e-14, SimpleNamespace(points=[]), room=10)) == PER_PASS
+    assert _new_points(om, est, 1e-8, basis, room=1) == [om[12]]
