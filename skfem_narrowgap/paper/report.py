@@ -74,7 +74,8 @@ def _summary_note(results: dict) -> list[str]:
         f"{by1[3.0]['f_phase_hz']:.4g} Hz, gives {by1[3.0]['added_mass_kg']:.1f} kg.",
         f"* Table II (rotating panel): the stated springs (8 of 1959 N/m at 0.644 m, "
         f"I = 1.53 kg m²) would give a vacuum frequency of {f_springs:.1f} Hz, not the stated "
-        f"{e2.f_vacuum_hz:g} Hz; the stated vacuum frequency is used (paper README, note 4). "
+        f"{e2.f_vacuum_hz:g} Hz; the stated vacuum frequency is used "
+        "(docs/corrections.rst item 4). "
         f"The model's phase resonance is {f2[0]:+.1f} to {f2[1]:+.1f} % from the measured "
         f"one and its damping {x2[0]:.2f} to {x2[1]:.2f} times the measured, the largest "
         f"ratio at {worst2['h0_mm']:g} mm, where the model's damping is "
@@ -192,7 +193,7 @@ def _rigid_md(rows: list[dict], key: str, title: str, mass_key: str,
     if key == "table2":
         lines += ["The vacuum frequency is the stated 2.96 Hz: the spring data of eq. (29) "
                   "(8 springs of 1959 N/m at 0.644 m, I = 1.53 kg m²) would give 10.4 Hz "
-                  "(paper README point 4).", ""]
+                  "(docs/corrections.rst item 4).", ""]
     lines.append(_table_md(rows, _RIGID_COLS + [(mass_key, mass_label)]))
     worst_f = max(rows, key=lambda r: abs(r["f_phase_diff_pct"]))
     worst_x = max((r for r in rows if r["xi_eig_diff_pct"] is not None),
@@ -205,6 +206,12 @@ def _rigid_md(rows: list[dict], key: str, title: str, mass_key: str,
     if over:
         lines.append(f"The model's mode is critically damped or overdamped at {', '.join(over)}"
                      ": no complex eigenfrequency (—); phase resonance is still defined.")
+    flat = [f"{r['h0_mm']:g} mm" for r in rows if r["f_amplitude_hz"] is None]
+    if flat:
+        lines.append(f"f_amp is missing (—) at {', '.join(flat)}: there the damping is so "
+                     "high that the receptance |1/D| has no peak (it falls from zero "
+                     "frequency on), so there is no amplitude resonance; phase resonance and "
+                     "the complex eigenvalue still exist.")
     lines += ["", f"The same with the finite element gap ({FE_GAP['n_elements']} x "
               f"{FE_GAP['n_elements']} {FE_GAP['element']} elements, open edges) beside "
               "the series:", "", _table_md(rows, _FE_COLS)]
@@ -255,38 +262,42 @@ def _outer_air_md(results: dict) -> list[str]:
     return [
         "## The air outside the gap: Tables I and II six ways (not the paper's "
         "model)", "",
-        _outer_air_models(rad, ft), "",
+        *_outer_air_models(rad, ft), "",
         _outer_air_faces(rad, ft, fr),
         "", "Table I (translating panel):", "", _table_md(t1, _OUTER_COLS),
         "Table II (rotating panel):", "", _table_md(t2, _OUTER_COLS),
         _outer_air_verdict(t1, t2), "", _OUTER_AIR_CAVEAT, ""]
 
 
-def _outer_air_models(rad: dict, ft: dict) -> str:
-    """The paragraph defining the six models of the outer-air tables."""
-    return (
-        "*paper*: the model above (series, p = 0 at the open edges). *+ rad.*: plus the "
-        "radiation of the panel's outer face into a baffled half space (Rayleigh integral on "
-        f"{rad['translating']['n_elements']} x {rad['translating']['n_elements']} BFS "
-        "elements, reduced to the rigid mode, r = 1 or r = x about the axis x = 0; a "
-        f"polynomial in ω of {rad['translating']['n_terms']} terms beyond the static one, "
-        "so that it holds at complex ω). *+ rad. (unbaffled)*: instead, the outer face of "
-        "the panel in free space: half the added mass of the free plate (incompressible "
-        "potential flow around the thin plate, a hypersingular integral equation on "
-        f"{ft['n_elements'][0]}² and {ft['n_elements'][1]}² graded cells, extrapolated; "
-        "the potential is odd across the plate, so each face carries exactly half) and half "
-        "its dipole (heave) or lateral-quadrupole (rotation) radiation resistance. *+ end*: "
-        "the finite element gap (8 x 8 Q2) with the open edges lengthened by Veijola's "
-        "elongation dl = 0.8488 (1 + 2.676 Kn^0.659) h0 (Robin condition P + dl ∂P/∂n = 0; "
-        "T. Veijola, “End effects of rare gas flow in short channels and in squeezed-film "
-        "dampers”, Proc. MSM 2002, 104-107; the same constants in Elmer's ReynoldsSolver; "
-        "0.8488 = 8/(3π), the viscous resistance of a slit in a wall of zero thickness, "
-        "i.e. of two exits; one exit like the panels' edges is 0.63 h0 in the viscous "
-        "limit, which leaves about three quarters of the *+ end* shift, while at the wide "
-        "gaps, where the flow at the edges is inertial, a potential-flow estimate is about "
-        "1.5 h0: docs/theory.rst, “Open-edge end correction”). *both*: the baffled face and "
-        "the end correction; *both (unbaffled)*: the unbaffled face and the end correction. "
-        "f: phase resonance (Hz); ξ: complex eigenvalue (%).")
+def _outer_air_models(rad: dict, ft: dict) -> list[str]:
+    """The list defining the six models of the outer-air tables."""
+    n_rad, n_terms = rad["translating"]["n_elements"], rad["translating"]["n_terms"]
+    return [
+        "The six models (f: phase resonance, Hz; ξ: complex eigenvalue, %):", "",
+        "* *paper*: the model above (series, p = 0 at the open edges).",
+        "* *+ rad.*: plus the radiation of the panel's outer face into a baffled half space "
+        f"(Rayleigh integral on {n_rad} x {n_rad} BFS elements, reduced to the rigid mode, "
+        f"r = 1 or r = x about the axis x = 0; a polynomial in ω of {n_terms} terms beyond "
+        "the static one, so that it holds at complex ω).",
+        "* *+ rad. (unbaffled)*: instead, the outer face of the panel in free space: half the "
+        "added mass of the free plate (incompressible potential flow around the thin plate, "
+        f"a hypersingular integral equation on {ft['n_elements'][0]}² and "
+        f"{ft['n_elements'][1]}² graded cells, extrapolated; the potential is odd across the "
+        "plate, so each face carries exactly half) and half its dipole (heave) or "
+        "lateral-quadrupole (rotation) radiation resistance.",
+        "* *+ end*: the finite element gap (8 x 8 Q2) with the open edges lengthened by "
+        "Veijola's elongation dl = 0.8488 (1 + 2.676 Kn^0.659) h0 (Robin condition "
+        "P + dl ∂P/∂n = 0; T. Veijola, “End effects of rare gas flow in short channels and "
+        "in squeezed-film dampers”, Proc. MSM 2002, 104-107; the same constants in Elmer's "
+        "ReynoldsSolver).",
+        "* *both*: the baffled face and the end correction; *both (unbaffled)*: the "
+        "unbaffled face and the end correction.", "",
+        "On the end correction: 0.8488 = 8/(3π) is the viscous resistance of a slit in a "
+        "wall of zero thickness, i.e. of two exits; one exit like the panels' edges is "
+        "0.63 h0 in the viscous limit, which leaves about three quarters of the *+ end* "
+        "shift, while at the wide gaps, where the flow at the edges is inertial, a "
+        "potential-flow estimate is about 1.5 h0 (docs/theory.rst, “Open-edge end "
+        "correction”)."]
 
 
 def _outer_air_faces(rad: dict, ft: dict, fr: dict) -> str:
@@ -333,15 +344,17 @@ def _outer_air_verdict(t1: list[dict], t2: list[dict]) -> str:
         f"{wide['xi_measured_pct']:.2f} %, paper {wide['xi_paper_pct']:.2f} %, the baffled "
         f"face {wide['xi_radiation_pct']:.2f} % (a monopole's radiation, which a panel "
         "without a baffle does not make), the unbaffled face with the end correction "
-        f"{wide['xi_both_unbaffled_pct']:.2f} %. For the rotating panel the corrections "
-        f"lower every frequency by {_drop(t2, 'both_unbaffled')} % (unbaffled) or "
+        f"{wide['xi_both_unbaffled_pct']:.2f} %.\n\n"
+        "For the rotating panel the corrections lower every frequency by "
+        f"{_drop(t2, 'both_unbaffled')} % (unbaffled) or "
         f"{_drop(t2, 'both')} % (baffled), moving {hi2['h0_mm']:g} mm from "
         f"{hi2['f_paper_diff_pct']:+.1f} to {hi2['f_both_unbaffled_diff_pct']:+.1f} % and "
         f"{lo2['h0_mm']:g} mm from {lo2['f_paper_diff_pct']:+.1f} to "
         f"{lo2['f_both_unbaffled_diff_pct']:+.1f} %, so the rotating panel's comparison rests "
         "on its stated 2.96 Hz vacuum frequency, which its stated springs contradict "
         "(10.4 Hz; docs/corrections.rst item 4) and which, if it was measured in air, "
-        "already holds part of the outer air's inertia.")
+        "already holds part of the outer air's inertia. The next section takes each rig's "
+        "suspension from one measurement instead.")
 
 
 def _drop(rows: list[dict], model: str = "both") -> str:
@@ -350,10 +363,10 @@ def _drop(rows: list[dict], model: str = "both") -> str:
     return f"{min(d):.1f} to {max(d):.1f}"
 
 
-#: The validation's models: (key, name in the report).
-_VALIDATION_MODELS = (("paper", "paper's model"),
-                      ("both", "+ baffled face + end correction"),
-                      ("both_unbaffled", "+ unbaffled face + end correction"))
+#: The validation's models: (key, name in the report, short name in column headers).
+_VALIDATION_MODELS = (("paper", "paper's model", "paper"),
+                      ("both", "+ baffled face + end correction", "baffled"),
+                      ("both_unbaffled", "+ unbaffled face + end correction", "unbaffled"))
 #: The validation's rigs: (key, title, table).
 _VALIDATION_RIGS = (("translating", "translating panel", "Table I"),
                     ("rotating", "rotating panel", "Table II"))
@@ -389,7 +402,7 @@ def _validation_rig_md(val: dict, key: str, title: str, table: str) -> list[str]
     rig = val[key]
     unit = rig["stiffness_unit"]
     calib = []
-    for m, name in _VALIDATION_MODELS:
+    for m, name, _ in _VALIDATION_MODELS:
         d = rig["models"][m]
         calib.append({
             "model": name, "f_vac": d["f_vacuum_hz"], "k": d["stiffness"],
@@ -407,7 +420,7 @@ def _validation_rig_md(val: dict, key: str, title: str, table: str) -> list[str]
              _table_md(calib, [
                  ("model", "gap model"), ("f_vac", "calibrated f_vac (Hz)"),
                  ("k", f"K ({unit})"), ("dk", "K vs stated (%)", 3),
-                 ("rms", "rms Δf (%)", 3), ("max", "max |Δf| (%)", 3),
+                 ("rms", "rms Δf (%)", 3), ("max", "largest Δf (%)", 3),
                  ("ls_k", "LS stiffness: f_vac (Hz)"), ("ls_k_rms", "rms (%)", 3),
                  ("ls_m", f"LS mass: m ({rig['mass_unit']})"), ("ls_m_rms", "rms (%)", 3)])]
     by_h: dict[float, dict] = {}
@@ -423,42 +436,63 @@ def _validation_rig_md(val: dict, key: str, title: str, table: str) -> list[str]
             if r["calibration"]:
                 d["h0_mm"] = f"{r['h0_mm']:g} (calibration)"
     cols = [("h0_mm", "h0 (mm)"), ("f_meas", "f meas (Hz)"), ("xi_meas", "ξ meas (%)")]
-    cols += [(f"df_{m}", f"Δf {n} (%)", 3) for m, n in _VALIDATION_MODELS]
-    cols += [(f"xr_{m}", f"ξ/ξ meas {n}", 3) for m, n in _VALIDATION_MODELS]
-    cols += [("dh_f", f"Δf per +{val['dh0_mm']:g} mm (%)", 2),
-             ("dh_xi", f"Δξ per +{val['dh0_mm']:g} mm (%)", 2),
-             ("cal_f", "Δf per 1 % of f_cal (%)", 3)]
-    lines += ["", "Residuals of the predictions (Δf = f/f_meas − 1; the sensitivities for the "
-              "paper's model: the relative change of f and ξ for the gap 0.1 mm wider, the "
-              "suspension unchanged, and of f for a 1 % higher calibration frequency):", "",
-              _table_md(list(by_h.values()), cols), ""]
+    cols += [(f"df_{m}", f"Δf {short} (%)", 3) for m, _, short in _VALIDATION_MODELS]
+    cols += [(f"xr_{m}", f"ξ/ξ meas {short}", 3) for m, _, short in _VALIDATION_MODELS]
+    cols += [("dh_f", "f: h0 + δ (%)", 2), ("dh_xi", "ξ: h0 + δ (%)", 2),
+             ("cal_f", "f: f_cal + 1 % (%)", 3)]
+    lines += ["", "The predictions: Δf = f/f_meas − 1 and ξ/ξ_meas with the gap model "
+              "*paper*, *baffled* (+ baffled face + end correction) or *unbaffled* (+ "
+              "unbaffled face + end correction), each with its own calibration; then the "
+              "sensitivities of the paper's model's predictions: the relative change of f "
+              f"and ξ for the gap δ = {val['dh0_mm']:g} mm wider than stated (the suspension "
+              "unchanged; narrower is the opposite), and of f for a calibration frequency "
+              "1 % higher. Machine-readable, with every model's sensitivities and the fits: "
+              f"validation_{key}.csv.", "", _table_md(list(by_h.values()), cols), ""]
     return lines
 
 
 def _validation_verdict(val: dict, results: dict) -> list[str]:
     """What the experiments confirm, what they cannot tell apart, what remains (numbers from
-    the run)."""
+    the run; the sentences follow the numbers where they could go either way)."""
     t, r = val["translating"], val["rotating"]
-    tp = [x for x in t["rows"] if x["model"] == "paper"]
-    rp = [x for x in r["rows"] if x["model"] == "paper"]
+    dh = val["dh0_mm"]
+
+    def rows(rig, model):
+        return [x for x in rig["rows"] if x["model"] == model]
+
+    def narrowest(rig, model):
+        return min(rows(rig, model), key=lambda x: x["h0_mm"])
+
+    def preference(models: dict) -> str:
+        k, m = models["fit_stiffness"]["rms_pct"], models["fit_mass"]["rms_pct"]
+        if max(k, m) < 1.25 * min(k, m):
+            return (f"cannot choose between them (rms {k:.2g} % stiffness only, {m:.2g} % "
+                    "mass only)")
+        better = ("a wrong stiffness to a wrong mass" if k < m
+                  else "a wrong mass to a wrong stiffness")
+        return f"prefer {better} (rms {k:.2g} % stiffness only, {m:.2g} % mass only)"
+
+    def gap_equivalent(x) -> str:
+        """The gap-width error that would move the prediction onto the measurement: the
+        residual over the change for the gap ``dh`` wider, times ``dh`` (linear)."""
+        e = -x["f_residual_pct"] / x["f_dh0_pct"] * dh
+        return (f"the real gap {abs(e):.2f} mm {'wider' if e > 0 else 'narrower'} than the "
+                f"stated {x['h0_mm']:g} mm")
+
+    tp = rows(t, "paper")
+    tm, rm = t["models"], r["models"]
     f_t = _span(x["f_residual_pct"] for x in tp if not x["calibration"])
-    f_t_nom = _span(x["f_phase_diff_pct"] for x in results["table1"][1:])
+    f_t_nom = _span(x["f_phase_diff_pct"] for x in results["table1"]
+                    if x["h0_mm"] != t["calibration_h0_mm"])
     x_t = _span(x["xi_pct"] / x["xi_measured_pct"] for x in tp
                 if 4 <= x["h0_mm"] <= 15 and x["xi_pct"])
-    t3 = next(x for x in tp if x["h0_mm"] == min(y["h0_mm"] for y in tp))
-    r3 = next(x for x in rp if x["h0_mm"] == min(y["h0_mm"] for y in rp))
-    tm, rm = t["models"], r["models"]
-    dh3 = abs(t3["f_dh0_pct"])
-    unb = [x for x in t["rows"] if x["model"] == "both_unbaffled"]
-    bfl = [x for x in t["rows"] if x["model"] == "both"]
+    t3, r3 = narrowest(t, "paper"), narrowest(r, "paper")
+    u3, b3 = narrowest(t, "both_unbaffled"), narrowest(t, "both")
     cal_el = _span(x["f_per_calibration"] for x in t["rows"] + r["rows"])
-    best = min(rm["paper"]["fit_stiffness"]["max_abs_pct"], rm["paper"]["fit_mass"]["max_abs_pct"])
-
-    def prefer(models: dict) -> str:
-        k, m = models["fit_stiffness"]["rms_pct"], models["fit_mass"]["rms_pct"]
-        return (f"{k:.2g} % (stiffness only) against {m:.2g} % (mass only)")
-
-    return [
+    wide = [x for x in tp if x["h0_mm"] >= 25]
+    loss = _span(x["xi_measured_pct"] - x["xi_pct"] for x in wide)
+    closes = max(abs(v) for v in f_t) < 0.5 * min(abs(v) for v in f_t_nom)
+    confirm = [
         "**What the experiments confirm.** With the translating rig's stiffness taken "
         f"from its {t['calibration_h0_mm']:g} mm measurement (vacuum frequency "
         f"{tm['paper']['f_vacuum_hz']:.3g} Hz instead of the calculated "
@@ -466,51 +500,58 @@ def _validation_verdict(val: dict, results: dict) -> list[str]:
         f"{len(tp) - 1} frequencies within {f_t[0]:+.1f} to {f_t[1]:+.1f} % (with the stated "
         f"suspension {f_t_nom[0]:+.1f} to {f_t_nom[1]:+.1f} %) and the damping within "
         f"{x_t[0]:.2f} to {x_t[1]:.2f} times the measured from 15 to 4 mm, where the gap "
-        "dominates the damping. The offset of Table I is therefore the rig's suspension, "
-        "not the gap model: the model's dependence on the gap width, the added mass and the "
-        "damping growing as h0 falls, is what the measurements show. The least squares over "
-        "all gaps prefer a wrong stiffness to a wrong mass: rms "
-        f"{prefer(tm['paper'])} with the paper's model, {prefer(tm['both_unbaffled'])} with "
-        "the unbaffled face and the end correction.",
-        "",
-        "**What they cannot tell apart.** The outer air moves the calibrated vacuum "
-        f"frequency (to {tm['both_unbaffled']['f_vacuum_hz']:.3g} Hz unbaffled, "
-        f"{tm['both']['f_vacuum_hz']:.3g} Hz baffled) more than it moves the predictions' "
-        "shape; the predictions with and without it differ by less than the data's own "
-        f"spread at the wide gaps, and at {t3['h0_mm']:g} mm a gap {val['dh0_mm']:g} mm off "
-        f"moves the prediction by {dh3:.1f} %, which is of the order of the differences "
-        f"between the models there ({t3['f_residual_pct']:+.1f} % paper, "
-        f"{unb[-1]['f_residual_pct']:+.1f} % unbaffled, {bfl[-1]['f_residual_pct']:+.1f} % "
-        "baffled). The rms residuals rank the paper's model "
-        f"({tm['paper']['rms_pct']:.2g} %) ahead of the unbaffled "
-        f"({tm['both_unbaffled']['rms_pct']:.2g} %) and baffled "
-        f"({tm['both']['rms_pct']:.2g} %) outer air, but the outer air's mass is real, so "
-        "this says that the gap model without it happens to fit better, not that the outer "
-        "air is absent: the experiments cannot separate the outer air from a stiffness "
-        "error of a few percent. Each prediction moves by "
-        f"{cal_el[0]:.3g} to {cal_el[1]:.3g} % per 1 % of the calibration frequency: the "
-        "one measurement sets the level, the gap model the shape. For the rotating rig the "
-        "least squares cannot choose between stiffness and mass "
-        f"(rms {prefer(rm['paper'])}); its calibrated vacuum frequency is "
+        "dominates the damping."]
+    if closes:
+        confirm.append(
+            " Most of Table I's offset is therefore the rig's suspension, not the gap model: "
+            "the model's dependence on the gap width, the added mass and the damping "
+            "growing as h0 falls, is what the measurements show.")
+    confirm.append(
+        f" Over all gaps the least squares {preference(tm['paper'])} with the paper's model; "
+        f"with the unbaffled face and the end correction they "
+        f"{preference(tm['both_unbaffled'])}.")
+    cannot = [
+        "**What they cannot tell apart.** Calibrated with the outer air, the translating rig "
+        f"is stiffer (vacuum frequency {tm['both_unbaffled']['f_vacuum_hz']:.3g} Hz with the "
+        f"unbaffled face, {tm['both']['f_vacuum_hz']:.3g} Hz with the baffled one): at the "
+        "wide gaps the outer air and a stiffer spring act alike, and only the narrow gaps "
+        f"separate them, where the predictions at {t3['h0_mm']:g} mm are "
+        f"{t3['f_residual_pct']:+.1f} % (paper), {u3['f_residual_pct']:+.1f} % (unbaffled) "
+        f"and {b3['f_residual_pct']:+.1f} % (baffled). A gap {dh:g} mm wider moves that "
+        f"prediction by {t3['f_dh0_pct']:+.2f} %: the unbaffled model's residual there is "
+        f"what {gap_equivalent(u3)} would give, so the "
+        "models are told apart only if the narrow gaps were set to better than that, which "
+        "the paper does not say. The rms residuals of the predictions rank the paper's "
+        f"model ({tm['paper']['rms_pct']:.2g} %) ahead of the unbaffled "
+        f"({tm['both_unbaffled']['rms_pct']:.2g} %) and baffled ({tm['both']['rms_pct']:.2g} "
+        "%) outer air; the outer air's mass is real (the unbaffled face is a lower bound), so "
+        "this does not show that the outer air is absent, only that the gap model without it "
+        "fits these rigs better. Each prediction moves by "
+        f"{cal_el[0]:.3g} to {cal_el[1]:.3g} % per 1 % of the calibration frequency: the one "
+        "measurement sets the level and the gap model the shape, and an error of the "
+        "calibration measurement shifts every prediction alike. For the rotating rig the "
+        f"least squares {preference(rm['paper'])}; its calibrated vacuum frequency is "
         f"{rm['paper']['f_vacuum_hz']:.3g} Hz with the paper's model and "
         f"{rm['both_unbaffled']['f_vacuum_hz']:.3g} Hz with the unbaffled face and the end "
-        f"correction, close to the stated {r['f_vacuum_stated_hz']:g} Hz, as it would be if "
-        "that frequency was measured in air.",
-        "",
-        "**What remains.** No calibration of the suspension reconciles the rotating rig: "
-        f"calibrated on {r['calibration_h0_mm']:g} mm, the paper's model is "
-        f"{r3['f_residual_pct']:+.1f} % off at {r3['h0_mm']:g} mm and its damping "
-        f"{r3['xi_pct'] / r3['xi_measured_pct']:.2f} times the measured (near critical), and "
-        "the best one-parameter fit still leaves "
-        f"{best:.1f} % at the narrowest gap: the rotating panel's narrow-gap added inertia "
-        "and damping are too large in the model, which no stiffness or mass error explains "
-        "(the axis of rotation, the panel's flatness or a gap that is not uniform across 1.67 m "
-        "would, but the paper gives no data on them). For the translating rig the damping "
-        f"at {t3['h0_mm']:g} mm stays {t3['xi_pct'] / t3['xi_measured_pct']:.2f} times the "
-        "measured, and at the widest gaps the measured damping exceeds the model's by a few "
-        "tenths of a percent, a loss of the rig itself (springs, shaker) that the model "
-        "does not contain.",
-        ""]
+        f"correction, against the stated {r['f_vacuum_stated_hz']:g} Hz, which is what a "
+        "vacuum frequency measured in air would be."]
+    best = min(rm["paper"][f"fit_{p}"]["max_abs_pct"] for p in ("stiffness", "mass"))
+    remains = [
+        "**What remains.** No suspension reconciles the rotating rig: calibrated on "
+        f"{r['calibration_h0_mm']:g} mm, the paper's model is {r3['f_residual_pct']:+.1f} % "
+        f"off at {r3['h0_mm']:g} mm (as if {gap_equivalent(r3)}) "
+        f"and its damping is {r3['xi_pct'] / r3['xi_measured_pct']:.2f} times the measured, "
+        f"and the better one-parameter fit still leaves {best:.1f} % at the narrowest gap: "
+        "the model's added inertia and damping of the rotating panel's narrow gaps are too "
+        "large, which no error of the stiffness or the inertia explains; the paper gives no "
+        "data (the axis's position, the gap's uniformity over the 1.67 m panel) to say what "
+        "does. For the translating rig the damping at "
+        f"{t3['h0_mm']:g} mm stays {t3['xi_pct'] / t3['xi_measured_pct']:.2f} times the "
+        "measured, and from 25 to 50 mm the measured damping exceeds the model's by "
+        f"{loss[0]:.2f} to {loss[1]:.2f} percentage points, which a loss of the rig itself "
+        "(springs, shaker; not in the model) or the outer air's damping (small for the "
+        "unbaffled face) would have to supply."]
+    return ["".join(confirm), "", cannot[0], "", remains[0], ""]
 
 
 def _table3_md(rows: list[dict]) -> list[str]:
@@ -537,10 +578,12 @@ def report_markdown(results: dict, figures: list[tuple[str, str]]) -> str:
                  f"{PAPER_AIR.mean_pressure:.0f} Pa). Tables show 4 significant digits "
                  "(differences in % 3); results.json holds the full precision.")
     lines += ["", "## Summary", ""]
-    lines.append(_table_md(results["summary"], [("quantity", "quantity"), ("paper", "paper"),
+    lines.append(_table_md(results["summary"], [("quantity", "quantity"),
+                                                ("paper", "paper's value"),
+                                                ("paper_source", "the paper's value is"),
                                                 ("ours", "ours"),
                                                 ("difference_pct", "difference (%)", 3),
-                                                ("note", "note")]))
+                                                ("note", "ours is")]))
     lines += _summary_note(results)
     lines += _DEFINITIONS
     for key, title, mass_key, mass_label in _RIGID_TABLES:

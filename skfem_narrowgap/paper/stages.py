@@ -130,32 +130,35 @@ def _summary(results: dict) -> list[dict]:
     t2 = {r["h0_mm"]: r for r in results["table2"]}
     items = []
 
-    def add(quantity, paper, ours, note=""):
+    def add(quantity, paper, ours, note="", source=""):
         diff = None if paper is None or ours is None else 100 * (ours - paper) / paper
         items.append({"quantity": quantity, "paper": paper, "ours": ours,
-                      "difference_pct": diff, "note": note})
+                      "difference_pct": diff, "note": note, "paper_source": source})
 
     add("Table I added mass at 3 mm (kg)", QUOTED["translating_added_mass_3mm_kg"],
-        t1[3.0]["added_mass_kg"], "from the phase-resonance shift")
+        t1[3.0]["added_mass_kg"], "from the phase-resonance shift",
+        "quoted in the text (section 3.1)")
     add("Table II added inertia at 3 mm (kg m^2)", QUOTED["rotating_added_inertia_3mm_kgm2"],
-        t2[3.0]["added_inertia_kgm2"], "from the phase-resonance shift")
+        t2[3.0]["added_inertia_kgm2"], "from the phase-resonance shift",
+        "quoted in the text (section 3.2)")
     for tname, t, meas in (("I", t1, TABLE_I), ("II", t2, TABLE_II)):
         for h0_mm, f, xi in (meas[0], meas[-1]):
             r = t[float(h0_mm)]
             add(f"Table {tname} f_n at {h0_mm} mm (Hz), measured", f, r["f_phase_hz"],
-                "model: phase resonance")
+                "model: phase resonance", f"measured (Table {tname})")
             add(f"Table {tname} ξ at {h0_mm} mm (%), measured", xi, r["xi_eig_pct"],
-                "model: complex eigenvalue")
+                "model: complex eigenvalue", f"measured (Table {tname})")
     fp = {r["h0_mm"]: r for r in results.get("flexible_panel", [])}
-    for h0_mm, quoted in sorted(QUOTED_ADDED_MASS_KG.items(), reverse=True):
+    for h0_mm, quoted_mass in sorted(QUOTED_ADDED_MASS_KG.items(), reverse=True):
         if float(h0_mm) in fp:
-            add(f"Flexible panel generalized added mass at {h0_mm} mm (kg)", quoted,
-                fp[float(h0_mm)]["added_mass_kg"], "unit mean-square mode, 16 x 16")
+            add(f"Flexible panel generalized added mass at {h0_mm} mm (kg)", quoted_mass,
+                fp[float(h0_mm)]["added_mass_kg"], "unit mean-square mode, 16 x 16",
+                "the paper's finite element model (section 4.4)")
     for r in results.get("table3", []):
         add(f"Table III mode {r['mode']} (Hz), Blevins", r["blevins_hz"], r["exact_hz"],
-            "ours: exact Levy solution")
+            "ours: exact Levy solution", "Blevins's handbook formula (Table III)")
         add(f"Table III mode {r['mode']} (Hz), B2000 16x16", r["b2000_hz"], r["fe_hz"],
-            "ours: BFS 16 x 16")
+            "ours: BFS 16 x 16", "the paper's B2000 shell model, 16 x 16 (Table III)")
     return items
 
 
