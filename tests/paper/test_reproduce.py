@@ -8,6 +8,7 @@ through ``run_study``; the tests of the output directory replay its results thro
 
 import contextlib
 import copy
+import csv
 import dataclasses
 import json
 import math
@@ -22,15 +23,30 @@ import pytest
 
 from skfem_narrowgap.cli import main
 from skfem_narrowgap.coupled.modes import coupled_modes
-from skfem_narrowgap.paper import experiments, figures, flexible_panel, reproduce, stages
-from skfem_narrowgap.paper.data import FLEXIBLE_PANEL, ROTATING_PANEL, TRANSLATING_PANEL
+from skfem_narrowgap.paper import (
+    experiments,
+    figures,
+    flexible_panel,
+    outer_air,
+    reproduce,
+    stages,
+    validation,
+)
+from skfem_narrowgap.paper.data import (
+    FLEXIBLE_PANEL,
+    ROTATING_PANEL,
+    TABLE_I,
+    TABLE_II,
+    TRANSLATING_PANEL,
+)
 from skfem_narrowgap.paper.flexible_panel import panel_mass, panel_system
 from skfem_narrowgap.paper.output_directory import MANIFEST, OutputDirectoryError
 from skfem_narrowgap.paper.reproduce import run
 from skfem_narrowgap.physics.gas import air
+from skfem_narrowgap.reference.rigid import RigidPanel
 
 DATA_FILES = {"results.json", "report.md", "table1.csv", "table2.csv", "table3.csv",
-              "flexible_panel.csv"}
+              "flexible_panel.csv", "validation_translating.csv", "validation_rotating.csv"}
 
 
 #: The studies of a reproduction with n_sweep = 4 (name: points): the flexible panel's 11 gap
@@ -39,6 +55,8 @@ STUDIES = {"flexible panel": 11, "flexible panel, ascent": 4,
            "flexible panel, mesh refinement": 4,
            **{f"{kind} panel{inv}": 4 for kind in ("translating", "rotating")
               for inv in ("", ", inviscid")}}
+#: The studies run in this process beside the tables: the validation, one point per rig.
+MAIN_STUDIES = {"validation: each rig calibrated on its widest gap": 2}
 
 
 @pytest.fixture(scope="module")
@@ -62,7 +80,7 @@ def computed(tmp_path_factory):
 
     with pytest.MonkeyPatch.context() as mp:
         mp.setattr(reproduce, "compute", spy)
-        for module in (flexible_panel, experiments):
+        for module in (flexible_panel, experiments, validation):
             mp.setattr(module, "run_study", study_spy(module.run_study))
         run(out, progress=messages.append, n_sweep=4, workers=1)
     return out, captured[0], messages, studies
@@ -140,7 +158,7 @@ def test_manifest_lists_exactly_the_files_written(reproduction):
     names = {p.name for p in reproduction.iterdir()}
     assert set(manifest["files"]) == names
     assert DATA_FILES | {MANIFEST} <= names
-    assert len([n for n in names if n.endswith(".png")]) == 9
+    assert len([n for n in names if n.endswith(".png")]) == len(figures.FIGURE_FILES) == 11
     assert leftovers(reproduction.parent) == []
 
 
@@ -218,6 +236,108 @@ def test_launch_ascent_in_results(reproduction):
     assert "## Launch ascent" in report and "slip changes f1 by" in report
 
 
+# -- the validation (issue 25) -----------------------------------------------------------------
+def _calibrated(mass, load, f_hz):
+    """The stiffness that puts RigidPanel's phase resonance (brentq on Re D) at ``f_hz``,
+    found by brentq on the stiffness: independent of the validation's closed form."""
+    from scipy.optimize import brentq
+
+    def miss(k):
+        return RigidPanel(mass, k, load).phase_resonance() / (2 * math.pi) - f_hz
+    k0 = mass * (2 * math.pi * f_hz) ** 2
+    return brentq(miss, 0.5 * k0, 4 * k0, xtol=1e-14 * k0, rtol=1e-14)
+
+
+def _check_rows(rows, mass, stiffness, loads):
+    """Each row's prediction is RigidPanel's phase resonance and eigenvalue at the
+    stiffness; its residuals are against the measured values."""
+    for row in rows:
+        panel = RigidPanel(mass, stiffness, loads(row["h0_mm"]))
+        we = panel.eigenfrequency()
+        assert row["f_hz"] == pytest.approx(panel.phase_resonance() / (2 * math.pi), rel=1e-10)
+        assert row["xi_pct"] == pytest.approx(100 * we.imag / abs(we), rel=1e-8)
+        assert row["f_residual_pct"] == pytest.approx(
+            100 * (row["f_hz"] / row["f_measured_hz"] - 1), abs=1e-12)
+        assert row["xi_residual_pct"] == pytest.approx(
+            100 * (row["xi_pct"] / row["xi_measured_pct"] - 1), abs=1e-12)
+
+
+@pytest.mark.filterwarnings("ignore::skfem_narrowgap._checks.ModelValidityWarning")
+@pytest.mark.parametrize("kind", ["translating", "rotating"])
+def test_validation_predictions_are_the_model_at_the_calibrated_suspension(computed, kind):
+    """The paper's model: the calibrated stiffness puts the widest gap's phase resonance on
+    the measurement (brentq on K against the closed form, 1e-9), and every predicted
+    frequency and damping ratio is RigidPanel's at that stiffness (brentq and the
+    continuation against the secant method)."""
+    val = computed[1]["validation"][kind]
+    rows = [r for r in val["rows"] if r["model"] == "paper"]
+    measured, panel = ((TABLE_I, experiments.translating_panel) if kind == "translating"
+                       else (TABLE_II, experiments.rotating_panel))
+    h_c, f_c, _ = max(measured)
+    assert val["calibration_h0_mm"] == h_c and [r["calibration"] for r in rows] == [
+        h == h_c for h, _, _ in measured]
+
+    def loads(h_mm):
+        return panel(1e-3 * h_mm).gap_load
+    k = _calibrated(val["mass"], loads(h_c), f_c)
+    assert val["models"]["paper"]["stiffness"] == pytest.approx(k, rel=1e-9)
+    assert val["models"]["paper"]["f_vacuum_hz"] == pytest.approx(
+        math.sqrt(k / val["mass"]) / (2 * math.pi), rel=1e-9)
+    assert [(r["h0_mm"], r["f_measured_hz"], r["xi_measured_pct"]) for r in rows] == [
+        (float(h), f, x) for h, f, x in measured]
+    _check_rows(rows, val["mass"], k, loads)
+
+
+@pytest.mark.filterwarnings("ignore::skfem_narrowgap._checks.ModelValidityWarning")
+def test_validation_with_the_outer_air_is_the_model_at_its_calibration(computed):
+    """The translating rig with the unbaffled face and the end correction, the loads built
+    here (the finite element gap with Veijola's edges, the free plate's half): calibration
+    and the predictions at 15 and 3 mm."""
+    val = computed[1]["validation"]["translating"]
+    fe = experiments.fe_gap_load_factory("translating", end_correction=True,
+                                         **outer_air.END_CORRECTION_GAP)
+    free = outer_air.panel_free_radiation("translating")
+
+    def loads(h_mm):
+        lengthened = fe(1e-3 * h_mm, "viscothermal")
+        return lambda w: lengthened(w) + free.load(w)
+    k = _calibrated(val["mass"], loads(50.0), 7.574)
+    assert val["models"]["both_unbaffled"]["stiffness"] == pytest.approx(k, rel=1e-9)
+    _check_rows([r for r in val["rows"] if r["model"] == "both_unbaffled"
+                 and r["h0_mm"] in (15.0, 3.0)], val["mass"], k, loads)
+
+
+def test_validation_in_the_report_and_csv(reproduction):
+    """The section with the calibrated vacuum frequencies and the three verdicts; the CSV
+    holds the rows of results.json; the issue's check: 8.68 Hz, -3.7 ... +0.6 %."""
+    data = json.loads((reproduction / "results.json").read_text())["validation"]
+    report = (reproduction / "report.md").read_text()
+    section = report[report.index("## Validation"):report.index("## Table III")]
+    for words in ("What the experiments confirm", "What they cannot tell apart",
+                  "What remains", "calibrated f_vac (Hz)", "| 8.684 |"):
+        assert words in section
+    assert "-3.7 to +0.6 %" in section
+    with (reproduction / "validation_rotating.csv").open() as f:
+        table = list(csv.DictReader(f))
+    assert [float(r["f_hz"]) for r in table] == [r["f_hz"] for r in data["rotating"]["rows"]]
+    assert {r["model"] for r in table} == {"paper", "both", "both_unbaffled"}
+
+
+@pytest.mark.filterwarnings("ignore::skfem_narrowgap._checks.ModelValidityWarning")
+def test_the_paper_numbers_stay(computed):
+    """The paper's data and the default tables are untouched by the validation: Tables I
+    and II as transcribed, the stated suspensions, the model rows at the stated springs."""
+    results = computed[1]
+    assert TABLE_I[0] == (50, 7.574, 0.29) and TABLE_II[-1] == (3, 1.421, 49.0)
+    assert TRANSLATING_PANEL.stiffness == 8 * 1178.0 and ROTATING_PANEL.f_vacuum_hz == 2.96
+    row = {r["h0_mm"]: r for r in results["table1"]}[3.0]
+    assert row["f_phase_hz"] == pytest.approx(
+        experiments.translating_panel(3e-3).phase_resonance() / (2 * math.pi), rel=1e-12)
+    shared = results["outer_air"]["table1"]
+    alone = outer_air.outer_air_table("translating", paper_rows=results["table1"])
+    assert alone == shared
+
+
 def test_progress_one_report_per_stage_and_per_mesh(computed):
     messages = computed[2]
     stages = [m for m in messages if m.startswith("stage ")]
@@ -254,7 +374,8 @@ def test_the_sweeps_are_studies_run_by_run_study(computed):
     the model curves) is a study computed point by point by ``run_study``, and its rows are
     the study's table: the flexible panel's f1 and the curves' phase resonances."""
     results, studies = computed[1], computed[3]
-    assert {name: len(r.records) for name, r in studies.items()} == STUDIES
+    assert {name: len(r.records) for name, r in studies.items()} == {**STUDIES,
+                                                                     **MAIN_STUDIES}
     assert all(r.ok and r.computed == len(r.records) for r in studies.values())
     table = studies["flexible panel"].table
     assert table.column("f1_hz").tolist() == [r["f1_hz"] for r in results["flexible_panel"]]
@@ -359,7 +480,8 @@ def test_report_tables_have_at_most_four_significant_digits(reproduction):
     too_long = [c for c in cells if significant_digits(c) > 4 and not c.isdigit()]
     assert too_long == []
     # the numbers themselves (model: 15.524 kg, 3.6376 Hz; the paper: 20 kg, 3.223 Hz)
-    assert "| Table I added mass at 3 mm (kg) | 20 | 15.52 | -22.4 |" in report
+    assert ("| Table I added mass at 3 mm (kg) | 20 | quoted in the text (section 3.1) | "
+            "15.52 | -22.4 |") in report
     assert re.search(r"\| 3 \| 3\.223 \| 3\.638 \| 12\.9 \|", report)
 
 
@@ -382,7 +504,7 @@ def test_report_says_which_differences_are_expected(reproduction):
                           / r.inertia) / (2 * math.pi)
     assert f_springs == pytest.approx(10.37, abs=0.01)
     assert "10.4 Hz, not the stated 2.96 Hz" in note
-    assert "README, note 4" in note
+    assert "docs/corrections.rst item 4" in note and "README" not in note
 
 
 def test_report_has_a_caption_under_every_figure(reproduction):
