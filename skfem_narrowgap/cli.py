@@ -126,7 +126,7 @@ def _parameters(args: argparse.Namespace) -> int:
         if rarefaction == "transition" and model != "reynolds":
             print(f"{model:>13}: (the transition model applies to the Reynolds model only)")
             continue
-        b, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction)
+        b, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction, warn=False)
         print(f"{model:>13}: B = {b:.6g}, n = {n:.6g}")
     for m in check_validity(omega, h0, args.half_length, gas, warn=False,
                             rarefaction=rarefaction):

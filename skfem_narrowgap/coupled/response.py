@@ -31,7 +31,7 @@ if TYPE_CHECKING:
     from .system import CoupledSystem
 
 __all__ = ["LOADS", "load_list", "load_vector", "split_rhs", "probe_outputs",
-           "harmonic_response"]
+           "harmonic_response", "sweep_validity_warnings"]
 
 #: The loads a harmonic response takes.
 LOADS = (PointForce, OuterPressure, BaseMotion)
@@ -165,6 +165,22 @@ def _per_gap_points(pressure_points, n_gaps: int) -> list:
     return list(pressure_points)
 
 
+def sweep_validity_warnings(system: CoupledSystem, frequency_hz, *,
+                            stacklevel: int = 1) -> list[str]:
+    """Warn (:class:`~skfem_narrowgap._checks.ModelValidityWarning`) once per gap of
+    ``system`` whose reduced frequency ``k = omega h0 / c0`` exceeds 0.1 at the highest of
+    ``frequency_hz`` (Hz); the narrowness and the Knudsen number were warned when the gap was
+    built. ``stacklevel``: 1 the line calling this function, 2 its caller. Returns the
+    messages."""
+    messages = []
+    for gap in system.gaps:
+        h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
+        messages += gap_validity_warnings(h_max, gap.half_width, gap.gas, frequency_hz,
+                                          stacklevel=stacklevel + 1, g_max=np.inf,
+                                          knudsen_max=np.inf)
+    return messages
+
+
 #: ``method="auto"`` uses the reduced model from this many frequencies on.
 ROM_MIN_FREQUENCIES = 8
 METHODS = ("auto", "rom", "direct")
@@ -199,10 +215,7 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
             forces, rigid_supports = system.hold_down_outputs()
             for name, parts in forces.items():
                 outputs.update({f"h{key} {name}": A for key, A in parts.items()})
-        for gap in system.gaps:  # narrowness and Knudsen number: warned when the gap was built
-            h_max = gap.h0 if gap.uniform else gap.narrowness * gap.half_width
-            gap_validity_warnings(h_max, gap.half_width, gap.gas, f, stacklevel=stacklevel + 1,
-                                  g_max=np.inf, knudsen_max=np.inf)
+        sweep_validity_warnings(system, f, stacklevel=stacklevel + 1)
         method, result = _solve(system, f, loads, outputs, method, fields, progress, tol,
                                 reduced_model)
         base = loads[0].amplitude if isinstance(loads[0], BaseMotion) else 0.0

@@ -118,7 +118,7 @@ def variable_gap_stiffness(omega: complex, gas: Gas, model: Model | str,
     @BilinearForm(dtype=np.complex128)
     def flux(u, v, w):
         B, _ = gap_coefficients(omega, np.asarray(w.h0), gas, model,
-                                rarefaction=rarefaction)
+                                rarefaction=rarefaction, warn=False)
         return w.h0 * B * dot(grad(u), grad(v))
 
     return flux
@@ -134,7 +134,7 @@ def variable_gap_mass(omega: complex, gas: Gas, model: Model | str,
     @BilinearForm(dtype=np.complex128)
     def compressibility(u, v, w):
         _, n = gap_coefficients(omega, np.asarray(w.h0), gas, model,
-                                rarefaction=rarefaction)
+                                rarefaction=rarefaction, warn=False)
         return w.h0 * gas.density / (n * gas.mean_pressure) * u * v
 
     return compressibility
@@ -151,7 +151,7 @@ def variable_gap_edge(omega: complex, gas: Gas, model: Model | str,
     @BilinearForm(dtype=np.complex128)
     def end_correction(u, v, w):
         B, _ = gap_coefficients(omega, np.asarray(w.h0), gas, model,
-                                rarefaction=rarefaction)
+                                rarefaction=rarefaction, warn=False)
         return w.h0 * B / w.dl * u * v
 
     return end_correction

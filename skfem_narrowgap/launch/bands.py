@@ -23,12 +23,20 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .spectra import check_table
+from .._checks import warn_validity
+from .spectra import check_frequency_points, check_table
 
-__all__ = ["P_REF", "band_centre", "BandSpectrum", "EXAMPLE_FAIRING_140DB"]
+__all__ = ["P_REF", "band_centre", "BandSpectrum", "EXAMPLE_FAIRING_140DB", "MAX_SPL_DB",
+           "LINEAR_SPL_DB"]
 
 #: Reference pressure of the sound pressure level, Pa.
 P_REF = 20e-6
+#: The largest band level taken, dB re 20 uPa (an rms pressure of 2e10 Pa; far above it the
+#: mean squares overflow).
+MAX_SPL_DB = 300.0
+#: Above this band level (dB re 20 uPa, an rms pressure of 1 atm) the acoustic pressure is not
+#: small against the ambient one: linear acoustics, and the narrow-gap model, do not apply.
+LINEAR_SPL_DB = 194.0
 #: Half a one-third octave band on a log10 axis: edges are f_m * 10**(+-HALF_BAND).
 HALF_BAND = 1.0 / 20.0
 
@@ -65,7 +73,9 @@ class BandSpectrum:
         Band centres (Hz): nominal labels (31.5, 40, 50, ...) or exact base-10 centres,
         strictly increasing, at least one; bands may be left out (zero PSD there).
     spl_db : array_like
-        Band levels, dB re 20 uPa, finite.
+        Band levels, dB re 20 uPa, finite and at most :data:`MAX_SPL_DB` (300 dB); a level
+        above :data:`LINEAR_SPL_DB` (194 dB, 1 atm rms) warns: the linear model does not
+        apply.
     name, source : str
         A label, and where the levels come from.
 
@@ -88,6 +98,19 @@ class BandSpectrum:
     def __post_init__(self) -> None:
         _, spl = check_table(np.atleast_1d(self.centre_hz), np.atleast_1d(self.spl_db),
                              "spl_db", "dB re 20 uPa", positive=False)
+        loud = np.flatnonzero(spl > MAX_SPL_DB)
+        if loud.size:
+            k = int(loud[0])
+            raise ValueError(f"spl_db[{k}] = {float(spl[k])!r} dB re 20 uPa is not valid: a "
+                             f"band level is at most {MAX_SPL_DB:g} dB (valid range (-inf, "
+                             f"{MAX_SPL_DB:g}] dB; 194 dB is an rms pressure of 1 atm)")
+        if np.any(spl > LINEAR_SPL_DB):
+            k = int(np.argmax(spl))
+            warn_validity(f"band level spl_db[{k}] = {float(spl[k]):.4g} dB exceeds "
+                          f"{LINEAR_SPL_DB:g} dB re 20 uPa (rms pressure "
+                          f"{P_REF * 10 ** (float(spl[k]) / 20):.3g} Pa, more than 1 atm): "
+                          "the acoustic pressure is not small against the ambient one, "
+                          "linear acoustics does not apply", stacklevel=4)
         centres = band_centre(self.centre_hz)
         twice = np.flatnonzero(np.diff(centres) <= 0)
         if twice.size:
@@ -122,8 +145,9 @@ class BandSpectrum:
 
     def psd(self, frequency_hz) -> np.ndarray:
         """The pressure PSD (Pa^2/Hz) at ``frequency_hz`` (Hz): the band's constant value in
-        ``[lower, upper)``, zero outside every band."""
-        f = np.asarray(frequency_hz, dtype=float)
+        ``[lower, upper)``, zero outside every band; NaN, inf and negative frequencies
+        raise ``ValueError``."""
+        f = check_frequency_points(frequency_hz)
         i = np.clip(np.searchsorted(self.lower_hz, f, side="right") - 1, 0,
                     self.centre_hz.size - 1)
         inside = (f >= self.lower_hz[i]) & (f < self.upper_hz[i])

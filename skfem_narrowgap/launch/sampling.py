@@ -41,10 +41,29 @@ import numpy as np
 from .._checks import check_in_range, check_positive
 from ..solvers.progress import Progress, ProgressLike
 
-__all__ = ["AdaptiveIntegral", "SamplingWarning", "integrate_adaptive"]
+__all__ = ["AdaptiveIntegral", "SamplingWarning", "UnboundedResponseError",
+           "integrate_adaptive", "MIN_CELL_WIDTH"]
 
 #: Relative offset at which the input PSD is read inside a cell, next to its ends.
 INSIDE = 1e-12
+#: A cell narrower than this (``ln(f_2 / f_0)``) that still needs halving holds a peak no
+#: damping bounds (a half-power bandwidth below 1e-9 of its frequency: a loss factor below
+#: 1e-9): :class:`UnboundedResponseError`.
+MIN_CELL_WIDTH = 1e-9
+
+
+class UnboundedResponseError(ValueError):
+    """The response grows without bound at a frequency of the band: an undamped resonance.
+
+    Attributes
+    ----------
+    frequency_hz : float
+        Where (Hz).
+    """
+
+    def __init__(self, message: str, frequency_hz: float) -> None:
+        super().__init__(message)
+        self.frequency_hz = frequency_hz
 
 
 class SamplingWarning(UserWarning):
@@ -129,8 +148,10 @@ def _resonance_marks(F: np.ndarray, R: np.ndarray, psd: Callable, cells: np.ndar
         ok = scale[..., 0] > 0
         A = A / np.where(scale > 0, scale, 1.0)[..., None]
         rhs = g * X**2 / np.where(scale > 0, scale, 1.0)
-        cond = np.linalg.cond(A)
-        good = ok & np.isfinite(cond) & (cond < 1e12)
+        finite = np.all(np.isfinite(A), axis=(-2, -1)) & np.all(np.isfinite(rhs), axis=-1)
+        cond = np.full(finite.shape, np.inf)
+        cond[finite] = np.linalg.cond(A[finite])  # an SVD of inf or nan does not converge
+        good = ok & finite & np.isfinite(cond) & (cond < 1e12)
         sol = np.zeros(g.shape)
         sol[good] = np.linalg.solve(A[good], rhs[good][..., None])[..., 0]
         a2, a1, a0, beta, gamma = np.moveaxis(sol, -1, 0)
@@ -213,6 +234,12 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
     Returns
     -------
     AdaptiveIntegral
+
+    Raises
+    ------
+    UnboundedResponseError
+        A peak still needs halving in a cell narrower than :data:`MIN_CELL_WIDTH`: the
+        response grows without bound there (an undamped resonance).
     """
     t0 = time.perf_counter()
     lo, hi = _checked_band_and_options(band, tol, points_per_decade)
@@ -227,6 +254,7 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
         if not marks.any():
             converged = True
             break
+        _check_bounded(label, F, cells, marks)
         new = _half_cell_midpoints(F, cells[marks])
         if F.size + new.size > max_samples:
             warnings.warn(_sample_cap_message(label, F.size, max_samples, value, estimate, tol),
@@ -298,6 +326,19 @@ def _cells_to_halve(F: np.ndarray, R: np.ndarray, psd: Callable, cells: np.ndarr
     return marks
 
 
+def _check_bounded(label: str, F: np.ndarray, cells: np.ndarray, marks: np.ndarray) -> None:
+    """Raise :class:`UnboundedResponseError` if a cell to halve is narrower than
+    :data:`MIN_CELL_WIDTH`: no damping bounds the peak inside it."""
+    narrow = marks & (np.log(F[cells[:, 2]] / F[cells[:, 0]]) < MIN_CELL_WIDTH)
+    if narrow.any():
+        f = float(F[cells[np.flatnonzero(narrow)[0], 1]])
+        raise UnboundedResponseError(
+            f"{label}: the response grows without bound near f = {f:.6g} Hz (a resonance "
+            f"narrower than {MIN_CELL_WIDTH:g} of its frequency: an undamped mode, whose "
+            f"response and RMS are infinite); give the system damping there, or leave that "
+            f"frequency out of the band", f)
+
+
 def _half_cell_midpoints(F: np.ndarray, split: np.ndarray) -> np.ndarray:
     """The new frequencies (m, 2), Hz: the geometric midpoints of the lower and upper halves
     of the cells ``split`` (m, 3)."""
@@ -338,7 +379,13 @@ def _checked(response: Callable, f: np.ndarray) -> np.ndarray:
     if r.ndim != 2 or r.shape[0] != f.size:
         raise ValueError(f"response must return an array of shape (n_frequencies, k) = "
                          f"({f.size}, k), got shape {r.shape}")
-    if np.iscomplexobj(r) or not np.all(np.isfinite(r)) or np.any(r < 0):
-        raise ValueError("response must return finite, real values >= 0 (squared "
-                         "magnitudes), got complex, negative or non-finite values")
+    if np.iscomplexobj(r):
+        raise ValueError("response must return real values >= 0 (squared magnitudes), got "
+                         "complex values")
+    bad = np.argwhere(~np.isfinite(r) | (r < 0))
+    if bad.size:
+        i, j = bad[0]
+        raise ValueError(f"response must return finite, real values >= 0 (squared "
+                         f"magnitudes), got {float(r[i, j])!r} in column {j} at "
+                         f"f = {float(f[i]):.6g} Hz")
     return r.astype(float)

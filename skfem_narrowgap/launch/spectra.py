@@ -34,6 +34,7 @@ from scipy.special import exprel
 from .._checks import as_number_array
 
 __all__ = ["G0", "DB_PER_OCTAVE", "AccelerationSpectrum", "GEVS_COMPONENT_QUALIFICATION",
+           "check_frequency_points",
            "check_table"]
 
 #: Standard gravity (m/s^2): 1 g of the ASD tables.
@@ -93,6 +94,22 @@ def check_table(frequency_hz, values, name: str, unit: str, *, positive: bool = 
                              f"must be > 0 at every breakpoint (valid range: (0, inf); "
                              "log-log interpolation needs positive values)")
     return f, v
+
+
+def check_frequency_points(frequency_hz, name: str = "frequency_hz") -> np.ndarray:
+    """The frequencies (Hz) at which a spectrum is evaluated, as a float array: real, finite
+    and >= 0 (``TypeError`` for strings and bools; ``ValueError`` naming the first bad
+    entry). A NaN is refused: it would read as "outside the table" and give zero."""
+    v = as_number_array(name, frequency_hz)
+    if np.iscomplexobj(v):
+        raise ValueError(f"{name} must be real (Hz), got {frequency_hz!r}")
+    f = np.asarray(v, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(f) | (f < 0))
+    if bad.size:
+        at = name if f.ndim == 0 else f"{name}[{bad[0]}]"
+        raise ValueError(f"{at} = {float(f.flat[bad[0]])!r} Hz is not valid: a frequency is a "
+                         f"finite number >= 0 Hz (valid range [0, inf) Hz)")
+    return f
 
 
 def _slope_db(text: str, name: str) -> float:
@@ -225,8 +242,9 @@ class AccelerationSpectrum:
 
     def asd(self, frequency_hz) -> np.ndarray:
         """The ASD (g^2/Hz) at ``frequency_hz`` (Hz): log-log interpolation, zero outside
-        the table (the end breakpoints included)."""
-        f = np.asarray(frequency_hz, dtype=float)
+        the table (the end breakpoints included); NaN, inf and negative frequencies raise
+        ``ValueError``."""
+        f = check_frequency_points(frequency_hz)
         fb, a = self.frequency_hz, self.asd_g2_hz
         i = np.clip(np.searchsorted(fb, f, side="right") - 1, 0, fb.size - 2)
         inside = (f >= fb[0]) & (f <= fb[-1])

@@ -21,11 +21,11 @@ from collections.abc import Callable, Mapping, Sequence
 
 import numpy as np
 
-from .._checks import check_in_range, check_positive
+from .._checks import as_number_array, check_in_range, check_positive
 from ..solvers.progress import ProgressLike
 from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
-from .sampling import integrate_adaptive
+from .sampling import UnboundedResponseError, integrate_adaptive
 
 __all__ = ["random_response"]
 
@@ -115,7 +115,9 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
         _check_gap_widths(gap_widths, relative)
         units = dict(units or {})
         slices = np.cumsum([0] + [int(np.shape(probe[q[1]])[1]) for q in quantities])
-        res = integrate_adaptive(_response_factors(transfer, quantities, relative_floor),
+        shapes = {k: v.shape[1:] for k, v in probe.items()}
+        res = integrate_adaptive(_response_factors(transfer, quantities, relative_floor,
+                                                   shapes),
                                  spectrum.psd, (lo, hi), breakpoints=spectrum.breakpoints,
                                  tol=tol, points_per_decade=points_per_decade,
                                  max_samples=max_samples, progress=progress,
@@ -127,10 +129,36 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
 def _probed_outputs(transfer: Callable, lo: float, hi: float) -> Mapping[str, np.ndarray]:
     """``transfer`` at the geometric middle of the band ``(lo, hi)`` (Hz): the outputs it
     returns and their shapes, or a TypeError if it returns no dict of arrays."""
-    probe = transfer(np.array([np.sqrt(lo * hi)]))
+    f = np.array([np.sqrt(lo * hi)])
+    probe = transfer(f)
     if not isinstance(probe, Mapping) or not probe:
         raise TypeError(f"transfer must return a non-empty dict of arrays, got {probe!r}")
-    return probe
+    return _checked_transfer(probe, f)
+
+
+def _checked_transfer(tr: Mapping, f: np.ndarray, shapes: Mapping | None = None) -> dict:
+    """The outputs of one call of ``transfer`` at ``f`` (Hz) as complex arrays, checked:
+    numbers, shape (n_f, k) or (n_f, k, m) (as at the first call, ``shapes``), finite. A
+    non-finite value is an unbounded response (:class:`UnboundedResponseError`)."""
+    out = {}
+    for name, value in tr.items():
+        y = np.asarray(as_number_array(f"transfer output {name!r}", value), dtype=complex)
+        if y.ndim not in (2, 3) or y.shape[0] != f.size:
+            raise ValueError(f"transfer output {name!r} must have shape (n_frequencies, k) "
+                             f"= ({f.size}, k), or (n_frequencies, k, m) for m uncorrelated "
+                             f"components, got shape {y.shape} for {f.size} frequencies")
+        if shapes is not None and name in shapes and y.shape[1:] != shapes[name]:
+            raise ValueError(f"transfer output {name!r} changed shape: {y.shape[1:]} per "
+                             f"frequency, {shapes[name]} at the first call")
+        bad = np.argwhere(~np.isfinite(y))
+        if bad.size:
+            i = int(bad[0][0])
+            raise UnboundedResponseError(
+                f"transfer output {name!r} is not finite ({y[tuple(bad[0])]}) at f = "
+                f"{float(f[i]):.6g} Hz: the response is unbounded there (an undamped "
+                f"resonance); give the system damping", float(f[i]))
+        out[name] = y
+    return out
 
 
 def _quantities(probe: Mapping[str, np.ndarray], outputs, velocity, acceleration,
@@ -168,15 +196,19 @@ def _check_gap_widths(gap_widths: dict, relative: dict) -> None:
         check_positive(f"gap_widths[{name!r}]", width, "m")
 
 
-def _response_factors(transfer: Callable, quantities: list, relative_floor: float
-                      ) -> Callable[[np.ndarray], np.ndarray]:
+def _response_factors(transfer: Callable, quantities: list, relative_floor: float,
+                      shapes: Mapping) -> Callable[[np.ndarray], np.ndarray]:
     """The response function of :func:`~skfem_narrowgap.launch.sampling.integrate_adaptive`:
     frequencies (n_f,), Hz, in, the squared magnitudes :math:`\\omega^{2 order} \\sum_q |H_q|^2`
     of every quantity side by side (n_f, sum of k) out, a relative difference below
-    ``relative_floor`` times the larger output set to zero."""
+    ``relative_floor`` times the larger output set to zero; every call's outputs checked
+    against their ``shapes`` per frequency at the first call."""
 
     def factors(f: np.ndarray) -> np.ndarray:
         tr = transfer(f)
+        if not isinstance(tr, Mapping):
+            raise TypeError(f"transfer must return a dict of arrays, got {tr!r}")
+        tr = _checked_transfer(tr, f, shapes)
         om = 2 * np.pi * f
         out = []
         for _, a, b, order in quantities:

@@ -19,18 +19,23 @@ pressure is :math:`p / (-\omega^2)` (Pa per m/s^2).
 
 from __future__ import annotations
 
+import functools
+import warnings
 from collections.abc import Mapping
 
 import numpy as np
 
+from .._checks import ModelValidityWarning
 from ..coupled.loads import BaseMotion
+from ..coupled.response import sweep_validity_warnings
 from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
 from ..solvers.reduced_basis import ReducedModel
 from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
+from .sampling import UnboundedResponseError
 from .spectra import AccelerationSpectrum
-from .spectral_response import random_response
+from .spectral_response import _check_band, random_response
 
 #: ``rom_tol`` of :func:`random_vibration` per unit of its ``tol``.
 DEFAULT_ROM_TOL_FACTOR = 1e-3
@@ -247,6 +252,9 @@ def panel_random_response(system, transfer, spectrum, sets: list, *, gaps, gap_w
     ValueError
         A gap of ``gaps`` relates two plates' displacements at different points (a gap
         closure is a difference at one (x, y)).
+    UnboundedResponseError
+        The response is unbounded at an undamped resonance in the band (the message says how
+        to add damping).
     """
     units = transfer.units
     if gaps is None:
@@ -261,7 +269,37 @@ def panel_random_response(system, transfer, spectrum, sets: list, *, gaps, gap_w
                              f"{sets[int(b.split()[1])].T.tolist()} m): give both plates "
                              "the same points")
     plates = [k for k in units if k.startswith("w ")]
-    return random_response(transfer, spectrum, outputs=[k for k in units if k != "base"],
-                           velocity=plates if velocity else (),
-                           acceleration=plates if acceleration else (), relative=dict(gaps),
-                           gap_widths=gap_widths, units=units, **options)
+    # the model's validity once per call, at the top of the band, at the user's line (the
+    # caller of random_vibration or acoustic_response); not once per batch of frequencies
+    sweep_validity_warnings(system, _check_band(spectrum, options.get("band"))[1],
+                            stacklevel=3)
+    try:
+        return random_response(_without_validity_warnings(transfer), spectrum,
+                               outputs=[k for k in units if k != "base"],
+                               velocity=plates if velocity else (),
+                               acceleration=plates if acceleration else (),
+                               relative=dict(gaps), gap_widths=gap_widths, units=units,
+                               **options)
+    except UnboundedResponseError as exc:
+        raise UnboundedResponseError(
+            f"the response of the {type(system).__name__} is unbounded near f = "
+            f"{exc.frequency_hz:.6g} Hz: an undamped resonance (loss_factor = "
+            f"{system.loss_factor:g}{', no gap' if not system.gaps else ''}), whose RMS is "
+            f"infinite. Add damping: a structural loss factor (PanelStack(..., "
+            f"loss_factor=0.01), CoupledPanel(..., blocks=[LossFactor(0.01)])), a viscous gap "
+            f"model "
+            f"(model='viscothermal'), outer radiation (OuterRadiation), or leave that "
+            f"frequency out with band=", exc.frequency_hz) from None
+
+
+def _without_validity_warnings(transfer):
+    """``transfer`` with the per-batch :class:`ModelValidityWarning` of its harmonic
+    responses silenced (they are warned once per call; its ``units`` kept)."""
+
+    @functools.wraps(transfer)
+    def quiet(frequency_hz):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", ModelValidityWarning)
+            return transfer(frequency_hz)
+
+    return quiet

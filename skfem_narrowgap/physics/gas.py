@@ -10,7 +10,7 @@ from dataclasses import dataclass
 
 from .._checks import check_positive
 
-__all__ = ["Gas", "PAPER_AIR", "air"]
+__all__ = ["Gas", "PAPER_AIR", "air", "check_gas"]
 
 # Sutherland's law for air (White, *Viscous Fluid Flow*, 3rd ed., 2006, Table 1-2 and 1-3):
 # mu = mu_ref (T/T_ref)^(3/2) (T_ref + S)/(T + S), likewise for the thermal conductivity.
@@ -175,3 +175,13 @@ def air(pressure: float = 101325.0, temperature: float = 288.15) -> Gas:
         specific_heat_v=cv,
         temperature=t,
     )
+
+
+def check_gas(gas, name: str = "gas") -> Gas:
+    """Return ``gas``; ``TypeError`` naming ``name`` unless it is a :class:`Gas` (a string
+    such as ``"air"`` is not: call :func:`air` or use :data:`PAPER_AIR`)."""
+    if not isinstance(gas, Gas):
+        hint = (" (for air write air() or air(pressure=..., temperature=...), for the "
+                "paper's air PAPER_AIR)" if isinstance(gas, str) else "")
+        raise TypeError(f"{name} must be a Gas, got {type(gas).__name__} {gas!r}{hint}")
+    return gas

@@ -23,6 +23,7 @@ from math import comb, factorial
 import numpy as np
 
 from .._checks import as_number_array, check_nonnegative, check_positive
+from .gas import check_gas
 from .rarefaction import Rarefaction, poiseuille_flow_factor, slip_average
 
 __all__ = [
@@ -243,6 +244,15 @@ class Model(StrEnum):
     REYNOLDS = "reynolds"
 
     @classmethod
+    def _missing_(cls, value):
+        """``Model("Viscothermal")`` as :meth:`parse` takes it (any case)."""
+        if isinstance(value, str):
+            for m in cls:
+                if m.value == value.lower():
+                    return m
+        return None
+
+    @classmethod
     def parse(cls, value: Model | str) -> Model:
         """Return the option for ``value``; raise ``ValueError`` listing the valid names."""
         if isinstance(value, cls):
@@ -268,11 +278,12 @@ def shear_wave_number(omega, h0, gas):
     """
     check_positive("omega", omega, "rad/s")
     check_positive("h0", h0, "m")
+    check_gas(gas)
     return np.asarray(h0) * np.sqrt(gas.density * np.asarray(omega) / gas.viscosity)
 
 
 def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
-                     rarefaction: Rarefaction | str | None = None):
+                     rarefaction: Rarefaction | str | None = None, warn: bool = True):
     """The pair (B, n) for a gap of width h0 at angular frequency omega.
 
     Parameters
@@ -293,6 +304,14 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
         ``B = i s^2 (1 + 6 c_v Kn) / 12``). ``"transition"``: the Reynolds model with
         Veijola's flow factor, ``B = i s^2 Q_pr(Kn) / 12``. ``Kn = l / h0`` at each h0; see
         :class:`~skfem_narrowgap.physics.rarefaction.Rarefaction`.
+    warn : bool
+        Warn (:class:`~skfem_narrowgap._checks.ModelValidityWarning`, pointing at the calling
+        line) for each number outside the model's range: the reduced frequency
+        ``k = |omega| h0 / c0`` above 0.1 and the Knudsen number above the range of
+        ``rarefaction`` (0.01 without slip, 0.1 slip, 10 transition) -- the check of
+        :func:`~skfem_narrowgap.physics.parameters.gap_validity_warnings` that ``GapFE``
+        makes (the narrowness needs the panel: ``GapFE`` and the rigid-panel series check it).
+        ``False`` for callers that check once themselves (``GapFE`` per gap and sweep).
 
     Returns
     -------
@@ -328,11 +347,17 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
                          "use rarefaction 'slip' with the other models")
     as_number_array("omega", omega)  # TypeError for "5", True, None
     check_positive("h0", h0, "m")
+    check_gas(gas)
     om = np.asarray(omega, dtype=complex)
     if not np.all(np.isfinite(om)) or np.any(om == 0):
         raise ValueError(f"omega must be finite and nonzero (rad/s), got {omega!r}")
     if np.all(om.imag == 0) and np.any(om.real < 0):
         raise ValueError(f"omega must be > 0 rad/s for a harmonic response, got {omega!r}")
+    if warn:
+        from .parameters import gap_validity_warnings  # parameters imports this module
+
+        gap_validity_warnings(h0, None, gas, np.abs(om) / (2 * np.pi), stacklevel=2,
+                              rarefaction=rare)
     beta2 = 1j * om * gas.density * np.asarray(h0, dtype=float) ** 2 / gas.viscosity
     one = np.ones_like(beta2)
     Bt = None  # B(s sigma) of the temperature problem, viscothermal model only
@@ -357,7 +382,7 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
 
 
 def gap_scalars(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
-                rarefaction: Rarefaction | str | None = None):
+                rarefaction: Rarefaction | str | None = None, warn: bool = True):
     r"""The two complex scalars of a uniform gap in the symmetric coupled operator,
     :math:`G(\omega) = g_K (K_a + R) + g_M M_a` (the gap rows divided by
     :math:`\omega^2 \rho_0`; :mod:`skfem_narrowgap.coupled.panel`):
@@ -366,8 +391,9 @@ def gap_scalars(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
 
     ``g_K`` in m^4 s^2/kg, ``g_M`` in m/Pa, with B and n of :func:`gap_coefficients` (same
     parameters: ``omega`` in rad/s, real or complex, ``exp(i omega t)``; ``h0`` in m; any
-    model option and rarefaction). With them a user's own assembly of the gap forms
-    (:func:`~skfem_narrowgap.fe.forms.gap_stiffness`, :func:`~skfem_narrowgap.fe.forms.gap_mass`,
+    model option and rarefaction; ``warn`` as there). With them a user's own assembly of
+    the gap forms (:func:`~skfem_narrowgap.fe.forms.gap_stiffness`,
+    :func:`~skfem_narrowgap.fe.forms.gap_mass`,
     :func:`~skfem_narrowgap.fe.forms.wall_coupling`) gives the package's coupled operator.
 
     Returns
@@ -375,7 +401,12 @@ def gap_scalars(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
     g_K, g_M : complex or ndarray
         Broadcast over omega and h0.
     """
-    Bv, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction)
+    Bv, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction, warn=False)
+    if warn:
+        from .parameters import gap_validity_warnings  # parameters imports this module
+
+        gap_validity_warnings(h0, None, gas, np.abs(np.asarray(omega)) / (2 * np.pi),
+                              stacklevel=2, rarefaction=rarefaction)
     omega = np.asarray(omega) if np.ndim(omega) else omega
     a_K, a_M = h0 * Bv, h0 * gas.density / (n * gas.mean_pressure)
     return a_K / (omega**2 * gas.density), -a_M / gas.density
@@ -386,7 +417,7 @@ def _rarefied(beta2, h0, gas, model, rare, Bv, n, Bt):
     (and the no-slip B(s sigma) ``Bt`` of the viscothermal model)."""
     kn = gas.mean_free_path() / h0
     if model is Model.REYNOLDS:
-        return Bv * poiseuille_flow_factor(kn, rare), n
+        return Bv * poiseuille_flow_factor(kn, rare, warn=False), n
     if model is Model.INVISCID:  # slug flow: slip changes nothing
         return Bv, n
     a_v, a_t = rare.slip_lengths(kn, gas)

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._checks import check_positive, warn_validity
-from .gas import PAPER_AIR, Gas
+from .gas import PAPER_AIR, Gas, check_gas
 from .rarefaction import Rarefaction
 
 __all__ = [
@@ -18,6 +18,7 @@ __all__ = [
     "dimensionless_parameters",
     "check_validity",
     "gap_validity_warnings",
+    "knudsen_message",
 ]
 
 #: Default upper limits used by :func:`check_validity`.
@@ -83,6 +84,7 @@ def dimensionless_parameters(
     check_positive("omega", omega, "rad/s")
     check_positive("h0", h0, "m")
     check_positive("lx", lx, "m")
+    check_gas(gas)
     ly = lx if ly is None else ly
     check_positive("ly", ly, "m")
     return DimensionlessParameters(
@@ -117,8 +119,19 @@ def _knudsen_advice(kn: float, rare: Rarefaction | None) -> str:
         return text + ("; " + use_transition if kn <= 10 else "")
     if rare.kind == "slip":
         return "beyond the slip-flow range of rarefaction='slip'; " + use_transition
-    return ("beyond the range of rarefaction='transition' (near free-molecular flow, the "
-            "squeeze-film model with an effective viscosity is an estimate)")
+    return ("beyond the range of rarefaction='transition' (Kn up to 10 here; Veijola's fit "
+            "is stated within 5 % up to Kn 880; near free-molecular flow the squeeze-film "
+            "model with an effective viscosity is an estimate)")
+
+
+def knudsen_message(kn: float, rarefaction=None, detail: str = "",
+                    knudsen_max: float = 0.01) -> str:
+    """The warning for a Knudsen number ``kn`` beyond the range of ``rarefaction`` (None,
+    ``"slip"``, ``"transition"`` or a Rarefaction; without slip the limit ``knudsen_max``):
+    which number, its limit, ``detail`` (e.g. ``" (h0 = ...)"``) and which option to use."""
+    limit, rare = _knudsen_limit(knudsen_max, rarefaction)
+    return (f"Knudsen number = mean free path / h0 = {kn:.3g} exceeds {limit:g}{detail}: "
+            + _knudsen_advice(kn, rare))
 
 
 def _validity_messages(omega, h0, lx, gas, k_max, g_max, knudsen_max,
@@ -138,7 +151,7 @@ def _validity_messages(omega, h0, lx, gas, k_max, g_max, knudsen_max,
                 + ("; the pressure is not uniform across the gap, the model does not apply"
                    if k > 1 else "")
             )
-    g = h_max / lx
+    g = 0.0 if lx is None else h_max / lx
     if g > g_max:  # the wording of GapFE's own narrowness warning
         h_text = f"{h_max}" if np.ndim(h0) == 0 else f"max {h_max:.4g}"
         messages.append(
@@ -147,14 +160,11 @@ def _validity_messages(omega, h0, lx, gas, k_max, g_max, knudsen_max,
             "are not small" + (". Is h0 in metres?" if g > 1 else "")
         )
     kn = gas.mean_free_path() / h_min
-    limit, rare = _knudsen_limit(knudsen_max, rarefaction)
+    limit, _ = _knudsen_limit(knudsen_max, rarefaction)
     if kn > limit:
-        messages.append(
-            f"Knudsen number = mean free path / h0 = {kn:.3g} exceeds "
-            f"{limit:g} (h0 = {h_min:.4g} m, mean free path = "
-            f"{gas.mean_free_path():.3g} m at p0 = {gas.mean_pressure:.4g} Pa): "
-            + _knudsen_advice(kn, rare)
-        )
+        messages.append(knudsen_message(
+            kn, rarefaction, f" (h0 = {h_min:.4g} m, mean free path = "
+            f"{gas.mean_free_path():.3g} m at p0 = {gas.mean_pressure:.4g} Pa)", knudsen_max))
     return messages
 
 
@@ -218,13 +228,11 @@ def check_validity(
             f"narrowness g = h0 / lx = {par.g:.3g} exceeds {g_max:g} "
             f"(h0 = {h0:.4g} m, lx = {lx:.4g} m): edge effects of order g are neglected"
         )
-    limit, rare = _knudsen_limit(knudsen_max, rarefaction)
+    limit, _ = _knudsen_limit(knudsen_max, rarefaction)
     if par.knudsen > limit:
-        messages.append(
-            f"Knudsen number = mean free path / h0 = {par.knudsen:.3g} exceeds "
-            f"{limit:g} (h0 = {h0:.4g} m, p0 = {gas.mean_pressure:.4g} Pa): "
-            + _knudsen_advice(par.knudsen, rare)
-        )
+        messages.append(knudsen_message(
+            par.knudsen, rarefaction, f" (h0 = {h0:.4g} m, p0 = {gas.mean_pressure:.4g} Pa)",
+            knudsen_max))
     if warn:
         for m in messages:
             warn_validity(m)
@@ -233,7 +241,7 @@ def check_validity(
 
 def gap_validity_warnings(
     h0,
-    half_width: float,
+    half_width: float | None,
     gas: Gas = PAPER_AIR,
     frequency_hz=None,
     *,
@@ -257,9 +265,11 @@ def gap_validity_warnings(
     h0 : float or array_like
         Gap width(s), m, > 0. For a variable gap give its values (e.g. at the nodes): the
         largest enters g and k, the smallest the Knudsen number.
-    half_width : float
+    half_width : float or None
         In-plane half-width of the panel, m, > 0: the smallest distance from the centre to an
-        open edge (for a rectangle, the smaller half-length).
+        open edge (for a rectangle, the smaller half-length). ``None``: the narrowness is not
+        checked (a function of the gap alone, such as
+        :func:`~skfem_narrowgap.physics.narrow_gap.gap_coefficients`).
     gas : Gas
         Gas in the gap (mean free path, speed of sound); default the paper's air.
     frequency_hz : float or array_like, optional
@@ -296,10 +306,10 @@ def gap_validity_warnings(
     >>> msgs[0].split(" = ")[0]
     'Knudsen number'
     """
-    if not isinstance(gas, Gas):
-        raise TypeError(f"gas must be a Gas, got {type(gas).__name__}")
+    check_gas(gas)
     check_positive("h0", h0, "m")
-    check_positive("half_width", half_width, "m")
+    if half_width is not None:
+        check_positive("half_width", half_width, "m")
     if isinstance(stacklevel, bool) or not isinstance(stacklevel, int) or stacklevel < 1:
         raise ValueError(f"stacklevel must be an integer >= 1, got {stacklevel!r}")
     omega, text = None, ""
@@ -307,7 +317,8 @@ def gap_validity_warnings(
         check_positive("frequency_hz", frequency_hz, "Hz")
         omega = 2 * np.pi * np.asarray(frequency_hz, dtype=float)
         text = f"f = {float(np.max(frequency_hz)):.4g} Hz"
-    messages = _validity_messages(omega, np.asarray(h0, dtype=float), float(half_width), gas,
+    messages = _validity_messages(omega, np.asarray(h0, dtype=float),
+                                  None if half_width is None else float(half_width), gas,
                                   k_max, g_max, knudsen_max, text, rarefaction)
     for m in messages:
         warn_validity(m, stacklevel=stacklevel + 2)

@@ -30,8 +30,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import as_number_array, check_in_range, check_nonnegative, check_positive
-from .gas import Gas
+from .._checks import (
+    as_number_array,
+    check_in_range,
+    check_nonnegative,
+    check_positive,
+    warn_validity,
+)
+from .gas import Gas, check_gas
 
 __all__ = [
     "Rarefaction",
@@ -65,6 +71,7 @@ def knudsen_number(h0, gas: Gas):
         The gas; ``l`` = :meth:`Gas.mean_free_path`, ``mu / p_0 sqrt(pi R T_0 / 2)``.
     """
     check_positive("h0", h0, "m")
+    check_gas(gas)
     return gas.mean_free_path() / np.asarray(h0, dtype=float)
 
 
@@ -135,6 +142,8 @@ class Rarefaction:
     thermal_accommodation: float = 1.0
 
     def __post_init__(self) -> None:
+        if isinstance(self.kind, str):  # "Slip" as Rarefaction.parse("Slip") takes it
+            object.__setattr__(self, "kind", self.kind.lower())
         if not isinstance(self.kind, str) or self.kind not in _KINDS:
             raise ValueError(f"rarefaction must be None, 'slip' or 'transition', got "
                              f"{self.kind!r}")
@@ -163,13 +172,15 @@ class Rarefaction:
 
     def slip_lengths(self, knudsen, gas: Gas) -> tuple[np.ndarray, np.ndarray]:
         """Velocity-slip and temperature-jump lengths over h0: ``(c_v Kn, c_T Kn)``."""
+        check_gas(gas)
         kn = np.asarray(knudsen, dtype=float)
         c_t = temperature_jump_coefficient(self.thermal_accommodation, gas.gamma,
                                            gas.prandtl_number)
         return velocity_slip_coefficient(self.momentum_accommodation) * kn, c_t * kn
 
 
-def poiseuille_flow_factor(knudsen, rarefaction: Rarefaction | str = "slip"):
+def poiseuille_flow_factor(knudsen, rarefaction: Rarefaction | str = "slip", *,
+                           warn: bool = True):
     """Poiseuille flow rate of a rarefied gas between plates over the no-slip one, Q_pr.
 
     ``"slip"``: ``1 + 6 c_v Kn`` (first-order slip, the Reynolds equation's slip factor;
@@ -183,6 +194,10 @@ def poiseuille_flow_factor(knudsen, rarefaction: Rarefaction | str = "slip"):
         Knudsen number l / h0, >= 0.
     rarefaction : Rarefaction or str
         The model (``"slip"`` or ``"transition"``).
+    warn : bool
+        Warn (:class:`~skfem_narrowgap._checks.ModelValidityWarning`) when the largest
+        ``knudsen`` exceeds the model's range (:meth:`Rarefaction.knudsen_limit`: 0.1 for
+        slip, 10 for the transition model).
 
     Returns
     -------
@@ -196,14 +211,24 @@ def poiseuille_flow_factor(knudsen, rarefaction: Rarefaction | str = "slip"):
     as_number_array("knudsen", knudsen)
     check_nonnegative("knudsen", knudsen)
     kn = np.asarray(knudsen, dtype=float)
+    if warn and kn.size and float(np.max(kn)) > model.knudsen_limit():
+        from .parameters import knudsen_message  # parameters imports this module
+
+        warn_validity(knudsen_message(float(np.max(kn)), model), stacklevel=3)
+    return _flow_factor(kn, model)
+
+
+def _flow_factor(kn: np.ndarray, model: Rarefaction):
+    """Q_pr of :func:`poiseuille_flow_factor`, unchecked."""
     if model.kind == "slip":
         out = 1.0 + 6.0 * velocity_slip_coefficient(model.momentum_accommodation) * kn
     else:
         out = 1.0 + _VEIJOLA_FACTOR * kn**_VEIJOLA_POWER
-    return float(out) if out.ndim == 0 else out
+    return float(out) if np.ndim(out) == 0 else out
 
 
-def effective_viscosity(h0, gas: Gas, rarefaction: Rarefaction | str = "transition"):
+def effective_viscosity(h0, gas: Gas, rarefaction: Rarefaction | str = "transition", *,
+                        warn: bool = True):
     """Effective viscosity of the squeezed film ``mu_eff = mu / Q_pr(Kn)``, Pa s.
 
     Parameters
@@ -215,8 +240,21 @@ def effective_viscosity(h0, gas: Gas, rarefaction: Rarefaction | str = "transiti
     rarefaction : Rarefaction or str
         ``"transition"`` (default, Veijola's fit) or ``"slip"``; see
         :func:`poiseuille_flow_factor`.
+    warn : bool
+        Warn (:class:`~skfem_narrowgap._checks.ModelValidityWarning`, the check of
+        :func:`~skfem_narrowgap.physics.parameters.gap_validity_warnings`) when the Knudsen
+        number of the smallest ``h0`` exceeds the model's range.
     """
-    return gas.viscosity / poiseuille_flow_factor(knudsen_number(h0, gas), rarefaction)
+    kn = knudsen_number(h0, gas)
+    model = Rarefaction.parse(rarefaction)
+    if model is None:
+        raise ValueError("rarefaction must be 'slip' or 'transition' for an effective "
+                         "viscosity, got None")
+    if warn:
+        from .parameters import gap_validity_warnings  # parameters imports this module
+
+        gap_validity_warnings(h0, None, gas, stacklevel=2, rarefaction=model)
+    return gas.viscosity / _flow_factor(kn, model)
 
 
 def slip_average(b0, y, a):

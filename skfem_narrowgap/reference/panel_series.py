@@ -13,6 +13,7 @@ import numpy as np
 from .._checks import as_number_array, check_finite, check_in_range, check_positive
 from ..physics.gas import Gas
 from ..physics.narrow_gap import Model, gap_coefficients
+from ..physics.parameters import gap_validity_warnings
 from .series import first_mode_amplitude, modal_integral, pressure_series
 
 # Helpers of reference.analytical; no public API.
@@ -41,11 +42,20 @@ def _gap_constants(omega, h0, gas, model, rarefaction=None):
     Model.parse(model)
     # TypeError for "5", True, None before the conversion to complex (which would parse "5")
     om = np.asarray(as_number_array("omega", omega), dtype=complex)
-    Bv, n = gap_coefficients(om, h0, gas, model, rarefaction=rarefaction)
+    Bv, n = gap_coefficients(om, h0, gas, model, rarefaction=rarefaction, warn=False)
     Bv, n = np.asarray(Bv), np.asarray(n)
     K2 = om**2 * gas.gamma / (gas.speed_of_sound**2 * n * Bv)
     Q = gas.density * om**2 / (np.asarray(h0, dtype=float) * Bv)
     return np.broadcast_arrays(K2, Q)
+
+
+def _warn_validity(omega, h0, lx, ly, gas, rarefaction) -> None:
+    """The model's validity (narrowness h0 / min(lx, ly), reduced frequency at |omega|,
+    Knudsen number), warned at the line calling the public function of
+    :mod:`~skfem_narrowgap.reference.analytical` (three frames up)."""
+    gap_validity_warnings(h0, min(float(lx), float(ly)), gas,
+                          np.abs(np.asarray(omega, dtype=complex)) / (2 * np.pi),
+                          stacklevel=4, rarefaction=rarefaction)
 
 
 def scalar_or_array(a):
@@ -131,6 +141,7 @@ def rigid_pressure(x, y, omega, h0, lx, ly, gas, model, amps, tol, max_terms,
     _check_common(h0, lx, ly, gas, tol, max_terms)
     u, v = _points(x, y, lx, ly)
     K2, Q = _gap_constants(omega, h0, gas, model, rarefaction)
+    _warn_validity(omega, h0, lx, ly, gas, rarefaction)
     u, v, K2, Q = np.broadcast_arrays(u, v, K2, Q)
     shape = u.shape
     uf, vf, kf, qf = (np.ravel(a) for a in (u, v, K2, Q))
@@ -147,6 +158,7 @@ def rigid_loads(omega, h0, lx, ly, gas, model, kinds, tol, max_terms, rarefactio
     """The loads per unit amplitude of the motions ``kinds`` (w, alpha, beta), shaped like omega."""
     _check_common(h0, lx, ly, gas, tol, max_terms)
     K2, Q = _gap_constants(omega, h0, gas, model, rarefaction)
+    _warn_validity(omega, h0, lx, ly, gas, rarefaction)
     shape = K2.shape
     return [_modal_load(k, K2.ravel(), Q.ravel(), lx, ly, tol, max_terms).reshape(shape)
             for k in kinds]

@@ -4,6 +4,7 @@
 import numpy as np
 import pytest
 
+from skfem_narrowgap import ModelValidityWarning
 from skfem_narrowgap.reference.analytical import (
     rigid_panel_loads,
     rotating_panel_moment,
@@ -34,3 +35,24 @@ def test_numbers_still_work(call):
     np.testing.assert_allclose(np.ravel(np.asarray(b, dtype=complex)),
                                np.ravel(np.asarray(a, dtype=complex)), rtol=1e-14)
     assert np.isfinite(complex(translating_panel_force(5.0 + 0.5j, 3e-3, 0.49, 0.49)))
+
+
+
+SERIES = [
+    lambda h0: translating_panel_force(2 * np.pi * 5.0, h0, 0.49, 0.49),
+    lambda h0: rotating_panel_moment(2 * np.pi * 5.0, h0, 0.49, 0.49),
+    lambda h0: translating_panel_pressure(0.0, 0.0, 2 * np.pi * 5.0, h0, 0.49, 0.49),
+    lambda h0: rigid_panel_loads(2 * np.pi * 5.0, h0, 0.49, 0.49, w=1.0),
+]
+
+
+@pytest.mark.parametrize("call", SERIES)
+@pytest.mark.parametrize("h0, number", [
+    (1e-9, r"Knudsen number = mean free path / h0 = 66.6 exceeds 0.01"),
+    (10.0, r"narrowness g = h0 / l = 20.4 exceeds 0.1 .*Is h0 in metres\?"),
+])
+def test_the_series_warn_outside_the_models_range(call, h0, number):
+    """The check GapFE makes, at the user's line (they computed without a word before)."""
+    with pytest.warns(ModelValidityWarning, match=number) as caught:
+        call(h0)
+    assert {w.filename for w in caught} == {__file__}

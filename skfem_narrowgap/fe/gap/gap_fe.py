@@ -369,11 +369,11 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
                              "h0(x, y) use system_matrix(omega)")
         if np.ndim(omega) == 1:  # many frequencies at once (checked by gap_coefficients)
             B, n = gap_coefficients(np.asarray(omega), self.h0, self.gas, self.model,
-                                    rarefaction=self.rarefaction)
+                                    rarefaction=self.rarefaction, warn=False)
             return self.h0 * B, self.h0 * self.gas.density / (n * self.gas.mean_pressure)
         om = check_omega(omega)
         B, n = gap_coefficients(om, self.h0, self.gas, self.model,
-                                rarefaction=self.rarefaction)
+                                rarefaction=self.rarefaction, warn=False)
         return complex(self.h0 * B), complex(self.h0 * self.gas.density
                                              / (n * self.gas.mean_pressure))
 
@@ -381,7 +381,8 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
         """Factors of the frequency-independent stiffness and mass matrices."""
         if self.uniform:
             return self.coefficients(om)
-        B, n = gap_coefficients(om, 1.0, self.gas, self.model)  # h0-free factors at 1 m
+        # h0-free factors at 1 m (checked once per gap: check_narrowness)
+        B, n = gap_coefficients(om, 1.0, self.gas, self.model, warn=False)
         return complex(B), complex(self.gas.density / (n * self.gas.mean_pressure))
 
     def _varying(self, om: complex) -> tuple[sp.spmatrix | None, sp.spmatrix | None]:
