@@ -53,7 +53,9 @@ class HoldDowns:
     points : sequence of (x, y) or array_like of shape (2, k)
         The hold-down points (m), in the forms of
         :func:`~skfem_narrowgap.fe.meshes.location.as_points` (a list of tuples ``(x, y)``, or an
-        array whose rows are x and y); each must lie on every plate.
+        array whose rows are x and y); each must lie on every plate. Rigid hold-downs must
+        differ and be held at different mesh vertices (each reports the whole reaction at
+        its vertex: two at one vertex would count it twice).
     stiffness : None, float or sequence of float
         None: rigid (w = 0 at every plate, relative to the base). A number (N/m): a spring
         of that stiffness at every interface of every point; a sequence: one stiffness per
@@ -69,6 +71,14 @@ class HoldDowns:
         if pts.shape[1] == 0:
             raise ValueError(f"HoldDowns.points must hold at least one point (x, y) in m, got "
                              f"{self.points!r}")
+        _, first, count = np.unique(pts.T, axis=0, return_index=True, return_counts=True)
+        if self.stiffness is None and np.any(count > 1):  # springs in parallel are fine
+            i = int(first[np.flatnonzero(count > 1)[0]])
+            j = int(next(k for k in range(i + 1, pts.shape[1])
+                         if np.array_equal(pts[:, k], pts[:, i])))
+            raise ValueError(f"HoldDowns.points[{i}] and HoldDowns.points[{j}] are the same "
+                             f"point ({pts[0, i]:.6g}, {pts[1, i]:.6g}) m: give each hold-down "
+                             f"once (a rigid one reports the whole reaction at its point)")
         if self.stiffness is not None:
             k = as_number_array("HoldDowns.stiffness", self.stiffness)
             if np.iscomplexobj(k) or k.ndim > 1 or k.size == 0 or not np.all(np.isfinite(k)) \
@@ -98,6 +108,24 @@ class HoldDowns:
                              f"({n_plates}: base to plate 0, ..., plate {n_plates - 2} to "
                              f"plate {n_plates - 1}), got {k.size}")
         return k
+
+
+def _check_distinct_hold_downs(xy: list[tuple[float, float]],
+                               dofs: list[np.ndarray]) -> None:
+    """Two rigid hold-downs held at one DOF of a plate (the vertex nearest both) would each
+    report the whole reaction there, and the stack's hold-down force would count it twice
+    (springs at one vertex act in parallel, each with its own force)."""
+    for i, d in enumerate(dofs):
+        _, first, count = np.unique(d, return_index=True, return_counts=True)
+        if np.any(count > 1):
+            a = int(first[np.flatnonzero(count > 1)[0]])
+            b = int(next(k for k in range(a + 1, d.size) if d[k] == d[a]))
+            raise ValueError(
+                f"HoldDowns.points[{a}] = ({xy[a][0]:.6g}, {xy[a][1]:.6g}) m and "
+                f"HoldDowns.points[{b}] = ({xy[b][0]:.6g}, {xy[b][1]:.6g}) m are held at the "
+                f"same vertex of plates[{i}] (the one nearest both): each would report the "
+                f"whole reaction there, counting it twice; merge them into one hold-down, or "
+                f"refine the mesh so that each has a vertex of its own")
 
 
 def _plate_list(plates) -> list[Structure]:
@@ -194,6 +222,7 @@ class PanelStack(CoupledPanel):
                 np.array([pl.dofs_for({}, point_supports=[tuple(map(float, xy))])[0]
                           for xy in hold_downs.xy]) for pl in plates]
             if hold_downs.rigid:
+                _check_distinct_hold_downs(hold_downs.xy, self.hold_down_dofs)
                 fixed = [np.union1d(f, d) for f, d in zip(fixed, self.hold_down_dofs,
                                                           strict=True)]
             else:

@@ -208,9 +208,32 @@ class RigidPanel:
         """Vacuum angular frequency sqrt(K/m), rad/s."""
         return math.sqrt(self.stiffness / self.mass)
 
+    def load(self, omega: complex) -> complex:
+        """``Z(omega)`` of :attr:`gap_load` as a complex number, checked: ``ValueError``
+        naming the frequency when it is not a finite number (a NaN would stop the root
+        searches with a message that names neither)."""
+        z = self.gap_load(omega)
+        om = complex(omega)
+        at = f"{om.real:.6g}" if om.imag == 0 else f"{om:.6g}"
+        try:
+            value = complex(z) if not isinstance(z, str | bytes) else None
+        except (TypeError, ValueError):
+            value = None
+        if value is None:
+            raise TypeError(f"gap_load(omega) must return a number (N/m per unit motion, "
+                            f"exp(i omega t)), got {type(z).__name__} {z!r} at omega = {at} "
+                            f"rad/s")
+        if not cmath.isfinite(value):
+            raise ValueError(f"gap_load(omega) returned {value} at omega = {at} rad/s "
+                             f"(f = {abs(om) / (2 * math.pi):.6g} Hz): the gap load "
+                             f"must be a finite number at every frequency the panel is "
+                             f"evaluated at (real ones for the resonances, complex ones for "
+                             f"the eigenfrequency)")
+        return value
+
     def dynamic_stiffness(self, omega: complex) -> complex:
         """``D(omega) = K - omega^2 m - Z(omega)`` (N/m or N m/rad)."""
-        return self.stiffness - omega**2 * self.mass - complex(self.gap_load(omega))
+        return self.stiffness - omega**2 * self.mass - self.load(omega)
 
     def _dynamic_stiffness_array(self, omega: np.ndarray) -> np.ndarray:
         """``D`` on a 1-D array of real frequencies; one call to ``gap_load`` when it accepts
@@ -219,8 +242,8 @@ class RigidPanel:
             z = np.asarray(self.gap_load(omega), dtype=complex)
         except (TypeError, ValueError):
             z = None
-        if z is None or z.shape != omega.shape:
-            z = np.array([complex(self.gap_load(w)) for w in omega])
+        if z is None or z.shape != omega.shape or not np.all(np.isfinite(z)):
+            z = np.array([self.load(w) for w in omega])  # names a non-finite one
         return self.stiffness - omega**2 * self.mass - z
 
     def receptance(self, omega) -> np.ndarray:
@@ -233,7 +256,7 @@ class RigidPanel:
     def added_mass(self, omega: float) -> float:
         """``Re Z(omega) / omega^2`` at real ``omega`` (rad/s): kg, or kg m^2 for rotation."""
         check_positive("omega", omega, "rad/s")
-        return complex(self.gap_load(omega)).real / omega**2
+        return self.load(omega).real / omega**2
 
     # ---------------------------------------------------------------- resonances
     def phase_resonance(self) -> float:
@@ -314,7 +337,7 @@ class RigidPanel:
             t_new = min(1.0, t + dt)
 
             def f(w: complex, tt: float = t_new) -> complex:
-                return k - w**2 * m - tt * complex(self.gap_load(w))
+                return k - w**2 * m - tt * self.load(w)
 
             guess = z
             if prev is not None:  # linear predictor in t
