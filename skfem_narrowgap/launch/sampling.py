@@ -38,7 +38,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .._checks import check_in_range, check_positive
+from .._checks import check_in_range, check_positive, check_size
 from ..solvers.progress import Progress, ProgressLike
 
 __all__ = ["AdaptiveIntegral", "SamplingWarning", "UnboundedResponseError",
@@ -116,6 +116,7 @@ def _initial_cells(band: tuple[float, float], breakpoints, points_per_decade: in
                    ) -> np.ndarray:
     lo, hi = band
     n = max(1, int(np.ceil(np.log10(hi / lo) * points_per_decade / 2)))
+    check_size("points_per_decade", 2 * n + 1, "initial frequencies")
     edges = np.geomspace(lo, hi, n + 1)
     bp = np.asarray(breakpoints, dtype=float)
     edges = np.unique(np.concatenate([edges, bp[(bp > lo) & (bp < hi)]]))

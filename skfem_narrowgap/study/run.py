@@ -26,6 +26,7 @@ from __future__ import annotations
 import ast
 import contextlib
 import multiprocessing
+import os
 import pickle
 import sys
 import threading
@@ -189,9 +190,20 @@ class _SpawnPool(ProcessPoolExecutor):
                         future.set_running_or_notify_cancel()
 
 
+#: Local worker processes per core at most (a study's points are CPU-bound: more processes
+#: than cores only share them, and each holds its own model in memory).
+WORKERS_PER_CORE = 4
+
+
 def _spawn_pool(workers) -> ProcessPoolExecutor:
     if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         raise ValueError(f"workers must be an integer >= 1 (local processes), got {workers!r}")
+    cores = os.cpu_count() or 1
+    if workers > WORKERS_PER_CORE * cores:
+        raise ValueError(f"workers = {workers} is more than {WORKERS_PER_CORE} local processes "
+                         f"per core ({cores} cores: valid range [1, "
+                         f"{WORKERS_PER_CORE * cores}]); for more, run on a Dask cluster "
+                         f"(scheduler=)")
     return _SpawnPool(workers)
 
 

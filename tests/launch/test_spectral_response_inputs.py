@@ -57,3 +57,11 @@ def test_the_sampler_alone():
     with pytest.raises(ValueError, match=r"got nan in column 0 at f = "):
         integrate_adaptive(lambda f: np.full((f.size, 1), np.nan), lambda f: np.ones_like(f),
                            (10.0, 1000.0))
+
+
+def test_an_initial_grid_beyond_the_size_limit():
+    from skfem_narrowgap._checks import SizeLimitError
+
+    with pytest.raises(SizeLimitError, match="points_per_decade gives 2,000,000,001 initial "
+                                             "frequencies, more than the limit"):
+        random_response(undamped(), FLAT, points_per_decade=10**9)

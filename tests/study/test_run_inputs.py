@@ -55,3 +55,12 @@ def test_a_script_without_the_main_guard_is_named(tmp_path):
                            "study failed")
     assert f'the script {script} has no `if __name__ == "__main__":` guard' in last
     assert "docs/study.rst" in last
+
+
+def test_more_workers_than_the_machine_takes():
+    import os
+
+    n = 4 * (os.cpu_count() or 1) + 1
+    with pytest.raises(ValueError, match=rf"workers = {n} is more than 4 local processes per "
+                                         rf"core .*valid range \[1, {n - 1}\]"):
+        Study(failing_build, grid(h0_m=[3e-3]), RigidResponse()).run(workers=n)
