@@ -314,7 +314,7 @@ def _validate_model(rig: RigOverGaps, model: str) -> tuple[dict[str, list], dict
         dzp = _slope(z, wp)
         kappa_i = 2 * wp * m + dzp.real
         we = _eigen(m, k, z, wp)
-        dh_p = (complex(wider(wp)) - complex(narrower(wp))) / 2  # Z(h0 + dh0) - Z(h0)
+        dh_p = (complex(wider(wp)) - complex(narrower(wp))) / 2  # dZ/dh0 dh0, central
         row = {"model": model, "h0_mm": float(h_mm[i]), "calibration": i == c,
                "f_measured_hz": float(f_meas[i]), "xi_measured_pct": float(xi_meas[i]),
                "f_hz": wp / (2 * math.pi),
@@ -423,14 +423,15 @@ class Validation:
     widest gap), ``f_measured_hz``, ``xi_measured_pct``, the prediction ``f_hz`` (phase
     resonance) and ``xi_pct`` (complex eigenvalue; None if overdamped) with the suspension
     identified at the widest gap, their residuals ``f_residual_pct`` and ``xi_residual_pct``
-    (relative to the measured, %), the relative changes (%) for the gap ``dh0`` wider or
-    narrower ``f_wider_pct``, ``f_narrower_pct``, ``xi_wider_pct``, ``xi_narrower_pct``, the
-    elasticities ``f_per_calibration`` and ``xi_per_calibration`` (% per % of the calibration
-    frequency), the vacuum frequency ``f_vacuum_alone_hz`` (Hz) of the stiffness the gap's
-    measurement alone gives and the mass ``mass_alone`` (kg, kg m^2) it gives with the stated
-    stiffness, and for the least-squares fits p = ``stiffness`` and ``mass`` ``f_fit_<p>_hz``,
-    ``f_fit_<p>_residual_pct`` and ``xi_fit_<p>_pct``. The arrays ``<model>__<name>`` hold
-    the scalars of :func:`validation`'s ``models`` entries (nested names joined by ``__``).
+    (relative to the measured, %), the relative changes (%, first order) of the prediction
+    for the gap ``dh0`` wider, the suspension unchanged, ``f_dh0_pct`` and ``xi_dh0_pct``
+    (narrower: the opposite), the elasticities ``f_per_calibration`` and
+    ``xi_per_calibration`` (% per % of the calibration frequency), the vacuum frequency
+    ``f_vacuum_alone_hz`` (Hz) of the stiffness the gap's measurement alone gives and the
+    mass ``mass_alone`` (kg, kg m^2) it gives with the stated stiffness, and for the
+    least-squares fits p = ``stiffness`` and ``mass`` ``f_fit_<p>_hz`` and
+    ``f_fit_<p>_residual_pct``. The arrays ``<model>__<name>`` hold the scalars of
+    :func:`validation`'s ``models`` entries (nested names joined by ``__``).
     """
 
     models: tuple = MODELS
@@ -495,8 +496,8 @@ def validation(gas: Gas = PAPER_AIR, faces: Mapping | None = None,
         (``"translating"``, ``"rotating"``): ``calibration_h0_mm``, ``mass`` (kg or kg m^2,
         as stated), ``stiffness_stated`` (N/m or N m/rad), ``f_vacuum_stated_hz``,
         ``mass_unit``, ``stiffness_unit``; ``models``: per model the identified ``stiffness``
-        and its ``f_vacuum_hz``, ``stiffness_wider_pct`` and ``stiffness_narrower_pct`` (its
-        change for the calibration gap ``dh0`` wider or narrower), ``rms_pct`` and
+        and its ``f_vacuum_hz``, ``stiffness_dh0_pct`` (its relative change, %, for the
+        calibration gap ``dh0`` wider, first order), ``rms_pct`` and
         ``max_abs_pct`` of the predicted gaps' frequency residuals, and ``fit_stiffness`` and
         ``fit_mass`` (the fitted value, ``f_vacuum_hz``, ``rms_pct``, ``max_abs_pct`` over all
         gaps); ``rows``: the rows of :class:`Validation`.
