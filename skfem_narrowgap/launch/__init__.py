@@ -12,11 +12,12 @@ units, ``exp(i omega t)``.
 from .acoustic_noise import acoustic_response
 from .bands import EXAMPLE_FAIRING_140DB, BandSpectrum
 from .random_result import RandomResponse
-from .sampling import SamplingWarning, integrate_adaptive
+from .sampling import SamplingWarning, UnboundedResponseError, integrate_adaptive
 from .spectra import GEVS_COMPONENT_QUALIFICATION, AccelerationSpectrum
 from .spectral_response import random_response
 from .vibration import random_vibration
 
 __all__ = ["AccelerationSpectrum", "BandSpectrum", "EXAMPLE_FAIRING_140DB",
            "GEVS_COMPONENT_QUALIFICATION", "RandomResponse", "SamplingWarning",
-           "acoustic_response", "integrate_adaptive", "random_response", "random_vibration"]
+           "UnboundedResponseError", "acoustic_response", "integrate_adaptive",
+           "random_response", "random_vibration"]

@@ -115,7 +115,7 @@ def random_response(transfer: Callable[[np.ndarray], Mapping[str, np.ndarray]], 
         _check_gap_widths(gap_widths, relative)
         units = dict(units or {})
         slices = np.cumsum([0] + [int(np.shape(probe[q[1]])[1]) for q in quantities])
-        shapes = {k: v.shape[1:] for k, v in probe.items()}
+        shapes = {k: v.shape[1] for k, v in probe.items()}
         res = integrate_adaptive(_response_factors(transfer, quantities, relative_floor,
                                                    shapes),
                                  spectrum.psd, (lo, hi), breakpoints=spectrum.breakpoints,
@@ -138,7 +138,7 @@ def _probed_outputs(transfer: Callable, lo: float, hi: float) -> Mapping[str, np
 
 def _checked_transfer(tr: Mapping, f: np.ndarray, shapes: Mapping | None = None) -> dict:
     """The outputs of one call of ``transfer`` at ``f`` (Hz) as complex arrays, checked:
-    numbers, shape (n_f, k) or (n_f, k, m) (as at the first call, ``shapes``), finite. A
+    numbers, shape (n_f, k) or (n_f, k, m) (k as at the first call, ``shapes``), finite. A
     non-finite value is an unbounded response (:class:`UnboundedResponseError`)."""
     out = {}
     for name, value in tr.items():
@@ -147,9 +147,10 @@ def _checked_transfer(tr: Mapping, f: np.ndarray, shapes: Mapping | None = None)
             raise ValueError(f"transfer output {name!r} must have shape (n_frequencies, k) "
                              f"= ({f.size}, k), or (n_frequencies, k, m) for m uncorrelated "
                              f"components, got shape {y.shape} for {f.size} frequencies")
-        if shapes is not None and name in shapes and y.shape[1:] != shapes[name]:
-            raise ValueError(f"transfer output {name!r} changed shape: {y.shape[1:]} per "
-                             f"frequency, {shapes[name]} at the first call")
+        if shapes is not None and name in shapes and y.shape[1] != shapes[name]:
+            raise ValueError(f"transfer output {name!r} changed its number of columns: "
+                             f"{y.shape[1]} per frequency, {shapes[name]} at the first call "
+                             f"(the components m may vary, the outputs k may not)")
         bad = np.argwhere(~np.isfinite(y))
         if bad.size:
             i = int(bad[0][0])
@@ -202,7 +203,7 @@ def _response_factors(transfer: Callable, quantities: list, relative_floor: floa
     frequencies (n_f,), Hz, in, the squared magnitudes :math:`\\omega^{2 order} \\sum_q |H_q|^2`
     of every quantity side by side (n_f, sum of k) out, a relative difference below
     ``relative_floor`` times the larger output set to zero; every call's outputs checked
-    against their ``shapes`` per frequency at the first call."""
+    against their number of columns k at the first call (``shapes``)."""
 
     def factors(f: np.ndarray) -> np.ndarray:
         tr = transfer(f)

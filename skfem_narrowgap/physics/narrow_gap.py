@@ -24,6 +24,7 @@ import numpy as np
 
 from .._checks import as_number_array, check_nonnegative, check_positive
 from .gas import check_gas
+from .parameters import gap_validity_warnings
 from .rarefaction import Rarefaction, poiseuille_flow_factor, slip_average
 
 __all__ = [
@@ -354,8 +355,6 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
     if np.all(om.imag == 0) and np.any(om.real < 0):
         raise ValueError(f"omega must be > 0 rad/s for a harmonic response, got {omega!r}")
     if warn:
-        from .parameters import gap_validity_warnings  # parameters imports this module
-
         gap_validity_warnings(h0, None, gas, np.abs(om) / (2 * np.pi), stacklevel=2,
                               rarefaction=rare)
     beta2 = 1j * om * gas.density * np.asarray(h0, dtype=float) ** 2 / gas.viscosity
@@ -403,8 +402,6 @@ def gap_scalars(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
     """
     Bv, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction, warn=False)
     if warn:
-        from .parameters import gap_validity_warnings  # parameters imports this module
-
         gap_validity_warnings(h0, None, gas, np.abs(np.asarray(omega)) / (2 * np.pi),
                               stacklevel=2, rarefaction=rarefaction)
     omega = np.asarray(omega) if np.ndim(omega) else omega

@@ -11,14 +11,13 @@ import numpy as np
 
 from .._checks import check_positive, warn_validity
 from .gas import PAPER_AIR, Gas, check_gas
-from .rarefaction import Rarefaction
+from .rarefaction import Rarefaction, knudsen_limit, knudsen_message
 
 __all__ = [
     "DimensionlessParameters",
     "dimensionless_parameters",
     "check_validity",
     "gap_validity_warnings",
-    "knudsen_message",
 ]
 
 #: Default upper limits used by :func:`check_validity`.
@@ -98,42 +97,6 @@ def dimensionless_parameters(
     )
 
 
-def _knudsen_limit(knudsen_max: float, rarefaction) -> tuple[float, Rarefaction | None]:
-    """The Knudsen limit: ``knudsen_max`` without slip, else the rarefaction model's range."""
-    rare = Rarefaction.parse(rarefaction)
-    return (knudsen_max if rare is None else max(knudsen_max, rare.knudsen_limit())), rare
-
-
-def _knudsen_advice(kn: float, rare: Rarefaction | None) -> str:
-    """The end of a Knudsen warning: what the model lacks and which option to use."""
-    use_transition = ("use rarefaction='transition' with model='reynolds' (Veijola's "
-                      "effective viscosity, Kn up to about 10)")
-    if rare is None:
-        text = "rarefaction (wall slip) is not modelled" + (
-            "; Kn > 1 is free-molecular flow, where the continuum model does not apply"
-            if kn > 1 else "")
-        if kn <= 0.1:
-            return text + ("; use rarefaction='slip' (first-order slip, Kn up to about 0.1: "
-                           "its flow factor is 1 % below kinetic theory at Kn 0.01, 9 % at "
-                           "0.1; with model='reynolds', 'transition' is closer above Kn 0.05)")
-        return text + ("; " + use_transition if kn <= 10 else "")
-    if rare.kind == "slip":
-        return "beyond the slip-flow range of rarefaction='slip'; " + use_transition
-    return ("beyond the range of rarefaction='transition' (Kn up to 10 here; Veijola's fit "
-            "is stated within 5 % up to Kn 880; near free-molecular flow the squeeze-film "
-            "model with an effective viscosity is an estimate)")
-
-
-def knudsen_message(kn: float, rarefaction=None, detail: str = "",
-                    knudsen_max: float = 0.01) -> str:
-    """The warning for a Knudsen number ``kn`` beyond the range of ``rarefaction`` (None,
-    ``"slip"``, ``"transition"`` or a Rarefaction; without slip the limit ``knudsen_max``):
-    which number, its limit, ``detail`` (e.g. ``" (h0 = ...)"``) and which option to use."""
-    limit, rare = _knudsen_limit(knudsen_max, rarefaction)
-    return (f"Knudsen number = mean free path / h0 = {kn:.3g} exceeds {limit:g}{detail}: "
-            + _knudsen_advice(kn, rare))
-
-
 def _validity_messages(omega, h0, lx, gas, k_max, g_max, knudsen_max,
                        frequency_text: str, rarefaction=None) -> list[str]:
     """Messages for the violated limits; ``omega`` (rad/s) and ``h0`` (m) may be arrays:
@@ -160,7 +123,7 @@ def _validity_messages(omega, h0, lx, gas, k_max, g_max, knudsen_max,
             "are not small" + (". Is h0 in metres?" if g > 1 else "")
         )
     kn = gas.mean_free_path() / h_min
-    limit, _ = _knudsen_limit(knudsen_max, rarefaction)
+    limit, _ = knudsen_limit(knudsen_max, rarefaction)
     if kn > limit:
         messages.append(knudsen_message(
             kn, rarefaction, f" (h0 = {h_min:.4g} m, mean free path = "
@@ -228,7 +191,7 @@ def check_validity(
             f"narrowness g = h0 / lx = {par.g:.3g} exceeds {g_max:g} "
             f"(h0 = {h0:.4g} m, lx = {lx:.4g} m): edge effects of order g are neglected"
         )
-    limit, _ = _knudsen_limit(knudsen_max, rarefaction)
+    limit, _ = knudsen_limit(knudsen_max, rarefaction)
     if par.knudsen > limit:
         messages.append(knudsen_message(
             par.knudsen, rarefaction, f" (h0 = {h0:.4g} m, p0 = {gas.mean_pressure:.4g} Pa)",

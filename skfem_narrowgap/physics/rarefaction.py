@@ -46,6 +46,8 @@ __all__ = [
     "temperature_jump_coefficient",
     "poiseuille_flow_factor",
     "effective_viscosity",
+    "knudsen_limit",
+    "knudsen_message",
     "SLIP_KNUDSEN_LIMIT",
     "TRANSITION_KNUDSEN_LIMIT",
 ]
@@ -179,6 +181,42 @@ class Rarefaction:
         return velocity_slip_coefficient(self.momentum_accommodation) * kn, c_t * kn
 
 
+def knudsen_limit(knudsen_max: float, rarefaction) -> tuple[float, Rarefaction | None]:
+    """The Knudsen limit: ``knudsen_max`` without slip, else the rarefaction model's range."""
+    rare = Rarefaction.parse(rarefaction)
+    return (knudsen_max if rare is None else max(knudsen_max, rare.knudsen_limit())), rare
+
+
+def _knudsen_advice(kn: float, rare: Rarefaction | None) -> str:
+    """The end of a Knudsen warning: what the model lacks and which option to use."""
+    use_transition = ("use rarefaction='transition' with model='reynolds' (Veijola's "
+                      "effective viscosity, Kn up to about 10)")
+    if rare is None:
+        text = "rarefaction (wall slip) is not modelled" + (
+            "; Kn > 1 is free-molecular flow, where the continuum model does not apply"
+            if kn > 1 else "")
+        if kn <= 0.1:
+            return text + ("; use rarefaction='slip' (first-order slip, Kn up to about 0.1: "
+                           "its flow factor is 1 % below kinetic theory at Kn 0.01, 9 % at "
+                           "0.1; with model='reynolds', 'transition' is closer above Kn 0.05)")
+        return text + ("; " + use_transition if kn <= 10 else "")
+    if rare.kind == "slip":
+        return "beyond the slip-flow range of rarefaction='slip'; " + use_transition
+    return ("beyond the range of rarefaction='transition' (Kn up to 10 here; Veijola's fit "
+            "is stated within 5 % up to Kn 880; near free-molecular flow the squeeze-film "
+            "model with an effective viscosity is an estimate)")
+
+
+def knudsen_message(kn: float, rarefaction=None, detail: str = "",
+                    knudsen_max: float = 0.01) -> str:
+    """The warning for a Knudsen number ``kn`` beyond the range of ``rarefaction`` (None,
+    ``"slip"``, ``"transition"`` or a Rarefaction; without slip the limit ``knudsen_max``):
+    which number, its limit, ``detail`` (e.g. ``" (h0 = ...)"``) and which option to use."""
+    limit, rare = knudsen_limit(knudsen_max, rarefaction)
+    return (f"Knudsen number = mean free path / h0 = {kn:.3g} exceeds {limit:g}{detail}: "
+            + _knudsen_advice(kn, rare))
+
+
 def poiseuille_flow_factor(knudsen, rarefaction: Rarefaction | str = "slip", *,
                            warn: bool = True):
     """Poiseuille flow rate of a rarefied gas between plates over the no-slip one, Q_pr.
@@ -212,8 +250,6 @@ def poiseuille_flow_factor(knudsen, rarefaction: Rarefaction | str = "slip", *,
     check_nonnegative("knudsen", knudsen)
     kn = np.asarray(knudsen, dtype=float)
     if warn and kn.size and float(np.max(kn)) > model.knudsen_limit():
-        from .parameters import knudsen_message  # parameters imports this module
-
         warn_validity(knudsen_message(float(np.max(kn)), model), stacklevel=3)
     return _flow_factor(kn, model)
 
@@ -250,10 +286,11 @@ def effective_viscosity(h0, gas: Gas, rarefaction: Rarefaction | str = "transiti
     if model is None:
         raise ValueError("rarefaction must be 'slip' or 'transition' for an effective "
                          "viscosity, got None")
-    if warn:
-        from .parameters import gap_validity_warnings  # parameters imports this module
-
-        gap_validity_warnings(h0, None, gas, stacklevel=2, rarefaction=model)
+    kn_max = float(np.max(kn))
+    if warn and kn_max > model.knudsen_limit():  # the Knudsen check of gap_validity_warnings
+        warn_validity(knudsen_message(
+            kn_max, model, f" (h0 = {float(np.min(h0)):.4g} m, mean free path = "
+            f"{gas.mean_free_path():.3g} m at p0 = {gas.mean_pressure:.4g} Pa)"), stacklevel=3)
     return gas.viscosity / _flow_factor(kn, model)
 
 

@@ -31,8 +31,8 @@ def test_a_transfer_of_the_wrong_shape():
         calls.append(f.size)
         return {"z": np.ones((f.size, len(calls)))}
 
-    with pytest.raises(ValueError, match=r"transfer output 'z' changed shape: \(2,\) per "
-                                         r"frequency, \(1,\) at the first call"):
+    with pytest.raises(ValueError, match=r"transfer output .z. changed its number of "
+                                         r"columns: 2 per frequency, 1 at the first call"):
         random_response(growing, FLAT)
     with pytest.raises(TypeError, match="transfer output 'z' must be a number"):
         random_response(lambda f: {"z": "1"}, FLAT)
