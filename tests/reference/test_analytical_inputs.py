@@ -1,6 +1,9 @@
 """The analytical series (reference/panel_series.py) take omega as a number: a string such as
 "5" is a TypeError naming omega, not parsed by NumPy's conversion to complex."""
 
+import re
+import warnings
+
 import numpy as np
 import pytest
 
@@ -53,6 +56,9 @@ SERIES = [
 ])
 def test_the_series_warn_outside_the_models_range(call, h0, number):
     """The check GapFE makes, at the user's line (they computed without a word before)."""
-    with pytest.warns(ModelValidityWarning, match=number) as caught:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
         call(h0)
+    assert any(re.search(number, str(w.message)) for w in caught), caught
+    assert {w.category for w in caught} == {ModelValidityWarning}
     assert {w.filename for w in caught} == {__file__}
