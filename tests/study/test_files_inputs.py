@@ -83,3 +83,18 @@ def test_zip_pairs_transition_with_reynolds_only(tmp_path):
                         '"viscothermal"]\nrarefaction = ["transition", "slip"]')
     spec = read_study(write(tmp_path, '[study]\ngrid = "zip"\n' + text))
     assert [p["rarefaction"] for p in spec.study.points] == ["transition", "slip"]
+
+
+def test_the_size_is_checked_before_any_mesh_file_is_read(tmp_path):
+    """1000 gap widths x 5 models x 200 meshes: refused at once (the mesh files, which do
+    not even exist here, are not read first)."""
+    meshes = ", ".join(f'"m{i}.msh"' for i in range(200))
+    gaps = ", ".join(f"{i + 1}e-5" for i in range(1000))
+    text = BASE.replace("rectangle_m = [0.5, 0.4]\nelements = 4", f"file = [{meshes}]") \
+        .replace("h0_m = [3e-3, 5e-3]", f"h0_m = [{gaps}]\nmodel = ['viscothermal', "
+                 "'isothermal', 'adiabatic', 'inviscid', 'reynolds']")
+    with pytest.raises(StudyFileError, match=r"s.toml: study.grid = 'product' is not valid: it "
+                                             r"gives 1,000,000 points \(200 values of "
+                                             r"mesh.file x 1000 values of gap.h0_m x 5 values "
+                                             r"of gap.model\)"):
+        read_study(write(tmp_path, text))

@@ -31,8 +31,10 @@ from .keys import (
     COMPUTE,
     DEFAULT_PRESSURE_PA,
     DEFAULT_TEMPERATURE_K,
+    FILE_KEY,
     SECTIONS,
     SUPPORTS,
+    SWEEPABLE,
     KeyChecker,
     StudyFileError,
 )
@@ -230,6 +232,21 @@ def _points(c: KeyChecker, axes: dict, grid_kind: str) -> list[dict]:
     return zipped(**axes)
 
 
+def _check_count_early(c: KeyChecker, data: dict, grid_kind: str) -> None:
+    """The number of points from the lengths of the swept lists as written, checked before
+    any mesh file is read (the same check as :func:`_points`, which follows)."""
+    lengths = {}
+    for name, s in SWEEPABLE.items():
+        section = data.get(s.section)
+        value = section.get(FILE_KEY if name == "mesh" else name) \
+            if isinstance(section, dict) else None
+        if isinstance(value, list) and len(value) > 1:
+            lengths[KeyChecker.key_of(name)] = len(value)
+    if grid_kind == "product" and lengths:
+        c.size("study.grid", grid_kind, math.prod(lengths.values()),
+               f"points ({' x '.join(f'{n} values of {k}' for k, n in lengths.items())})")
+
+
 def _check_models(c: KeyChecker, fixed: dict, points: list[dict]) -> None:
     """Every point's model option and rarefaction model go together (the transition regime
     is a flow factor of the Reynolds model only)."""
@@ -319,6 +336,7 @@ def read_study(path: str | PathLike) -> StudyFile:
         raise c.missing("compute.what", f"one of {', '.join(repr(w) for w in COMPUTE)}")
     what = c.text("compute.what", compute["what"], COMPUTE)
 
+    _check_count_early(c, data, grid_kind)
     v = _Values(c, {"what": "rigid" if what == "rigid" else "coupled"})
     mesh_files, edges = _mesh(c, v, mesh)
     _panel(c, v, plate, rigid, what, edges)
