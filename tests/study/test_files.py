@@ -42,6 +42,7 @@ def read_table(path: Path) -> list[dict]:
         return list(csv.DictReader(fh))
 
 
+@pytest.mark.slow
 def test_flexible_panel_example(tmp_path, capsys, paper_panel):
     out = tmp_path / "flex"
     assert main(["study", str(EXAMPLES / "flexible_panel_study.toml"), "--out", str(out),
@@ -231,13 +232,14 @@ method = "direct"
     assert [float(r["frequency_hz"]) for r in rows] == [5.0, 10.0, 15.0, 20.0] * 2
     assert (tmp_path / "h" / "response.png").exists()
     capsys.readouterr()
-    # more modes than the 4 x 4 plate has: every point fails, none is dropped, and the
-    # report lists the failures (it used to die on the table without a "mode" column)
-    path = write(tmp_path, BASE.replace('what = "modes"', 'what = "modes"\nn_modes = 300'))
+    # more modes than the clamped 4 x 4 plate has (79; its 100 DOFs pass the file check):
+    # every point fails, none is dropped, and the report lists the failures (it used to die
+    # on the table without a "mode" column)
+    path = write(tmp_path, BASE.replace('what = "modes"', 'what = "modes"\nn_modes = 90'))
     assert main(["study", str(path), "--out", str(tmp_path / "bad"), "--quiet"]) == \
         EXIT_POINTS_FAILED
     err = capsys.readouterr().err
-    assert "point 0 {'h0_m': 0.003} failed: ValueError: n_modes = 300 exceeds" in err
+    assert "point 0 {'h0_m': 0.003} failed: ValueError: n_modes = 90 exceeds" in err
     assert "2 of 2 points failed" in err and "StudyWarning" not in err
     rows = read_table(tmp_path / "bad" / "table.csv")
     assert [r["status"] for r in rows] == ["failed", "failed"]
@@ -245,7 +247,7 @@ method = "direct"
     report = (tmp_path / "bad" / "report.md").read_text()
     assert "2 points: 0 done, 2 failed" in report
     assert "| 0 | 0.003 | failed |" in report and "| 1 | 0.005 | failed |" in report
-    assert "* point 1 `{'h0_m': 0.005}`" in report and "n_modes = 300 exceeds" in report
+    assert "* point 1 `{'h0_m': 0.005}`" in report and "n_modes = 90 exceeds" in report
     assert "no plots: no point is done" in report
     rigid = """
 [mesh]

@@ -42,6 +42,10 @@ BASE = MODES_BASE.replace('what = "modes"', 'what = "harmonic"\nfrequency_hz = [
      "compute.frequency_hz.count = 1000000000 is not valid: it gives 1,000,000,000 "
      "frequencies, more than the limit of 100,000 (memory and time grow with it: nothing was "
      "computed); give fewer, or set the environment variable NARROWGAP_MAX_SIZE=1000000000"),
+    (('what = "harmonic"\nfrequency_hz = [5.0, 10.0]\nforce_at_m = [0.2, 0.1]',
+      'what = "modes"\nn_modes = 300'),
+     "compute.n_modes = 300 is not valid: the plate on the rectangle of 4 x 4 elements has "
+     "100 degrees of freedom, so 100 modes at most"),
     (("elements = 4", "elements = 100000"),
      "mesh.elements = 100000 is not valid: it gives 10,000,000,000 mesh cells"),
     (("elements = 4", 'elements = [4, 400]\nkind = "tri"'),

@@ -232,6 +232,38 @@ def _points(c: KeyChecker, axes: dict, grid_kind: str) -> list[dict]:
     return zipped(**axes)
 
 
+def _plate_dofs(v: _Values, meshes: dict) -> dict[str, int]:
+    """Per mesh of the study, the DOFs of the plate the builder makes on it (the default
+    elements: Bogner-Fox-Schmit on quadrilaterals, 4 per vertex; Morley on triangles, one per
+    vertex and one per edge)."""
+    def count(nverts: int, nfacets: int, tri: bool) -> int:
+        return nverts + nfacets if tri else 4 * nverts
+
+    if "rectangle" not in meshes:
+        return {name: count(m.nvertices, m.nfacets, m.t.shape[0] == 3)
+                for name, m in meshes.items()}
+    tri = v.fixed["element_kind"] == "tri"
+    out = {}
+    for nx in v.all("elements"):
+        ny = nx if v.fixed["elements_y"] is None else v.fixed["elements_y"]
+        edges = nx * (ny + 1) + ny * (nx + 1) + (nx * ny if tri else 0)
+        out[f"the rectangle of {nx} x {ny} elements"] = count((nx + 1) * (ny + 1), edges, tri)
+    return out
+
+
+def _check_modes(c: KeyChecker, v: _Values, task, meshes: dict) -> None:
+    """``compute.n_modes`` no more than the DOFs of the plate on every mesh (a mode per DOF
+    at most; the supports take some more)."""
+    n = getattr(task, "n_modes", None)
+    if n is None:
+        return
+    for name, dofs in _plate_dofs(v, meshes).items():
+        if n > dofs:
+            raise c.fail("compute.n_modes", n, f"the plate on {name} has {dofs} degrees of "
+                                               f"freedom, so {dofs} modes at most (fewer once "
+                                               f"the supports take theirs)")
+
+
 def _check_count_early(c: KeyChecker, data: dict, grid_kind: str) -> None:
     """The number of points from the lengths of the swept lists as written, checked before
     any mesh file is read (the same check as :func:`_points`, which follows)."""
@@ -343,6 +375,7 @@ def read_study(path: str | PathLike) -> StudyFile:
     _gap_and_gas(c, v, gap, gas, edges)
     task = compute_task(c, compute, what)
     _check_points_on_plate(c, compute, edges)
+    _check_modes(c, v, task, edges)
     points = _points(c, v.axes, grid_kind)
     _check_models(c, v.fixed, points)
     workers, scheduler, out = _run_defaults(c, run)
