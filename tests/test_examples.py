@@ -65,6 +65,7 @@ def test_mems_damping_against_pressure_with_the_transition_model():
     assert np.all(ratio < 1)
 
 
+@pytest.mark.slow
 def test_panel_with_cutout(tmp_path):
     """A sealed hole removes only its area (0.6 % of the panel): the load stays within 1 % of
     the series for the full rectangle; an open hole relieves the pressure (over 10 % less
@@ -92,6 +93,7 @@ def _peak_and_half_power(system, point, f1):
     return f[i], (band.max() - band.min()) / (2 * f[i])
 
 
+@pytest.mark.slow
 def test_coupled_plate_from_gmsh(tmp_path, paper_panel):
     """The Gmsh panel (Morley plate and P1 gap on 526 triangles) against independent values:
     the plate alone against the exact Levy frequencies; all edges open against a second
@@ -121,6 +123,7 @@ def test_coupled_plate_from_gmsh(tmp_path, paper_panel):
     assert png.exists() and png.stat().st_size > 10_000
 
 
+@pytest.mark.slow
 def test_launch_ascent(tmp_path, panel_supports, panel_mass):
     """The flexible panel as the air thins, against independent values: at 1 atm the paper's
     generalized added masses (82 kg at 3 mm, 22 kg at 10 mm; air at 288 K is 2 % denser than
@@ -197,6 +200,7 @@ def _check_launch_ascent_with_slip(ns):
     assert xi_ratio == pytest.approx(r1.damping_ratio[0] / r0.damping_ratio[0], rel=5e-3)
 
 
+@pytest.mark.slow
 def test_stowed_wing(tmp_path):
     """The three-panel wing under GEVS random vibration and 140 dB noise, against
     independent values. In vacuum the identical panels on rigid hold-downs move as one

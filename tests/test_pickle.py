@@ -282,6 +282,7 @@ def test_gap_in_spawned_process(pool, h0):
 @pytest.mark.parametrize("make", [make_panel, make_stack,
                                   lambda: make_panel().with_gap_parameters(h0=5e-3)],
                          ids=["one plate", "stack", "with_gap_parameters"])
+@pytest.mark.slow
 def test_panel_in_spawned_process(pool, make):
     panel = make()
     remote = pool.submit(panel_task, panel)  # the worker computes while we do

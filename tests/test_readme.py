@@ -134,3 +134,49 @@ def test_coupled_panel_script_receptance_peaks_at_the_first_mode():
     the one nearest the first coupled mode (the 10.3 Hz the previous test checks)."""
     h = printed_arrays(1)[3]
     assert h[1] > h[0] and h[1] > h[2]
+
+
+# ------------------------------------------------------------------ set-up and tests
+def _bash_blocks() -> list[str]:
+    return [b.strip() for b in re.findall(r"```bash\n(.*?)```", README.read_text(), flags=re.S)]
+
+
+def test_the_two_setup_commands_make_two_fresh_environments():
+    reproduce, tests = _bash_blocks()[:2]
+    folders = [re.match(r"python3 -m venv (\S+) && \. \1/bin/activate && pip install ", b)
+               for b in (reproduce, tests)]
+    assert all(folders), (reproduce, tests)
+    assert folders[0].group(1) != folders[1].group(1)
+    assert tests.endswith('pip install ".[test]" && pytest')
+
+
+def test_ci_runs_the_readmes_test_command_word_for_word_from_nothing():
+    tests = _bash_blocks()[1]
+    ci = (README.parent / ".ci" / "run").read_text()
+    line = next(ln for ln in ci.splitlines() if tests in ln)
+    assert not line.lstrip().startswith("#")
+    folder = tests.split()[3]
+    assert f"rm -rf {folder}\n" in ci.split(line)[0]  # a fresh environment, also locally
+
+
+def test_the_readme_says_what_the_tests_cost_and_offers_a_quick_subset():
+    text = " ".join(README.read_text().split())
+    assert "[test]` brings Intel MKL" in text and "and Dask" in text and "1.4 GB" in text
+    assert re.search(r"The whole suite takes about \d+ minutes", text)
+    assert '`pytest -m "not slow"`' in text
+    pyproject = (README.parent / "pyproject.toml").read_text()
+    assert re.search(r'^markers = \["slow: ', pyproject, flags=re.M)
+    assert '--strict-markers' in pyproject
+    marked = [p for p in (README.parent / "tests").rglob("test_*.py")
+              if "pytest.mark.slow" in p.read_text()]
+    assert len(marked) >= 5
+
+
+def test_the_first_script_says_why_model_and_measurement_differ():
+    """The README explains the printed 32.4 % beside the measured 44.1 %: model against
+    experiment (Table I), in the paragraph after the first script."""
+    text = README.read_text()
+    after = text[text.index(_blocks()[0]) + len(_blocks()[0]):].split("```python")[0]
+    assert f"{rigid_line2()[0]:.1f} %" in after and f"{XI_MEASURED} %" in after
+    assert f"{rigid_line1()[0]:.3f} Hz" in after and f"{F_MEASURED} Hz" in after
+    assert "between the model and the experiment" in after and "Table I" in after

@@ -102,6 +102,7 @@ def test_block_receptance_equals_the_second_structure(systems):
     assert np.max(np.abs(alone.transfer() / a.transfer() - 1)) > 1e-2
 
 
+@pytest.mark.slow
 def test_block_complex_modes_equal_the_second_structure(systems):
     with_block, two = systems
     a, b = coupled_modes(with_block, 3), coupled_modes(two, 3)
@@ -125,6 +126,7 @@ def test_joint_elimination_equals_the_gap_reduction(systems):
         np.testing.assert_allclose(x, y / np.linalg.norm(y), rtol=0, atol=1e-9)
 
 
+@pytest.mark.slow
 def test_a_block_resonance_below_the_structures_is_found(systems):
     """A piston tuned far below the plate (0.5 Hz): it says so (``lowest_frequency``), and the
     search finds its mode as the second structure's does."""

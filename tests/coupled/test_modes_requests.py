@@ -25,6 +25,7 @@ def test_a_small_reduction_gives_the_same_root(panel):
     assert one.omega[0] == pytest.approx(ref.omega[0], rel=1e-9)
 
 
+@pytest.mark.slow
 def test_many_modes_report_progress_per_mode(panel):
     seen = []
     modes = coupled_modes(panel, 40, progress=lambda i, n, f: seen.append((i, n, f)))

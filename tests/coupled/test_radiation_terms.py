@@ -41,6 +41,7 @@ def panel_in_air(panel_material):
 
 
 @pytest.mark.parametrize("f_hz", [3.0, 11.0, 19.0])
+@pytest.mark.slow
 def test_all_modes_equal_the_dense_radiation_load(panel_in_air, f_hz):
     """With every vacuum mode the projection is exact; the series of 8 terms is within its
     bound (k r_max)^9 / 9! = 3e-7 at 19 Hz (r_max = 2.09 m)."""
@@ -102,6 +103,7 @@ def test_a_few_modes_converge_to_all(panel_in_air):
 
 
 @pytest.mark.parametrize("load", ["force", "base"])
+@pytest.mark.slow
 def test_a_stack_radiates_from_its_outer_panel(load, panel_material):
     """Two panels over a wall, the outer one radiating (all its modes, 8 series terms):
     against the dense Rayleigh load in the outer plate's rows of the stack without radiation

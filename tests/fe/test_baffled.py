@@ -83,6 +83,7 @@ def discs():
     return out
 
 
+@pytest.mark.slow
 def test_circular_piston_impedance_and_convergence(discs):
     """Rigid disc piston over ka = 0.1..2. The mesh's polygon has a smaller area than the
     disc (by 0.6 % on the finest): the error against the disc, O(h^2), is the geometry's; the
@@ -133,6 +134,7 @@ def test_square_static_constant():
 
 
 @pytest.mark.parametrize("kind", ["tri", "quad"])
+@pytest.mark.slow
 def test_square_piston_mass_converges(kind):
     """Radiation mass of a unit square piston (exact geometry): Morley on triangles, BFS
     on squares; errors 1.2e-3, 3.4e-4, 1.0e-4 (tri) and 4.0e-4, 8.3e-5 (quad)."""
@@ -168,6 +170,7 @@ def test_square_piston_impedance():
         assert r @ rad.impedance(omega) @ r == pytest.approx(ref, rel=tol)
 
 
+@pytest.mark.slow
 def test_argyris_and_symmetry():
     """Argyris on the coarse disc (16 cells) at k a = 1: the rigid piston of the polygon's
     area to the integration error, and G symmetric."""

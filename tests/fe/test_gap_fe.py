@@ -514,6 +514,7 @@ def test_wall_motion_on_another_mesh():
 
 
 # ------------------------------------------------------------------ rigid-body loads
+@pytest.mark.slow
 def test_rigid_loads_of_a_disc_incompressible_limit():
     """Inviscid, omega -> 0: P = f (R^2 - r^2)/4 (heave), f x (R^2 - r^2)/8 (rotation):
     Z_w = omega^2 rho0 pi R^4 / (8 h0), Z_alpha = Z_beta = omega^2 rho0 pi R^6 / (96 h0)."""

@@ -81,6 +81,7 @@ def test_disc_jump_against_lamb():
 
 
 @pytest.mark.parametrize("aspect, c_a", [(1.0, 0.579), (1.5, 0.690), (2.0, 0.757)])
+@pytest.mark.slow
 def test_rectangles_against_the_dnv_table(aspect, c_a):
     """Rectangles b/a = 1, 1.5, 2 (12 and 16 graded cells a side, extrapolated): within 1.8e-3
     of the table's three digits (1.2e-3, 1.2e-3, 1.8e-3; 24 cells: 1.0e-3, 0.8e-3, 1.2e-3)."""

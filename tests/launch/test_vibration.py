@@ -62,6 +62,7 @@ def panel():
 
 
 @pytest.mark.parametrize("h0", [20e-3, 30e-3])
+@pytest.mark.slow
 def test_miles_on_a_panel(h0):
     """The heave mode of a stiff plate on springs over a gap: the plate's mass m is driven by
     m a, the mode has the mass m + m_a (air) and the damping ratio zeta of the complex root,
@@ -165,6 +166,7 @@ def gauss_4d_joint_acceptance(m, n, k, pts=48):
 
 
 @pytest.mark.parametrize("m, n", [(1, 1), (2, 1), (3, 2)])
+@pytest.mark.slow
 def test_joint_acceptance_of_simply_supported_modes(m, n):
     mesh = rectangle_mesh(LX, LY, 16, 16)
     plate = Plate(mesh, PlateMaterial.isotropic(70e9, 0.3, 1e-3, 2700.0))
@@ -201,6 +203,7 @@ def test_diffuse_field_tends_to_the_fully_correlated_one(panel):
     assert 1.95 < slope[0] < 2.05 and np.all(slope > 1.95)  # at least quadratic everywhere
 
 
+@pytest.mark.slow
 def test_acoustic_rms_against_a_uniform_grid(panel):
     """One 500 Hz band at normal incidence, far above the heave mode: the RMS equals the
     trapezoid integral of S |H|^2 on 1001 frequencies of the panel's harmonic response."""
@@ -272,6 +275,7 @@ def test_a_stack_with_spring_hold_downs():
     assert res.converged
 
 
+@pytest.mark.slow
 def test_the_default_reduced_tolerance_against_direct_solves():
     """The stack under GEVS-like base motion with the default rom_tol (tol / 1000) and with
     every frequency solved directly: every RMS (the plates, the gap closures, the hold-down

@@ -187,6 +187,7 @@ def test_inviscid_incompressible_added_inertia_of_the_rotating_panel():
 
 
 @pytest.mark.parametrize("kind", ["translating", "rotating"])
+@pytest.mark.slow
 def test_gap_sweep_points_equal_direct_calls_and_go_through_the_executor(kind, recording):
     """The model curves (figures 5, 6, 8, 9) at three gap widths, one of them overdamped for
     the rotating panel (2.5 mm: no eigenvalue entries): every entry is the direct call's

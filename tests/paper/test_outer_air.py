@@ -56,6 +56,7 @@ def study():
     return outer_air_study(paper)
 
 
+@pytest.mark.slow
 def test_square_piston_radiation_mass(heave):
     """0.473201 rho s^3 = 0.53445 kg for the 0.98 m square: 2 x 2 BFS 4.0e-4, 4 x 4 8.3e-5."""
     exact = RHO * SQUARE_STATIC / (2 * math.pi) * SIDE**3
@@ -106,6 +107,7 @@ def test_series_at_complex_omega(kind, heave, rotation):
     assert rad.truncation_bound(omega) < 1e-9
 
 
+@pytest.mark.slow
 def test_rows_beside_the_measurements(study):
     assert [r["h0_mm"] for r in study["table1"]] == [float(h) for h, _, _ in TABLE_I]
     assert [r["h0_mm"] for r in study["table2"]] == [float(h) for h, _, _ in TABLE_II]
@@ -189,6 +191,7 @@ def test_free_square_panel_against_the_dnv_coefficient(study):
     assert free["extrapolation_change"] < 1e-2  # 7.3e-3
 
 
+@pytest.mark.slow
 def test_free_rotating_panel_converges():
     """The rotating panel's free inertia (kg m^2, both faces), extrapolated from 12 and 16
     cells (the default): 0.22714, from 16 and 24: 0.22700, from 24 and 32 (not run, 7 s):
@@ -301,6 +304,7 @@ def _slit_elongation(t, hmin=0.02, radius=15.0):
     return 1.0 / flux / 12.0 - t
 
 
+@pytest.mark.slow
 def test_continuum_end_correction_is_the_slits():
     """Veijola's (and Elmer's ReynoldsSolver's) continuum elongation 0.8488 h is 8/(3 pi) h,
     the equivalent length of a slit in a wall of zero thickness, both exits together

@@ -134,6 +134,7 @@ def previous_run(reproduction, tmp_path):
 
 
 # -- the outputs -----------------------------------------------------------------------------
+@pytest.mark.slow
 def test_outputs_written(reproduction):
     data = json.loads((reproduction / "results.json").read_text())
     for key in ("table1", "table2", "table3", "figure3", "summary", "figures_5_6",
@@ -264,6 +265,7 @@ def _check_rows(rows, mass, stiffness, loads):
 
 @pytest.mark.filterwarnings("ignore::skfem_narrowgap._checks.ModelValidityWarning")
 @pytest.mark.parametrize("kind", ["translating", "rotating"])
+@pytest.mark.slow
 def test_validation_predictions_are_the_model_at_the_calibrated_suspension(computed, kind):
     """The paper's model: the calibrated stiffness puts the widest gap's phase resonance on
     the measurement (brentq on K against the closed form, 1e-9), and every predicted
@@ -324,6 +326,7 @@ def test_validation_in_the_report_and_csv(reproduction):
 
 
 @pytest.mark.filterwarnings("ignore::skfem_narrowgap._checks.ModelValidityWarning")
+@pytest.mark.slow
 def test_the_paper_numbers_stay(computed):
     """The paper's data and the default tables are untouched by the validation: Tables I
     and II as transcribed, the stated suspensions, the model rows at the stated springs."""
@@ -408,6 +411,7 @@ def submitted(monkeypatch):
     return names
 
 
+@pytest.mark.slow
 def test_the_worker_process_gives_the_same_numbers_and_report_every_stage(computed,
                                                                            submitted):
     """workers=2 (the sweeps on a worker process of the study layer: every point of their
@@ -535,6 +539,7 @@ def drawn(monkeypatch):
     return curves
 
 
+@pytest.mark.slow
 def test_no_two_model_curves_coincide(tmp_path, replay, drawn):
     """Figures 5, 6, 8, 9 drew two model curves within 0.5-2 % of each other (phase resonance
     and |complex eigenfrequency|; the two damping definitions) under two legend entries."""
@@ -549,6 +554,7 @@ def test_no_two_model_curves_coincide(tmp_path, replay, drawn):
                     assert np.max(np.abs(ya[ok] / yb[ok] - 1)) > 0.02, (name, la, lb)
 
 
+@pytest.mark.slow
 def test_damping_above_100_percent_is_labelled_overdamped(tmp_path, replay, drawn):
     run(tmp_path / "out", progress=False, n_sweep=4)
     for label, _, y in drawn["fig9_rotating_damping.png"]:

@@ -53,6 +53,7 @@ def test_abramowitz_functions_against_quadrature(n):
 
 
 @pytest.mark.parametrize("delta", [0.1, 1.0, 30.0])
+@pytest.mark.slow
 def test_discretization_converges_at_second_order(delta):
     g = np.array([flow_rate(delta, n) for n in (100, 200, 400, 800)])
     ratios = (g[1:-1] - g[:-2]) / (g[2:] - g[1:-1])
@@ -89,6 +90,7 @@ def test_free_molecular_limit():
     assert g + math.log(x) / SQRT_PI == pytest.approx(const, abs=1e-3)
 
 
+@pytest.mark.slow
 def test_slip_flow_limit_gives_the_bgk_slip_coefficient():
     # G = delta/6 + sigma_p + c/delta + e/delta^2 + ...: fit sigma_p on delta = 25, 50, 100
     deltas = np.array([25.0, 50.0, 100.0])
@@ -117,6 +119,7 @@ def test_rarefaction_parameter_of_the_package_knudsen_number():
     assert _delta(knudsen_number(h0, gas)) == pytest.approx(delta, rel=1e-12)
 
 
+@pytest.mark.slow
 def test_veijola_fit_against_bgk_over_knudsen_001_to_10():
     kn = np.geomspace(0.01, 10.0, 25)
     q_bgk = np.array([6.0 * extrapolated_flow_rate(d) / d for d in _delta(kn)])

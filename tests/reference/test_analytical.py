@@ -132,6 +132,7 @@ def test_reference_solver_is_converged():
 
 @pytest.mark.parametrize("model", MODELS)
 @pytest.mark.parametrize("case", CASES, ids=[c[0] for c in CASES])
+@pytest.mark.slow
 def test_series_matches_2d_chebyshev(case, model):
     _, om, h0, lx, ly, n = case
     loads = {

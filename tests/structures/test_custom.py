@@ -209,6 +209,7 @@ def test_membrane_modes_solve_the_scalar_equation(drum, drum_modes):
     assert np.all((drum_modes.damping_ratio > 0.01) & (drum_modes.damping_ratio < 0.2))
 
 
+@pytest.mark.slow
 def test_membrane_mode_is_a_root_of_det_T(drum, drum_modes):
     """The smallest singular value of T(omega) (dense, n = 226, scaled symmetrically to a
     unit diagonal: the plate rows are in N/m, the pressure rows in m^3/N) at each mode is
@@ -298,6 +299,7 @@ def test_membrane_random_vibration_integral(drum):
         assert res.rms[name][0] == pytest.approx(value, rel=3e-3)
 
 
+@pytest.mark.slow
 def test_membrane_example(tmp_path):
     """docs/examples/membrane.py: vacuum modes within 1 % of the Bessel zeros, coupled modes
     within 1 % of the scalar equation's roots at the exact Bessel zeros (the membrane's

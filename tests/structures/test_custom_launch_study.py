@@ -31,6 +31,7 @@ def build(params):  # module level: a study's build function
     return membrane_panel(params["h0_m"])
 
 
+@pytest.mark.slow
 def test_normal_incidence_noise_on_a_membrane():
     """Normal incidence is a uniform pressure on the face: the RMS of w at the centre from
     ``acoustic_response`` equals the integral of |H|^2 S_p over the band, H the transfer

@@ -46,6 +46,7 @@ def test_heave_tilt_receptance_equals_the_rigid_gap_loads(gap):
         assert abs(hk - ref) <= 1e-10 * abs(ref)
 
 
+@pytest.mark.slow
 def test_heave_mode_equals_the_rigid_panel_eigenvalue(gap):
     """The complex heave mode of one DOF on a spring (the structure's vacuum modes: all of
     them, dense) against RigidPanel's complex eigenvalue of k - omega^2 m - Z(omega)."""
@@ -79,6 +80,7 @@ def test_bad_input():
         RigidBody(mesh, MASS, K).dofs_for({"left": "clamped"})
 
 
+@pytest.mark.slow
 def test_target_and_vacuum_modes_of_a_one_dof_body(gap):
     """A body of one DOF: its vacuum mode (dense: every mode) and a mode near a target."""
     from skfem_narrowgap import vacuum_modes

@@ -162,6 +162,7 @@ def vacuum_hz(solid, fixed, k):
     return np.sqrt(np.abs(np.sort(lam))) / (2 * np.pi)
 
 
+@pytest.mark.slow
 def test_thick_plate_vacuum_modes_are_mindlins():
     """A simply supported plate a x b = 0.3 x 0.2 m, h = 10 mm (a / h = 30; quadratic
     serendipity hexahedra, 24 x 16 x 1): its first three frequencies (modes (1,1), (2,1),
@@ -188,6 +189,7 @@ def test_thick_plate_vacuum_modes_are_mindlins():
 H_THIN, H0 = 3e-3, 5e-3  # a / h = 100, b / h = 67; gap 5 mm
 
 
+@pytest.mark.slow
 def test_thin_solid_plate_over_a_gap_converges_to_kirchhoff():
     """A simply supported aluminium plate 0.3 x 0.2 x 0.003 m (a / h = 100; serendipity
     hexahedra, one layer) over a 5 mm gap open at its perimeter, the gap on the same 12 x 8

@@ -128,6 +128,7 @@ def test_bad_points_and_tasks():
 
 
 # ---------------------------------------------------------------- results against direct calls
+@pytest.mark.slow
 def test_point_equals_direct_call(serial):
     """Every row of the table is the direct coupled_modes on the same parameters."""
     table = serial.table
@@ -184,6 +185,7 @@ def test_harmonic_and_rigid_points_equal_direct_calls():
 
 
 # ---------------------------------------------------------------- serial = pool = Dask
+@pytest.mark.slow
 def test_spawn_pool_gives_the_serial_table(serial, tmp_path):
     pooled = run_study(modes_study(), tmp_path, workers=2)
     assert pooled.ok and pooled.computed == 6
@@ -201,6 +203,7 @@ def test_spawn_pool_gives_the_serial_table(serial, tmp_path):
     np.testing.assert_array_equal(csv["frequency_hz"], pooled.table.column("frequency_hz"))
 
 
+@pytest.mark.slow
 def test_dask_gives_the_serial_table(serial, dask_client, tmp_path):
     on_dask = run_study(modes_study(), tmp_path, executor=dask_client.get_executor())
     assert on_dask.ok and on_dask.computed == 6
@@ -251,6 +254,7 @@ def test_failing_point_is_reported_and_rerun_alone(tmp_path):
 
 # all three points may be lost with the pool (then the run warns that every point failed)
 @pytest.mark.filterwarnings("ignore::skfem_narrowgap.study.StudyWarning")
+@pytest.mark.slow
 def test_dead_pool_worker_loses_only_running_points(tmp_path):
     """A local pool worker that dies breaks the pool (BrokenProcessPool): the points it
     takes with it are reported as failed, the finished ones are kept, and the re-run
@@ -271,6 +275,7 @@ def test_dead_pool_worker_loses_only_running_points(tmp_path):
     assert builds(markers) == built + len(lost)  # the finished points are not built again
 
 
+@pytest.mark.slow
 def test_killed_dask_worker_is_retried_by_dask(dask_client, tmp_path):
     """Dask reschedules the tasks of a worker that died (up to
     distributed.scheduler.allowed-failures = 3 deaths per task): the point that killed its
@@ -284,6 +289,7 @@ def test_killed_dask_worker_is_retried_by_dask(dask_client, tmp_path):
     assert builds(markers) == 3                     # each point built once to completion
 
 
+@pytest.mark.slow
 def test_killed_worker_is_a_failed_point(tmp_path):
     """With no retries allowed, Dask raises KilledWorker for the point: it is reported as a
     failed point, the others complete, and the re-run completes it."""
@@ -358,6 +364,7 @@ def test_unreachable_scheduler_names_the_address():
 
 
 # ---------------------------------------------------------------- shared pools, each point seen
+@pytest.mark.slow
 def test_one_process_pool_shared_by_two_studies(serial):
     """``process_pool``: two studies on one pool of spawned processes (started once) give the
     serial tables; leaving the block shuts the pool down; workers < 1 is refused."""
@@ -402,6 +409,7 @@ def test_on_point_sees_each_point_computed_in_the_run(tmp_path):
     assert failed == [(0, "failed", "AttributeError")]
 
 
+@pytest.mark.slow
 def test_leaving_the_pool_ends_a_study_running_in_another_thread():
     """A study running on a ``process_pool`` from another thread when the block is left (an
     error, Ctrl-C): its points not started are cancelled and reported as failed
