@@ -13,6 +13,10 @@ import re
 from pathlib import Path
 
 DOCS = Path(__file__).resolve().parents[1] / "docs"
+PACKAGE = Path(__file__).resolve().parents[1] / "skfem_narrowgap"
+#: Modules without a page of their own: the command line (the README documents it) and the
+#: mesh errors (documented where fe.meshes exports them).
+NO_PAGE = {"skfem_narrowgap.cli", "skfem_narrowgap.fe.meshes.errors"}
 API = (DOCS / "api.rst").read_text()
 
 
@@ -59,3 +63,15 @@ def test_pages_wrap_instead_of_scrolling_sideways():
     css = (DOCS / "_static" / "custom.css").read_text()
     pre = re.search(r"pre \{([^}]*)\}", css).group(1)
     assert "white-space: pre-wrap" in pre and "overflow-wrap: anywhere" in pre
+
+
+def test_every_public_module_is_listed():
+    """A new module is one more line in api.rst: every module file of the package but the
+    private ones (``_checks.py``) and the packages' ``__init__.py`` (except fe.meshes, whose
+    names are its public place) has its page."""
+    listed = {m for _, ms in _autosummary_blocks() for m in ms}
+    modules = {"skfem_narrowgap." + ".".join(p.relative_to(PACKAGE).with_suffix("").parts)
+               for p in PACKAGE.rglob("*.py")
+               if p.name != "__init__.py" and not p.name.startswith("_")}
+    missing = sorted(modules - listed - NO_PAGE)
+    assert not missing, f"add these modules to docs/api.rst: {missing}"
