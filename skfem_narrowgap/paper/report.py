@@ -476,8 +476,8 @@ def _validation_verdict(val: dict, results: dict) -> list[str]:
         """The gap-width error that would move the prediction onto the measurement: the
         residual over the change for the gap ``dh`` wider, times ``dh`` (linear)."""
         e = -x["f_residual_pct"] / x["f_dh0_pct"] * dh
-        return (f"the real gap {abs(e):.2f} mm {'wider' if e > 0 else 'narrower'} than the "
-                f"stated {x['h0_mm']:g} mm")
+        return (f"the real gap were {abs(e):.2f} mm {'wider' if e > 0 else 'narrower'} than "
+                f"the stated {x['h0_mm']:g} mm")
 
     tp = rows(t, "paper")
     tm, rm = t["models"], r["models"]
@@ -518,8 +518,8 @@ def _validation_verdict(val: dict, results: dict) -> list[str]:
         f"separate them, where the predictions at {t3['h0_mm']:g} mm are "
         f"{t3['f_residual_pct']:+.1f} % (paper), {u3['f_residual_pct']:+.1f} % (unbaffled) "
         f"and {b3['f_residual_pct']:+.1f} % (baffled). A gap {dh:g} mm wider moves that "
-        f"prediction by {t3['f_dh0_pct']:+.2f} %: the unbaffled model's residual there is "
-        f"what {gap_equivalent(u3)} would give, so the "
+        f"prediction by {t3['f_dh0_pct']:+.2f} %: the unbaffled model's residual there "
+        f"would vanish if {gap_equivalent(u3)}, so the "
         "models are told apart only if the narrow gaps were set to better than that, which "
         "the paper does not say. The rms residuals of the predictions rank the paper's "
         f"model ({tm['paper']['rms_pct']:.2g} %) ahead of the unbaffled "
