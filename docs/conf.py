@@ -10,6 +10,8 @@ import inspect
 import sys
 from pathlib import Path
 
+from sphinx.ext import autosummary
+
 # Document the package of this checkout, installed or not.
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
@@ -54,6 +56,11 @@ pygments_style = "sphinx"
 # -- autosummary: the per-module pages of api.rst ---------------------------------------------
 autosummary_generate = True
 autosummary_imported_members = False
+# The summary column of api.rst is each module docstring's first sentence; a sentence does not
+# end at the paper's "eq. 21" / "eqs. 35-36" (autosummary's own list: "et al.", "e.g.",
+# "i.e.", "vs.").
+autosummary.WELL_KNOWN_ABBREVIATIONS = (*autosummary.WELL_KNOWN_ABBREVIATIONS, " eq.", "(eq.",
+                                        " eqs.", "(eqs.")
 
 # -- autodoc and napoleon (numpydoc-style docstrings) ------------------------------------------
 # A signature longer than this is written one parameter a line (instead of one wide line).
