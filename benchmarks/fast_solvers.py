@@ -34,23 +34,17 @@ the solve (``VmHWM``: building and solving), and ``ru_maxrss`` of the whole chil
 ``os.wait4`` (with the LU timing and the polishing that follow). Each child is started by a
 bare launcher interpreter, since Linux puts the RSS of the spawning process (here the parent,
 after parts 1 and 2) into a child's ``ru_maxrss``. The BLAS libraries are limited to one
-thread (set below, before numpy is imported; the children inherit it). Times are wall-clock
-on a shared machine; nothing is asserted. Run:
+thread by the package itself inside every solver call (``solver_threads``), as a user gets
+it: the script exports no thread variable (it prints those the environment has). Times are
+wall-clock on a shared machine; nothing is asserted. Run:
 ``python benchmarks/fast_solvers.py [--quick] [--only 1,2,3,4,5]``.
 """
 
 from __future__ import annotations
 
-import os
-
-# BLAS threads set to 1 before numpy is imported: a factorization is 2-10x slower with unset
-# BLAS threads on a shared 2-core machine
-os.environ["OMP_NUM_THREADS"] = "1"
-os.environ["OPENBLAS_NUM_THREADS"] = "1"
-os.environ["MKL_NUM_THREADS"] = "1"
-
 import argparse
 import json
+import os
 import resource
 import shutil
 import subprocess
@@ -119,8 +113,9 @@ def thread_report() -> None:
 
     print(f"factorization of the solvers: {lu_backend()} (NARROWGAP_LU); the LU yardstick: "
           "SuperLU")
-    print("BLAS threads: " + ", ".join(f"{v}={os.environ[v]}" for v in THREAD_VARS)
-          + " set in os.environ before numpy was imported (subprocesses inherit them)")
+    print("BLAS thread variables in the environment: "
+          + (", ".join(f"{v}={os.environ[v]}" for v in THREAD_VARS if v in os.environ)
+             or "none (the package limits its own threads)"))
     import scipy.sparse.linalg  # noqa: F401 (load the libraries the solvers use)
 
     import skfem_narrowgap  # noqa: F401
