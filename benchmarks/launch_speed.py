@@ -8,9 +8,13 @@ RMS to ``--tol``. The yardstick (one LU unit) is a single-threaded symmetric-sca
 the same coupled operator at 10 Hz, timed in the same process (the machines are shared and
 noisy).
 
+Then ``acoustic_response`` under the 140 dB example fairing spectrum, a diffuse field on the
+outermost panel (plate 2), 20-2000 Hz, as in the example.
+
 Usage: ``python benchmarks/launch_speed.py [--n 12] [--tol 1e-3]``. Prints the unknowns, the
-LU unit, the wall time, the time in LU units against the goal (<= 100 LU units), the
-frequencies sampled and the RMS values.
+LU unit, and for each analysis the wall time, the time in LU units against its goal (<= 100
+LU units for the random vibration, <= 150 for the acoustic response), the frequencies sampled
+and the RMS values.
 """
 
 from __future__ import annotations
@@ -23,6 +27,8 @@ import numpy as np
 from threadpoolctl import threadpool_limits
 
 from skfem_narrowgap import GapFE, HoldDowns, PanelStack, Plate, rectangle_mesh
+from skfem_narrowgap.launch.acoustic_noise import acoustic_response
+from skfem_narrowgap.launch.bands import EXAMPLE_FAIRING_140DB
 from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
 from skfem_narrowgap.launch.vibration import random_vibration
 from skfem_narrowgap.paper.flexible_panel import panel_material
@@ -30,7 +36,8 @@ from skfem_narrowgap.solvers.linalg import ScaledLU
 
 LX, LY = 0.8375, 0.625  # half-lengths of a panel, m
 H0 = 5e-3  # every gap, m
-GOAL_LU = 100.0
+GOAL_LU = 100.0  # GEVS random vibration
+GOAL_ACOUSTIC_LU = 150.0  # the 140 dB diffuse field on the outermost panel
 
 
 def wing(n: int) -> PanelStack:
@@ -57,19 +64,42 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=12, help="elements per side of each panel")
     ap.add_argument("--tol", type=float, default=1e-3, help="relative accuracy of every RMS")
+    ap.add_argument("--direct", action="store_true",
+                    help="also solve every frequency directly (method='direct', one LU each) "
+                         "and print the largest relative difference of the RMS values")
     args = ap.parse_args(argv)
     system = wing(args.n)
     unit = lu_unit(system)
-    with warnings.catch_warnings():
-        warnings.filterwarnings("ignore", message="reduced frequency")
-        t = time.perf_counter()
-        r = random_vibration(system, GEVS_COMPONENT_QUALIFICATION, points=[(0.0, 0.0)],
-                             tol=args.tol)
-        seconds = time.perf_counter() - t
     print(f"stowed wing, 3 panels {args.n} x {args.n} (BFS): {system.n} unknowns; "
           f"LU unit {unit * 1e3:.1f} ms")
-    print(f"GEVS random vibration to {args.tol:g}: {seconds:.1f} s = {seconds / unit:.0f} LU "
-          f"units (goal <= {GOAL_LU:.0f}); {r.samples} frequencies")
+    analyses = {
+        f"GEVS random vibration to {args.tol:g}": (GOAL_LU, lambda **kw: random_vibration(
+            system, GEVS_COMPONENT_QUALIFICATION, points=[(0.0, 0.0)], tol=args.tol, **kw)),
+        f"140 dB diffuse field on panel 2, 20-2000 Hz, to {args.tol:g}": (
+            GOAL_ACOUSTIC_LU, lambda **kw: acoustic_response(
+                system, EXAMPLE_FAIRING_140DB, points=[(0.0, 0.0)], plate=2, tol=args.tol,
+                band=(20.0, 2000.0), **kw)),
+    }
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore", message="reduced frequency")
+        for title, (goal, run) in analyses.items():
+            t = time.perf_counter()
+            r = run()
+            seconds = time.perf_counter() - t
+            _report(title, r, seconds, unit, goal)
+            if args.direct:
+                t = time.perf_counter()
+                ref = run(method="direct")
+                seconds = time.perf_counter() - t
+                diff = max(float(np.max(np.abs(np.asarray(r.rms[k]) / np.asarray(v) - 1)))
+                           for k, v in ref.rms.items())
+                print(f"  direct: {seconds:.1f} s = {seconds / unit:.0f} LU units, "
+                      f"{ref.samples} frequencies; largest relative RMS difference {diff:.1e}")
+
+
+def _report(title: str, r, seconds: float, unit: float, goal: float) -> None:
+    print(f"{title}: {seconds:.1f} s = {seconds / unit:.0f} LU units (goal <= {goal:.0f}); "
+          f"{r.samples} frequencies")
     for name, rms in r.rms.items():
         values = ", ".join(f"{v:.6e}" for v in np.atleast_1d(rms))
         print(f"  RMS {name}: {values} {r.units[name]}")

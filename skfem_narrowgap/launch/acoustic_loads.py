@@ -46,12 +46,14 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._checks import check_positive
-from ..coupled.response import probe_outputs
+from ..coupled.response import METHODS, ROM_MIN_FREQUENCIES, probe_outputs
 from ..physics.gas import PAPER_AIR
 from ..solvers.progress import Progress, ProgressLike
+from ..solvers.reduced_basis import ReducedModel
+from ..solvers.rom import reduced_sweep
 from ..solvers.threads import solver_threads
 
-__all__ = ["diffuse_directions", "face_quadrature", "plane_wave_responses",
+__all__ = ["diffuse_directions", "face_quadrature", "plane_wave_responses", "AdjointFields",
            "acoustic_transfer", "joint_acceptance", "FIELDS", "AcousticResolutionWarning"]
 
 class AcousticResolutionWarning(UserWarning):
@@ -62,6 +64,8 @@ class AcousticResolutionWarning(UserWarning):
 FIELDS = ("diffuse", "normal")
 #: Complex entries of a block of plane-wave values formed at once.
 BLOCK = 1 << 21
+#: Bytes of the adjoint fields of a block of frequencies held at once (reduced model).
+STATE_BYTES = 256 * 2**20
 
 
 def diffuse_directions(kr_max: float) -> tuple[np.ndarray, np.ndarray]:
@@ -144,11 +148,62 @@ def plane_wave_responses(system, frequency_hz: float, kappa: np.ndarray, probes,
     """
     lu = system.factorize(2 * np.pi * float(frequency_hz))
     Z = lu.solve(np.asarray(probes.T.todense(), dtype=complex), trans="T")  # T^T z = c
+    return _plane_waves_of_adjoint(system, Z, kappa, plate)
+
+
+def _plane_waves_of_adjoint(system, Z: np.ndarray, kappa: np.ndarray, plate: int
+                            ) -> np.ndarray:
+    """``z^T b_q`` (K, m) for the adjoint fields Z (n, K) of the probes (module docstring)."""
     plates, _ = system.split(Z)
     pl = system.plates[plate]
     x, dx = face_quadrature(pl)
     weighted = _at_quadrature(pl, np.asarray(plates[plate])) * dx[:, None]
     return -system.sides[plate] * _plane_wave_sums(x, weighted, np.asarray(kappa, float))
+
+
+class AdjointFields:
+    """The adjoint fields ``z`` (``T^T z = c``) of the probes C at batches of frequencies.
+
+    By a reduced model of each probe's problem, kept between batches
+    (:func:`~skfem_narrowgap.solvers.rom.reduced_sweep` with one
+    :class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel` per probe), when the
+    operator is split and complex symmetric (``T^T = T``) and a batch has
+    :data:`~skfem_narrowgap.coupled.response.ROM_MIN_FREQUENCIES` or more frequencies
+    (``method="auto"``), or always (``"rom"``); else one LU per frequency (``"direct"``).
+    ``tol`` is the reduced model's, relative to each field (the state). ``exp(i omega t)``.
+    """
+
+    def __init__(self, system, C: sp.csr_matrix, *, method: str = "auto",
+                 tol: float = 1e-6) -> None:
+        if method not in METHODS:
+            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+        reducible = system.operator.is_split and system.operator.symmetric
+        if method == "rom" and not reducible:
+            raise ValueError("method='rom' needs a split, complex-symmetric operator (a "
+                             "uniform gap); use method='auto' or 'direct'")
+        self.system, self.method, self.tol = system, method, tol
+        self.reducible = reducible
+        self.C = np.asarray(C.T.todense(), dtype=complex)  # (n, K)
+        self.models = [ReducedModel() for _ in range(self.C.shape[1])]
+
+    def __call__(self, frequency_hz: np.ndarray):
+        """``(f_i, Z_i)`` for every frequency (Hz) of the batch, Z_i (n, K), in order."""
+        f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
+        rom = self.method == "rom" or (self.method == "auto" and self.reducible
+                                       and f.size >= ROM_MIN_FREQUENCIES)
+        if not rom:
+            for fi in f:
+                lu = self.system.factorize(2 * np.pi * float(fi))
+                yield fi, lu.solve(self.C, trans="T")
+            return
+        n, k = self.C.shape
+        step = max(ROM_MIN_FREQUENCIES, STATE_BYTES // (16 * n * k))
+        for a in range(0, f.size, step):  # the states of a block of frequencies at a time
+            om = 2 * np.pi * f[a: a + step]
+            X = np.stack([reduced_sweep(self.system.operator, om, self.C[:, j], tol=self.tol,
+                                        reduced_model=self.models[j]).states
+                          for j in range(k)], axis=2)  # (n_f, n, K)
+            yield from zip(f[a: a + step], X, strict=True)
 
 
 def _diameter(x: np.ndarray) -> float:
@@ -209,15 +264,15 @@ def _under_resolution_message(f_max: float, f_resolved: float, plate: int, c0: f
             "or limit the band")
 
 
-def _weighted_responses(system, fi: float, C, plate: int, field: str, c0: float,
+def _weighted_responses(system, fi: float, Z: np.ndarray, plate: int, field: str, c0: float,
                         diameter: float) -> np.ndarray:
-    """The outputs ``C`` at frequency ``fi`` (Hz) per plane wave of the field, each times the
-    square root of its weight: (K, m)."""
+    """The probes' responses at frequency ``fi`` (Hz) from their adjoint fields Z (n, K),
+    per plane wave of the field, each times the square root of its weight: (K, m)."""
     if field == "normal":
         s, w = np.zeros((2, 1)), np.ones(1)
     else:
         s, w = diffuse_directions(2 * np.pi * fi / c0 * diameter)
-    y = plane_wave_responses(system, fi, 2 * np.pi * fi / c0 * s, C, plate=plate)
+    y = _plane_waves_of_adjoint(system, Z, 2 * np.pi * fi / c0 * s, plate)
     return y * np.sqrt(w)
 
 
@@ -232,6 +287,7 @@ def _padded_responses(rows: list[np.ndarray], n_outputs: int) -> np.ndarray:
 
 def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int = 0,
                       field: str = "diffuse", c0: float | None = None,
+                      method: str = "auto", rom_tol: float = 1e-6,
                       progress: ProgressLike = None):
     """The transfer callable of ``system`` per Pa of acoustic pressure on plate ``plate``'s
     outer face, for :func:`~skfem_narrowgap.launch.spectral_response.random_response`.
@@ -253,6 +309,11 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
     c0 : float, optional
         Speed of sound of the outside air, m/s; default the (first) gap gas's, in vacuum
         :data:`~skfem_narrowgap.physics.gas.PAPER_AIR`'s.
+    method, rom_tol
+        How the probes' adjoint fields are found per batch of frequencies
+        (:class:`AdjointFields`): ``"auto"`` (a reduced model per probe kept between
+        batches where the operator allows it), ``"rom"`` or ``"direct"`` (one LU per
+        frequency); ``rom_tol`` the reduced model's relative tolerance, in (0, 1e-2].
     progress : None, True or callable
         After each frequency, ``progress(i, n, f_hz)``.
 
@@ -271,6 +332,7 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
         diameter = _diameter(x_face)
         f_resolved = _resolved_frequency(dx_face, c0)
         units = _output_units(names)
+        adjoint = AdjointFields(system, C, method=method, tol=rom_tol)
 
         def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
             f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
@@ -279,8 +341,8 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
                               AcousticResolutionWarning, stacklevel=2)
             bar = Progress(progress, "acoustic transfer", total=f.size, unit="Hz")
             rows = []
-            for i, fi in enumerate(f):
-                rows.append(_weighted_responses(system, fi, C, plate, field, c0, diameter))
+            for i, (fi, Z) in enumerate(adjoint(f)):
+                rows.append(_weighted_responses(system, fi, Z, plate, field, c0, diameter))
                 bar(i + 1, f.size, float(fi))
             Y = _padded_responses(rows, C.shape[0])
             out = {n: Y[:, cuts[j]:cuts[j + 1]] for j, n in enumerate(names)}

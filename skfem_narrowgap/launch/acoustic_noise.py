@@ -15,7 +15,7 @@ from ..solvers.threads import solver_threads
 from .acoustic_loads import acoustic_transfer
 from .bands import BandSpectrum
 from .random_result import RandomResponse
-from .vibration import panel_random_response, plate_point_sets
+from .vibration import panel_random_response, plate_point_sets, reduced_tolerances
 
 __all__ = ["acoustic_response"]
 
@@ -27,6 +27,7 @@ def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None
                       velocity: bool = False, acceleration: bool = False,
                       band: tuple[float, float] | None = None, tol: float = 1e-3,
                       points_per_decade: int = 24, max_samples: int = 20000,
+                      method: str = "auto", rom_tol: float | None = None,
                       progress: ProgressLike = None) -> RandomResponse:
     """The random response of ``system`` to the sound pressure levels ``spl`` on the outer
     face of plate ``plate``.
@@ -48,6 +49,13 @@ def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None
         Speed of sound outside, m/s (default the gap gas's).
     tol, points_per_decade, max_samples, progress
         Of the adaptive sampling.
+    method, rom_tol
+        How each batch of frequencies is solved (``method`` of
+        :func:`~skfem_narrowgap.launch.acoustic_loads.acoustic_transfer`: by default a
+        reduced model per output, kept between batches) and the reduced model's tolerance,
+        default ``tol / 1000`` as for
+        :func:`~skfem_narrowgap.launch.vibration.random_vibration`; a gap closure below
+        ``10 rom_tol`` of the plates' motion counts as zero.
 
     Returns
     -------
@@ -58,10 +66,12 @@ def acoustic_response(system, spl: BandSpectrum, *, points, pressure_points=None
     with solver_threads():
         if not isinstance(spl, BandSpectrum):
             raise TypeError(f"spl must be a BandSpectrum, got {type(spl).__name__}")
+        rom_tol, floor = reduced_tolerances(tol, rom_tol)
         sets = plate_point_sets(system, points)
         transfer = acoustic_transfer(system, sets, pressure_points, plate=plate, field=field,
-                                     c0=c0)
+                                     c0=c0, method=method, rom_tol=rom_tol)
         return panel_random_response(system, transfer, spl, sets, gaps=gaps, gap_widths=gap_widths,
                                      velocity=velocity, acceleration=acceleration, band=band,
-                                     tol=tol, points_per_decade=points_per_decade,
+                                     tol=tol, relative_floor=floor,
+                                     points_per_decade=points_per_decade,
                                      max_samples=max_samples, progress=progress)

@@ -218,16 +218,24 @@ def random_vibration(system, asd: AccelerationSpectrum, *, points, pressure_poin
     with solver_threads():
         if not isinstance(asd, AccelerationSpectrum):
             raise TypeError(f"asd must be an AccelerationSpectrum, got {type(asd).__name__}")
-        if rom_tol is None:
-            rom_tol = DEFAULT_ROM_TOL_FACTOR * tol
+        rom_tol, floor = reduced_tolerances(tol, rom_tol)
         sets = plate_point_sets(system, points)
         transfer = base_transfer(system, sets, pressure_points, springs=springs, method=method,
                                  rom_tol=rom_tol)
         return panel_random_response(system, transfer, asd, sets, gaps=gaps, gap_widths=gap_widths,
                                      velocity=velocity, acceleration=acceleration, band=band,
-                                     tol=tol, relative_floor=min(1e-3, max(1e-9, 10 * rom_tol)),
+                                     tol=tol, relative_floor=floor,
                                      points_per_decade=points_per_decade,
                                      max_samples=max_samples, progress=progress)
+
+
+def reduced_tolerances(tol: float, rom_tol: float | None) -> tuple[float, float]:
+    """``rom_tol`` of a random response to the relative accuracy ``tol`` (default
+    ``DEFAULT_ROM_TOL_FACTOR tol``) and the relative floor below which a gap closure counts
+    as zero (``10 rom_tol`` of the plates' motion, in [1e-9, 1e-3])."""
+    if rom_tol is None:
+        rom_tol = DEFAULT_ROM_TOL_FACTOR * tol
+    return rom_tol, min(1e-3, max(1e-9, 10 * rom_tol))
 
 
 def _same_points(sets: list, a: str, b: str) -> bool | None:
