@@ -11,10 +11,10 @@ noisy).
 Then ``acoustic_response`` under the 140 dB example fairing spectrum, a diffuse field on the
 outermost panel (plate 2), 20-2000 Hz, as in the example.
 
-Usage: ``python benchmarks/launch_speed.py [--n 12] [--tol 1e-3]``. Prints the unknowns, the
-LU unit, and for each analysis the wall time, the time in LU units against its goal (<= 100
-LU units for the random vibration, <= 150 for the acoustic response), the frequencies sampled
-and the RMS values.
+Usage: ``python benchmarks/launch_speed.py [--n 12] [--tol 1e-3] [--compare]``. Prints the
+unknowns, the LU unit, and for each analysis the wall time, the time in LU units against its
+goal (<= 100 LU units for the random vibration, <= 150 for the acoustic response), the
+frequencies sampled and the RMS values.
 """
 
 from __future__ import annotations
@@ -64,8 +64,9 @@ def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=12, help="elements per side of each panel")
     ap.add_argument("--tol", type=float, default=1e-3, help="relative accuracy of every RMS")
-    ap.add_argument("--direct", action="store_true",
-                    help="also solve every frequency directly (method='direct', one LU each) "
+    ap.add_argument("--compare", action="store_true",
+                    help="also run each analysis by its other method (the random vibration "
+                         "with one LU per frequency, the acoustic response by reduced models) "
                          "and print the largest relative difference of the RMS values")
     args = ap.parse_args(argv)
     system = wing(args.n)
@@ -73,27 +74,27 @@ def main(argv=None) -> None:
     print(f"stowed wing, 3 panels {args.n} x {args.n} (BFS): {system.n} unknowns; "
           f"LU unit {unit * 1e3:.1f} ms")
     analyses = {
-        f"GEVS random vibration to {args.tol:g}": (GOAL_LU, lambda **kw: random_vibration(
+        f"GEVS random vibration to {args.tol:g}": (GOAL_LU, "direct", lambda **kw: random_vibration(
             system, GEVS_COMPONENT_QUALIFICATION, points=[(0.0, 0.0)], tol=args.tol, **kw)),
         f"140 dB diffuse field on panel 2, 20-2000 Hz, to {args.tol:g}": (
-            GOAL_ACOUSTIC_LU, lambda **kw: acoustic_response(
+            GOAL_ACOUSTIC_LU, "rom", lambda **kw: acoustic_response(
                 system, EXAMPLE_FAIRING_140DB, points=[(0.0, 0.0)], plate=2, tol=args.tol,
                 band=(20.0, 2000.0), **kw)),
     }
     with warnings.catch_warnings():
         warnings.filterwarnings("ignore", message="reduced frequency")
-        for title, (goal, run) in analyses.items():
+        for title, (goal, other, run) in analyses.items():
             t = time.perf_counter()
             r = run()
             seconds = time.perf_counter() - t
             _report(title, r, seconds, unit, goal)
-            if args.direct:
+            if args.compare:
                 t = time.perf_counter()
-                ref = run(method="direct")
+                ref = run(method=other)
                 seconds = time.perf_counter() - t
                 diff = max(float(np.max(np.abs(np.asarray(r.rms[k]) / np.asarray(v) - 1)))
                            for k, v in ref.rms.items())
-                print(f"  direct: {seconds:.1f} s = {seconds / unit:.0f} LU units, "
+                print(f"  method={other!r}: {seconds:.1f} s = {seconds / unit:.0f} LU units, "
                       f"{ref.samples} frequencies; largest relative RMS difference {diff:.1e}")
 
 

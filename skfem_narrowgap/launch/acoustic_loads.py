@@ -46,7 +46,7 @@ import numpy as np
 import scipy.sparse as sp
 
 from .._checks import check_positive
-from ..coupled.response import METHODS, ROM_MIN_FREQUENCIES, probe_outputs
+from ..coupled.response import probe_outputs
 from ..physics.gas import PAPER_AIR
 from ..solvers.progress import Progress, ProgressLike
 from ..solvers.reduced_basis import ReducedModel
@@ -64,6 +64,8 @@ class AcousticResolutionWarning(UserWarning):
 FIELDS = ("diffuse", "normal")
 #: Complex entries of a block of plane-wave values formed at once.
 BLOCK = 1 << 21
+#: How :class:`AdjointFields` solves: one LU per frequency, or reduced models.
+ADJOINT_METHODS = ("direct", "rom")
 #: Bytes of the adjoint fields of a block of frequencies held at once (reduced model).
 STATE_BYTES = 256 * 2**20
 
@@ -164,40 +166,38 @@ def _plane_waves_of_adjoint(system, Z: np.ndarray, kappa: np.ndarray, plate: int
 class AdjointFields:
     """The adjoint fields ``z`` (``T^T z = c``) of the probes C at batches of frequencies.
 
-    By a reduced model of each probe's problem, kept between batches
+    ``method="direct"``: one sparse LU per frequency solves every probe's problem at once.
+    ``"rom"``: a reduced model of each probe's problem, kept between batches
     (:func:`~skfem_narrowgap.solvers.rom.reduced_sweep` with one
-    :class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel` per probe), when the
-    operator is split and complex symmetric (``T^T = T``) and a batch has
-    :data:`~skfem_narrowgap.coupled.response.ROM_MIN_FREQUENCIES` or more frequencies
-    (``method="auto"``), or always (``"rom"``); else one LU per frequency (``"direct"``).
-    ``tol`` is the reduced model's, relative to each field (the state). ``exp(i omega t)``.
+    :class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel` per probe; the operator
+    must be split and complex symmetric, ``T^T = T``), ``tol`` relative to each field. A
+    reduced model costs about what the random vibration's does per probe (the stowed wing
+    12 x 12, 1 200 frequencies: 29 s against 110 s by LUs), so it pays for one or two probes
+    on large meshes; with three, the LUs were faster (the 12 x 12 wing's diffuse field: 84 s
+    against 68 s, two thirds of either in the plane-wave sums). ``exp(i omega t)``.
     """
 
-    def __init__(self, system, C: sp.csr_matrix, *, method: str = "auto",
+    def __init__(self, system, C: sp.csr_matrix, *, method: str = "direct",
                  tol: float = 1e-6) -> None:
-        if method not in METHODS:
-            raise ValueError(f"method must be one of {METHODS}, got {method!r}")
-        reducible = system.operator.is_split and system.operator.symmetric
-        if method == "rom" and not reducible:
+        if method not in ADJOINT_METHODS:
+            raise ValueError(f"method must be one of {ADJOINT_METHODS}, got {method!r}")
+        if method == "rom" and not (system.operator.is_split and system.operator.symmetric):
             raise ValueError("method='rom' needs a split, complex-symmetric operator (a "
-                             "uniform gap); use method='auto' or 'direct'")
+                             "uniform gap); use method='direct'")
         self.system, self.method, self.tol = system, method, tol
-        self.reducible = reducible
         self.C = np.asarray(C.T.todense(), dtype=complex)  # (n, K)
         self.models = [ReducedModel() for _ in range(self.C.shape[1])]
 
     def __call__(self, frequency_hz: np.ndarray):
         """``(f_i, Z_i)`` for every frequency (Hz) of the batch, Z_i (n, K), in order."""
         f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
-        rom = self.method == "rom" or (self.method == "auto" and self.reducible
-                                       and f.size >= ROM_MIN_FREQUENCIES)
-        if not rom:
+        if self.method == "direct":
             for fi in f:
                 lu = self.system.factorize(2 * np.pi * float(fi))
                 yield fi, lu.solve(self.C, trans="T")
             return
         n, k = self.C.shape
-        step = max(ROM_MIN_FREQUENCIES, STATE_BYTES // (16 * n * k))
+        step = max(8, STATE_BYTES // (16 * n * k))
         for a in range(0, f.size, step):  # the states of a block of frequencies at a time
             om = 2 * np.pi * f[a: a + step]
             X = np.stack([reduced_sweep(self.system.operator, om, self.C[:, j], tol=self.tol,
@@ -287,7 +287,7 @@ def _padded_responses(rows: list[np.ndarray], n_outputs: int) -> np.ndarray:
 
 def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int = 0,
                       field: str = "diffuse", c0: float | None = None,
-                      method: str = "auto", rom_tol: float = 1e-6,
+                      method: str = "direct", rom_tol: float = 1e-6,
                       progress: ProgressLike = None):
     """The transfer callable of ``system`` per Pa of acoustic pressure on plate ``plate``'s
     outer face, for :func:`~skfem_narrowgap.launch.spectral_response.random_response`.
@@ -311,9 +311,9 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
         :data:`~skfem_narrowgap.physics.gas.PAPER_AIR`'s.
     method, rom_tol
         How the probes' adjoint fields are found per batch of frequencies
-        (:class:`AdjointFields`): ``"auto"`` (a reduced model per probe kept between
-        batches where the operator allows it), ``"rom"`` or ``"direct"`` (one LU per
-        frequency); ``rom_tol`` the reduced model's relative tolerance, in (0, 1e-2].
+        (:class:`AdjointFields`): ``"direct"`` (one LU per frequency) or ``"rom"`` (a
+        reduced model per probe kept between batches: for one or two probes on large
+        meshes); ``rom_tol`` the reduced model's relative tolerance, in (0, 1e-2].
     progress : None, True or callable
         After each frequency, ``progress(i, n, f_hz)``.
 

@@ -37,16 +37,16 @@ def stack():
 
 @pytest.mark.parametrize("field", ["diffuse", "normal"])
 def test_reduced_models_against_one_lu_per_frequency(stack, field):
-    """Every RMS (the plates, the gap closures, the gap pressure) by the default reduced
-    models agrees with the direct solves to tol / 10."""
+    """Every RMS (the plates, the gap closures, the gap pressure) by the reduced models
+    (default rom_tol, tol / 1000) agrees with the direct solves to tol / 10."""
     tol = 1e-2
     spl = BandSpectrum([50.0, 100.0, 200.0, 400.0], [125.0, 130.0, 130.0, 125.0])
     kwargs = dict(points=[(0.1, 0.05)], pressure_points=[None, [(0.0, 0.0)]], plate=1,
                   field=field, tol=tol)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        rom = acoustic_response(stack, spl, **kwargs)
-        direct = acoustic_response(stack, spl, method="direct", **kwargs)
+        rom = acoustic_response(stack, spl, method="rom", **kwargs)
+        direct = acoustic_response(stack, spl, **kwargs)
     assert rom.rms.keys() == direct.rms.keys() and rom.samples == direct.samples
     for name, value in direct.rms.items():
         np.testing.assert_allclose(rom.rms[name], value, rtol=tol / 10, err_msg=name)
@@ -60,7 +60,7 @@ def test_adjoint_fields_solve_the_transposed_problem(stack):
     rng = np.random.default_rng(1)
     C = sp.csr_matrix(rng.standard_normal((2, stack.n)))
     f = np.linspace(40.0, 400.0, 12)
-    fields = AdjointFields(stack, C, tol=1e-8)
+    fields = AdjointFields(stack, C, method="rom", tol=1e-8)
     for fi, Z in fields(f):
         T = stack.operator.matrix(2 * np.pi * fi)
         res = np.linalg.norm(T.T @ Z - C.T.toarray(), axis=0)
