@@ -85,21 +85,23 @@ def diffuse_directions(kr_max: float) -> tuple[np.ndarray, np.ndarray]:
     -----
     ``n_phi = kr_max + 8 kr_max^(1/3) + 12`` trapezoid points in phi (their error is of the
     order of the Bessel function :math:`J_{n_\\phi}(kr)`, negligible once the order exceeds
-    the argument by that margin) and ``n_mu = kr_max / 2 + 2 kr_max^(1/3) + 8`` Gauss points
-    in ``cos(theta)`` on [0, 1], where the integrand :math:`J_0(kr\\sqrt{1-\\mu^2})` is an
-    entire function of mu.
+    the argument by that margin), rounded up to an even number: the second half of the
+    directions are the opposites of the first, in the same order. ``n_mu = kr_max / 2 + 2
+    kr_max^(1/3) + 8`` Gauss points in ``cos(theta)`` on [0, 1], where the integrand
+    :math:`J_0(kr\\sqrt{1-\\mu^2})` is an entire function of mu.
     """
     kr = float(kr_max)
     if not np.isfinite(kr) or kr < 0:
         raise ValueError(f"kr_max must be a finite number >= 0, got {kr_max!r}")
-    n_phi = int(np.ceil(kr + 8 * kr ** (1 / 3) + 12))
+    n_phi = 2 * int(np.ceil((kr + 8 * kr ** (1 / 3) + 12) / 2))  # even: opposite pairs
     n_mu = int(np.ceil(kr / 2 + 2 * kr ** (1 / 3) + 8))
     x, w = np.polynomial.legendre.leggauss(n_mu)
     mu, wmu = 0.5 * (x + 1), 0.5 * w  # on [0, 1], weights summing to 1
-    phi = 2 * np.pi * np.arange(n_phi) / n_phi
+    phi = 2 * np.pi * np.arange(n_phi // 2) / n_phi  # the other half: phi + pi
     sin_t = np.sqrt(1 - mu**2)
     s = np.stack([np.outer(sin_t, np.cos(phi)).ravel(), np.outer(sin_t, np.sin(phi)).ravel()])
-    return s, np.repeat(wmu, n_phi) / n_phi
+    weights = np.repeat(wmu, n_phi // 2) / n_phi
+    return np.hstack([s, -s]), np.concatenate([weights, weights])
 
 
 def face_quadrature(plate) -> tuple[np.ndarray, np.ndarray]:
@@ -115,7 +117,23 @@ def _at_quadrature(plate, U: np.ndarray) -> np.ndarray:
 
 
 def _plane_wave_sums(x: np.ndarray, weighted: np.ndarray, kappa: np.ndarray) -> np.ndarray:
-    """``sum_qp weighted[qp, K] exp(-i kappa . x_qp)`` for every wave vector: (K, m)."""
+    """``sum_qp weighted[qp, K] exp(-i kappa . x_qp)`` for every wave vector: (K, m).
+
+    When the second half of the wave vectors are the opposites of the first (as
+    :func:`diffuse_directions` gives them), their sums come from the same exponentials,
+    ``sum W exp(+i kappa . x) = conj(sum conj(W) exp(-i kappa . x))``: half the
+    exponentials, which are most of an acoustic response's time."""
+    m = kappa.shape[1]
+    half = m // 2
+    if m % 2 == 0 and m > 0 and np.array_equal(kappa[:, half:], -kappa[:, :half]):
+        both = _exponential_sums(x, np.hstack([weighted, np.conj(weighted)]), kappa[:, :half])
+        k = weighted.shape[1]
+        return np.hstack([both[:k], np.conj(both[k:])])
+    return _exponential_sums(x, weighted, kappa)
+
+
+def _exponential_sums(x: np.ndarray, weighted: np.ndarray, kappa: np.ndarray) -> np.ndarray:
+    """``weighted^T exp(-i x^T kappa)`` in blocks of :data:`BLOCK` exponentials: (K, m)."""
     out = np.empty((weighted.shape[1], kappa.shape[1]), dtype=complex)
     step = max(1, BLOCK // max(1, x.shape[1]))
     for a in range(0, kappa.shape[1], step):

@@ -68,3 +68,23 @@ def test_adjoint_fields_solve_the_transposed_problem(stack):
         assert np.all(res <= 1e-6 * scale)
     with pytest.raises(ValueError, match="method must be one of"):
         AdjointFields(stack, C, method="fast")
+
+
+def test_opposite_plane_waves_from_half_the_exponentials():
+    """The sums over paired directions (the second half the opposites of the first, as
+    diffuse_directions gives them) equal the sums formed wave by wave; the directions come
+    in such pairs."""
+    from skfem_narrowgap.launch.acoustic_loads import _plane_wave_sums, diffuse_directions
+
+    rng = np.random.default_rng(2)
+    s, w = diffuse_directions(7.3)
+    half = s.shape[1] // 2
+    assert np.array_equal(s[:, half:], -s[:, :half]) and np.array_equal(w[half:], w[:half])
+    x = rng.uniform(-0.5, 0.5, (2, 50))
+    W = rng.standard_normal((50, 3)) + 1j * rng.standard_normal((50, 3))
+    kappa = 14.0 * s
+    one_by_one = np.array([W.T @ np.exp(-1j * (x.T @ kappa[:, q])) for q in range(s.shape[1])]).T
+    np.testing.assert_allclose(_plane_wave_sums(x, W, kappa), one_by_one, rtol=1e-12, atol=1e-12)
+    odd = kappa[:, :-1]  # no pairing: wave by wave
+    np.testing.assert_allclose(_plane_wave_sums(x, W, odd), one_by_one[:, :-1], rtol=1e-12,
+                               atol=1e-12)
