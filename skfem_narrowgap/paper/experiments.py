@@ -75,7 +75,7 @@ def rotating_panel(
             return rotating_panel_moment(omega, h0, e.lx, e.ly, gas, model)
     else:
         load = gap_load_factory(h0, model)
-    return RigidPanel(e.inertia, e.stiffness, load)
+    return RigidPanel(e.inertia, e.stiffness, load, motion="rotation")
 
 
 def _row(h0: float, r: RigidPanelResponse, f_inviscid_hz: float, gas: Gas,

@@ -17,8 +17,10 @@ from __future__ import annotations
 import contextlib
 import json
 import os
+import re
 import shutil
 import signal
+import socket
 import tempfile
 import threading
 from collections.abc import Callable
@@ -27,7 +29,7 @@ from pathlib import Path
 from .. import __version__
 
 __all__ = ["OutputDirectoryError", "MANIFEST", "DATA_FILES", "target_path", "previous_outputs",
-           "make_tmp", "manifest_text", "install"]
+           "make_tmp", "remove_stale_tmp", "manifest_text", "install"]
 
 #: The manifest a reproduction writes into its directory: the names of the files it wrote.
 MANIFEST = "narrowgap-manifest.json"
@@ -111,17 +113,58 @@ def previous_outputs(d: Path, overwrite: bool) -> set[str]:
 def make_tmp(target: Path) -> Path:
     """The temporary directory of a run: beside ``target`` (on the same filesystem, so that
     the final moves are renames); inside an existing ``target`` when beside it is another
-    filesystem (``target`` a mount point) or cannot be written."""
+    filesystem (``target`` a mount point) or cannot be written.
+
+    Its name carries this host and process (``.<target>.tmp-<host>-<pid>-<random>``): the
+    temporary directories of runs on this host whose process is gone (killed with SIGKILL,
+    which no clean-up survives) are removed first (:func:`remove_stale_tmp`)."""
+    remove_stale_tmp(target)
+    tag = f"{_host()}-{os.getpid()}-"
     try:
-        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-", dir=target.parent))
+        tmp = Path(tempfile.mkdtemp(prefix=f".{target.name}.tmp-{tag}", dir=target.parent))
     except OSError:
         if not target.is_dir():
             raise
-        return Path(tempfile.mkdtemp(prefix=_TMP_INSIDE, dir=target))
+        return Path(tempfile.mkdtemp(prefix=_TMP_INSIDE + tag, dir=target))
     if target.is_dir() and tmp.stat().st_dev != target.stat().st_dev:
         tmp.rmdir()
-        return Path(tempfile.mkdtemp(prefix=_TMP_INSIDE, dir=target))
+        return Path(tempfile.mkdtemp(prefix=_TMP_INSIDE + tag, dir=target))
     return tmp
+
+
+def _host() -> str:
+    """This host's name as it goes into a temporary directory's name (letters, digits, _)."""
+    return re.sub(r"[^A-Za-z0-9_]", "_", socket.gethostname()) or "host"
+
+
+def _alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except PermissionError:  # another user's process
+        return True
+    return True
+
+
+def remove_stale_tmp(target: Path) -> list[Path]:
+    """Remove the temporary directories of earlier runs into ``target`` (beside it and inside
+    it) that were made on this host by a process no longer running; those of other hosts
+    and of running processes are left alone. Returns the directories removed."""
+    pattern = re.compile(rf"-?{re.escape(_host())}-(\d+)-")
+    places = [(target.parent, f".{target.name}.tmp-"), (target, _TMP_INSIDE)]
+    removed = []
+    for folder, prefix in places:
+        if not folder.is_dir():
+            continue
+        for entry in folder.iterdir():
+            if not (entry.name.startswith(prefix) and entry.is_dir()):
+                continue
+            m = pattern.match(entry.name[len(prefix) - 1:])
+            if m and not _alive(int(m.group(1))):
+                shutil.rmtree(entry, ignore_errors=True)
+                removed.append(entry)
+    return removed
 
 
 def manifest_text(files) -> str:

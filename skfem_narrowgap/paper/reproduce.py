@@ -22,11 +22,13 @@ import os
 import shutil
 import sys
 import time
+import warnings
 from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
 
+from .._checks import ModelValidityWarning
 from .figures import write_figures
 from .output_directory import (
     DATA_FILES,
@@ -124,7 +126,11 @@ def run(out: str | os.PathLike = "reproduction",
     tmp = make_tmp(target)
     try:
         t0 = time.perf_counter()
-        results = compute(n_sweep, stages, workers)
+        with warnings.catch_warnings():
+            # the report lists the gaps outside the model's validity, each once (the rows'
+            # validity_warnings): the paper's own 50-60 mm gaps exceed the narrowness 0.1
+            warnings.simplefilter("ignore", ModelValidityWarning)
+            results = compute(n_sweep, stages, workers)
         stages.start(len(STAGES) - 1)
         figures = write_figures(tmp, results, stages.say)
         results["meta"]["run_time_s"] = time.perf_counter() - t0

@@ -220,3 +220,13 @@ def test_gap_sweep_studies_and_bad_kind():
         gap_sweep("x", [3e-3])
     with pytest.raises(ValueError, match="kind must be 'translating' or 'rotating', got 'x'"):
         ExperimentPanel()({"kind": "x", "h0_m": 3e-3})
+
+
+def test_the_rigs_name_their_motion():
+    """The translating rig reports an added mass (kg), the rotating one an added inertia
+    (kg m^2)."""
+    from skfem_narrowgap.paper.experiments import rotating_panel, translating_panel
+
+    assert translating_panel(10e-3).motion == "translation"
+    assert rotating_panel(10e-3).motion == "rotation"
+    assert "added inertia" in repr(rotating_panel(10e-3).response())
