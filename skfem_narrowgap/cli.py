@@ -13,6 +13,7 @@ from __future__ import annotations
 import argparse
 import math
 import os
+import re
 import sys
 import tempfile
 import warnings
@@ -35,10 +36,18 @@ DEFAULT_TEMPERATURE_K = 288.15
 _POSITIVE_OPTIONS = (
     ("--frequency", "frequency", "Hz", "the frequency f"),
     ("--gap-mm", "gap_mm", "mm", "the mean gap width h0"),
-    ("--half-length", "half_length", "m", "the smallest panel half-length l_x"),
+    ("--half-length-mm", "half_length_mm", "mm", "the smallest panel half-length l_x"),
     ("--pressure", "pressure", "Pa", "the ambient pressure p0"),
     ("--temperature", "temperature", "K", "the absolute temperature T0"),
 )
+
+
+def _as_options(message: str) -> str:
+    """A library message in the command line's words: ``rarefaction='transition'`` (a
+    Python argument) as ``--rarefaction transition``, ``model='reynolds'`` as the model's
+    name (``narrowgap parameters`` prints every model)."""
+    message = re.sub(r"rarefaction='(\w+)'", r"--rarefaction \1", message)
+    return re.sub(r"model='(\w+)'", r"the \1 model", message)
 
 
 class UsageError(ValueError):
@@ -111,9 +120,9 @@ def _parameters(args: argparse.Namespace) -> int:
     _check_positive_options(args)
     gas, gas_line = _gas(args)
     omega = 2 * math.pi * args.frequency
-    h0 = args.gap_mm * 1e-3
-    p = dimensionless_parameters(omega, h0, args.half_length, None, gas)
-    print(f"f = {args.frequency:g} Hz, h0 = {args.gap_mm:g} mm, l_x = {args.half_length:g} m")
+    h0, lx = args.gap_mm * 1e-3, args.half_length_mm * 1e-3
+    p = dimensionless_parameters(omega, h0, lx, None, gas)
+    print(f"f = {args.frequency:g} Hz, h0 = {args.gap_mm:g} mm, l_x = {args.half_length_mm:g} mm")
     print(gas_line)
     print(f"shear wave number s = {p.s:.6g}")
     print(f"reduced frequency k = {p.k:.6g}")
@@ -128,9 +137,8 @@ def _parameters(args: argparse.Namespace) -> int:
             continue
         b, n = gap_coefficients(omega, h0, gas, model, rarefaction=rarefaction, warn=False)
         print(f"{model:>13}: B = {b:.6g}, n = {n:.6g}")
-    for m in check_validity(omega, h0, args.half_length, gas, warn=False,
-                            rarefaction=rarefaction):
-        print(f"warning: {m}")
+    for m in check_validity(omega, h0, lx, gas, warn=False, rarefaction=rarefaction):
+        print(f"warning: {_as_options(m)}")
     return 0
 
 
@@ -277,8 +285,8 @@ def _add_parameters_command(sub) -> None:
                     f"missing one at {DEFAULT_PRESSURE_PA:g} Pa or {DEFAULT_TEMPERATURE_K:g} K.")
     par.add_argument("--frequency", type=float, required=True, help="frequency f > 0, Hz")
     par.add_argument("--gap-mm", type=float, required=True, help="mean gap width h0 > 0, mm")
-    par.add_argument("--half-length", type=float, default=0.5,
-                     help="smallest panel half-length l_x > 0, m (default 0.5)")
+    par.add_argument("--half-length-mm", type=float, default=500.0,
+                     help="smallest panel half-length l_x > 0, mm (default 500)")
     par.add_argument("--pressure", type=float, default=None,
                      help=f"ambient pressure p0 > 0, Pa (dry air; default: the paper's air, "
                           f"or {DEFAULT_PRESSURE_PA:g} Pa with --temperature)")
@@ -330,7 +338,7 @@ def _build_parser() -> _Parser:
                     "panels during launch') for scikit-fem. SI units, exp(i omega t).",
         epilog="examples:\n"
                "  narrowgap reproduce --out reproduction   # the paper's tables and figures\n"
-               "  narrowgap parameters --frequency 5 --gap-mm 3 --half-length 0.49\n"
+               "  narrowgap parameters --frequency 5 --gap-mm 3 --half-length-mm 490\n"
                "  narrowgap parameters --frequency 20 --gap-mm 10 --pressure 1000\n"
                "  narrowgap study panel.toml --workers 2   # a parameter study from a file\n"
                "For your own panels, use the Python API (see README.md and the user guide).",

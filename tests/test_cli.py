@@ -97,10 +97,10 @@ def test_bad_gas_options_are_refused(capsys, args, needles):
     ("--gap-mm", "0", "mm"),
     ("--frequency", "nan", "Hz"),
     ("--frequency", "-5", "Hz"),
-    ("--half-length", "inf", "m"),
+    ("--half-length-mm", "inf", "mm"),
 ])
 def test_bad_numbers_name_the_option_and_its_unit(capsys, option, value, unit):
-    args = {"--frequency": "5", "--gap-mm": "3", "--half-length": "0.5"}
+    args = {"--frequency": "5", "--gap-mm": "3", "--half-length-mm": "500"}
     args[option] = value
     argv = ["parameters"] + [x for kv in args.items() for x in kv]
     assert main(argv) == 2

@@ -26,3 +26,24 @@ def test_parameters_command_transition_is_reynolds_only(capsys):
     out = capsys.readouterr().out
     assert "viscothermal: (the transition model applies to the Reynolds model only)" in out
     assert re.search(r"reynolds: B = \S+", out)
+
+
+def test_parameters_warnings_speak_in_options(capsys):
+    """The library's advice (``rarefaction='transition'``, ``model='reynolds'``) comes in
+    the command line's words."""
+    assert main(["parameters", "--frequency", "5", "--gap-mm", "0.01", "--pressure",
+                 "1000"]) == 0
+    out = capsys.readouterr().out
+    warning = next(line for line in out.splitlines() if line.startswith("warning: Knudsen"))
+    assert "--rarefaction transition with the reynolds model" in warning
+    assert "rarefaction='" not in out and "model='" not in out
+
+
+def test_half_length_is_in_millimetres_like_the_gap(capsys):
+    """--half-length-mm, as --gap-mm: 3 mm over 490 mm is a narrowness of 3 / 490."""
+    assert main(["parameters", "--frequency", "5", "--gap-mm", "3",
+                 "--half-length-mm", "490"]) == 0
+    out = capsys.readouterr().out
+    assert "l_x = 490 mm" in out
+    g = float(re.search(r"narrowness\s+g = (\S+)", out).group(1))
+    assert abs(g - 3 / 490) < 1e-6 * g
