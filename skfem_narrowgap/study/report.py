@@ -10,16 +10,20 @@
   point failed;
 * ``first_mode_vs_<parameter>.png`` (matplotlib, the ``figures`` extra): for modes the
   first mode's frequency and damping ratio against each swept parameter, one line per
-  combination of the others (parameters that vary together, as in a zipped list, give one
-  line); for a rigid panel the eigenfrequency and its damping ratio; for a harmonic
-  response ``response.png``, ``|w|`` per unit load at the first plate point against the
-  frequency, one line per point.
+  combination of the others; for a rigid panel the eigenfrequency and its damping ratio.
+  Points that are not a grid of the swept values (``grid = "zip"``, a list of points) give
+  one plot, the points joined in their order: against the first swept parameter when it
+  is monotonic over the points, else against the point index (``first_mode_vs_point.png``);
+  the axis label says which. Parameters in m, Pa, Hz or s are labelled with an SI prefix
+  (``h0 (mm)``, ticks ``2 2.5 3``). For a harmonic response ``response.png``, ``|w|`` per
+  unit load at the first plate point against the frequency, one line per point.
 
 SI units; damping ratios as fractions in the table and in percent in the report.
 """
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 from ..tables import format_value
@@ -27,7 +31,8 @@ from .result import StudyResult
 from .table import StudyTable
 
 __all__ = ["write_outputs", "write_report", "write_plots", "describe_task", "parameter_label",
-           "FIRST_ROW_COLUMNS", "RESULT_COLUMNS"]
+           "axis_label",
+           "axis_label", "FIRST_ROW_COLUMNS", "RESULT_COLUMNS"]
 
 #: Per task kind: the table's columns of the first mode (frequency, damping ratio), the
 #: rows that hold it, and their titles.
@@ -255,17 +260,91 @@ def _response_plot(plt, result: StudyResult, directory: Path) -> list[Path]:
     return [path]
 
 
+#: SI prefixes of the axis labels (power of ten -> prefix).
+SI_PREFIXES = {-9: "n", -6: "μ", -3: "m", 0: "", 3: "k", 6: "M", 9: "G"}
+#: Units an axis label takes an SI prefix for (``h0 (mm)``, ``pressure (kPa)``).
+PREFIXED_UNITS = ("m", "Pa", "Hz", "s")
+
+
+def axis_label(name: str, values=()) -> tuple[str, float]:
+    """The axis label of parameter ``name`` and the factor its values are divided by for the
+    tick labels: ``h0_m`` over 2-4 mm -> ``("h0 (mm)", 1e-3)``, ``pressure_pa`` up to 101325
+    Pa -> ``("pressure (kPa)", 1e3)``, ``temperature_k`` -> ``("temperature (K)", 1.0)``;
+    a name without a unit suffix is its own label (factor 1). The prefix is the one that
+    brings the largest ``|value|`` into [1, 1000) (m, Pa, Hz and s only)."""
+    for suffix, unit in UNIT_SUFFIXES:
+        if name.endswith(suffix) and len(name) > len(suffix):
+            scale = 1.0
+            big = max((abs(v) for v in values if _numeric([v]) and v != 0), default=0.0)
+            if unit in PREFIXED_UNITS and big > 0:
+                power = min(9, max(-9, 3 * math.floor(math.log10(big) / 3)))
+                scale = 10.0 ** power
+                unit = SI_PREFIXES[power] + unit
+            return f"{name[:-len(suffix)]} ({unit})", scale
+    return name, 1.0
+
+
+def _is_grid(result: StudyResult, swept: list[str]) -> bool:
+    """Whether the points are every combination of the swept parameters' values (a grid),
+    not values that vary together (a zipped list, a list of points)."""
+    points = result.study.points
+    combos = {tuple(repr(p.get(n)) for n in swept) for p in points}
+    count = 1
+    for n in swept:
+        count *= len({repr(p.get(n)) for p in points})
+    return len(combos) == count
+
+
+def _monotonic(values: list) -> bool:
+    """Numbers that strictly increase or strictly decrease."""
+    if not _numeric(values) or len(values) < 2:
+        return False
+    steps = [b - a for a, b in zip(values[:-1], values[1:], strict=True)]
+    return all(d > 0 for d in steps) or all(d < 0 for d in steps)
+
+
+def _set_number_axis(ax, label: str, scale: float, log: bool) -> None:
+    """A numeric x axis: the label, tick labels of the values divided by ``scale`` (short:
+    ``2.25`` for 2.25 mm), at most 7 ticks on a linear axis."""
+    from matplotlib.ticker import FuncFormatter, MaxNLocator, NullFormatter
+
+    if log:
+        ax.set_xscale("log")
+        ax.xaxis.set_minor_formatter(NullFormatter())
+    else:
+        ax.xaxis.set_major_locator(MaxNLocator(nbins=6))
+    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v / scale:.4g}"))
+    ax.set_xlabel(label)
+
+
+def _label_axes(ylabels: dict, xlabel: str, scale: float, values, categories) -> None:
+    """Label and grid the axes (``{ax: y label}``): a number axis over ``values`` (ticks
+    divided by ``scale``, logarithmic beyond a ratio of 20), else the ``categories`` at
+    0, 1, ..., else integer ticks (the point index)."""
+    from matplotlib.ticker import MaxNLocator
+
+    for ax, ylabel in ylabels.items():
+        ax.set_ylabel(ylabel)
+        ax.grid(True, which="both", lw=0.3)
+        if values is not None:
+            _set_number_axis(ax, xlabel, scale,
+                             min(values) > 0 and max(values) / min(values) > 20)
+        elif categories is not None:
+            ax.set_xlabel(xlabel)
+            ax.set_xticks(range(len(categories)), [str(c) for c in categories])
+        else:
+            ax.xaxis.set_major_locator(MaxNLocator(nbins=8, integer=True))
+            ax.set_xlabel(xlabel)
+
+
 def _first_mode_plot(plt, result: StudyResult, first, x: str, directory: Path) -> Path:
     """The first mode's frequency and damping against the swept parameter ``x``, one line per
-    combination of the other parameters."""
+    combination of the other parameters (a grid)."""
     fcol, xcol, _, ftitle, xtitle = FIRST_ROW_COLUMNS[_kind(result)]
     others = [p for p in result.study.parameter_names if p != x]
     groups: dict[tuple, list[int]] = {}
     for j, row in enumerate(first.rows()):
         groups.setdefault(tuple(row[p] for p in others), []).append(j)
-    if len(groups) > 1 and all(len(g) == 1 for g in groups.values()):
-        others = []  # the parameters vary together (a zipped list): one line
-        groups = {(): list(range(len(first)))}
     xs_all = [p[x] for p in result.study.points]
     numeric = _numeric(xs_all)
     cats = list(dict.fromkeys(xs_all))
@@ -279,18 +358,44 @@ def _first_mode_plot(plt, result: StudyResult, first, x: str, directory: Path) -
         a1.plot([xs[k] for k in order], [fv[idx[k]] for k in order], "o-", ms=4, label=label)
         a2.plot([xs[k] for k in order], [100 * xv[idx[k]] for k in order], "o-", ms=4,
                 label=label)
-    for ax, title in ((a1, ftitle), (a2, xtitle)):
-        ax.set_xlabel(x)
-        ax.set_ylabel(title)
-        ax.grid(True, which="both", lw=0.3)
-        if numeric and min(xs_all) > 0 and max(xs_all) / min(xs_all) > 20:
-            ax.set_xscale("log")
-        if not numeric:
-            ax.set_xticks(range(len(cats)), [str(c) for c in cats])
+    text, scale = axis_label(x, xs_all)
+    _label_axes({a1: ftitle, a2: xtitle}, text, scale, xs_all if numeric else None,
+                None if numeric else cats)
+    for ax in (a1, a2):
         if len(groups) > 1 and len(groups) <= 12:
             ax.legend(fontsize=8)
     fig.suptitle(f"{result.study.name}: first mode against {x}")
     path = directory / f"first_mode_vs_{x}.png"
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def _points_plot(plt, result: StudyResult, first, swept: list[str], directory: Path) -> Path:
+    """Points that are not a grid (a zipped list): the first mode's frequency and damping
+    joined in the points' order, against the first swept parameter when it is monotonic
+    over the points (``first_mode_vs_<parameter>.png``), else against the point index
+    (``first_mode_vs_point.png``); the axis label names the parameters that vary with it."""
+    fcol, xcol, _, ftitle, xtitle = FIRST_ROW_COLUMNS[_kind(result)]
+    x0 = swept[0]
+    xs_all = [p[x0] for p in result.study.points]
+    along = _monotonic(xs_all)
+    rows = sorted(first.rows(), key=lambda r: r["point"])
+    xs = [r[x0] if along else r["point"] for r in rows]
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(11, 4.2), constrained_layout=True)
+    a1.plot(xs, [r[fcol] for r in rows], "o-", ms=4)
+    a2.plot(xs, [100 * r[xcol] for r in rows], "o-", ms=4)
+    if along:
+        text, scale = axis_label(x0, xs_all)
+        with_it = ", ".join(swept[1:])
+        text += f"; {with_it} {'vary' if len(swept) > 2 else 'varies'} with it, point by point"
+    else:
+        text, scale = f"point, in order ({', '.join(swept)} vary together)", 1.0
+    _label_axes({a1: ftitle, a2: xtitle}, text, scale, xs_all if along else None, None)
+    name = x0 if along else "point"
+    fig.suptitle(f"{result.study.name}: first mode against {x0}" if along else
+                 f"{result.study.name}: first mode at each point ({x0} not monotonic)")
+    path = directory / f"first_mode_vs_{name}.png"
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
@@ -318,7 +423,10 @@ def write_plots(result: StudyResult, directory: Path) -> list[Path]:
     first = _select(result.table, status="done", **where)
     if not len(first):
         return []
-    return [_first_mode_plot(plt, result, first, x, directory) for x in _swept(result)]
+    swept = _swept(result)
+    if len(swept) > 1 and not _is_grid(result, swept):
+        return [_points_plot(plt, result, first, swept, directory)]
+    return [_first_mode_plot(plt, result, first, x, directory) for x in swept]
 
 
 def _no_plot_note(result: StudyResult) -> str:

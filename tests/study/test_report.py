@@ -76,3 +76,77 @@ def test_plot_legends_carry_units(tmp_path, monkeypatch):
                              RigidResponse()))
     write_outputs(result, tmp_path)
     assert "h0 = 0.003 m" in labels and "model = inviscid" in labels
+
+
+def _drawn(monkeypatch):
+    """Spy on Axes.plot and pyplot.close: the lines drawn (x, y) and the figures written."""
+    import matplotlib.axes
+    import matplotlib.pyplot
+
+    lines, figures = [], []
+    plot = matplotlib.axes.Axes.plot
+
+    def spy(self, *args, **kwargs):
+        lines.append((list(args[0]), list(args[1])))
+        return plot(self, *args, **kwargs)
+
+    monkeypatch.setattr(matplotlib.axes.Axes, "plot", spy)
+    monkeypatch.setattr(matplotlib.pyplot, "close", figures.append)
+    return lines, figures
+
+
+def test_a_zipped_study_joins_its_points_in_order(tmp_path, monkeypatch):
+    """grid = "zip": one line through the points in their order, no zigzag joining points
+    that are neighbours only once sorted by another parameter; against the first swept key
+    when it is monotonic, else against the point index, and the axis says so."""
+    from skfem_narrowgap.study import zipped
+
+    lines, figures = _drawn(monkeypatch)
+    h0 = [3e-3, 5e-3, 4e-3, 6e-3]  # not monotonic: against the point index
+    result = run_study(Study(build_rigid, zipped(h0_m=h0, model=["viscothermal", "inviscid",
+                                                                 "viscothermal", "inviscid"]),
+                             RigidResponse()))
+    files = write_outputs(result, tmp_path / "index")
+    f = [row["f_eig_hz"] for row in result.table.rows()]
+    assert [p.name for p in files["plots"]] == ["first_mode_vs_point.png"]
+    assert lines[0] == ([0, 1, 2, 3], f)
+    label = figures[0].axes[0].get_xlabel()
+    assert "point" in label and "h0_m, model vary together" in label
+
+    lines.clear()
+    figures.clear()
+    result = run_study(Study(build_rigid, zipped(h0_m=[3e-3, 4e-3, 5e-3],
+                                                 model=["inviscid", "viscothermal",
+                                                        "inviscid"]), RigidResponse()))
+    files = write_outputs(result, tmp_path / "along")
+    assert [p.name for p in files["plots"]] == ["first_mode_vs_h0_m.png"]
+    assert lines[0] == ([3e-3, 4e-3, 5e-3], [row["f_eig_hz"] for row in result.table.rows()])
+    assert figures[0].axes[0].get_xlabel() == "h0 (mm); model varies with it, point by point"
+
+
+def test_tick_labels_of_metres_do_not_overlap(tmp_path, monkeypatch):
+    """h0 in metres over 2-4 mm: short tick labels in mm that do not run into each other."""
+    import numpy as np
+
+    _, figures = _drawn(monkeypatch)
+    result = run_study(Study(build_rigid, grid(h0_m=list(np.linspace(2e-3, 4e-3, 9))),
+                             RigidResponse()))
+    write_outputs(result, tmp_path)
+    fig = figures[0]
+    fig.canvas.draw()
+    renderer = fig.canvas.get_renderer()
+    for ax in fig.axes:
+        ticks = [t for t in ax.get_xticklabels() if t.get_text()]
+        boxes = sorted((t.get_window_extent(renderer) for t in ticks), key=lambda b: b.x0)
+        assert len(ticks) >= 3
+        assert all(a.x1 < b.x0 for a, b in zip(boxes[:-1], boxes[1:], strict=False))
+        assert ax.get_xlabel() == "h0 (mm)" and all(len(t.get_text()) <= 4 for t in ticks)
+
+
+def test_axis_labels_with_si_prefixes():
+    from skfem_narrowgap.study.report import axis_label
+
+    assert axis_label("h0_m", [2e-3, 4e-3]) == ("h0 (mm)", 1e-3)
+    assert axis_label("pressure_pa", [100.0, 101325.0]) == ("pressure (kPa)", 1e3)
+    assert axis_label("temperature_k", [216.65, 288.15]) == ("temperature (K)", 1.0)
+    assert axis_label("model", ["inviscid"]) == ("model", 1.0)
