@@ -14,14 +14,42 @@ from pathlib import Path
 import numpy as np
 
 from ..tables import format_table, jsonable, write_csv
+from .spectra import G0
 
-__all__ = ["RandomResponse"]
+__all__ = ["RandomResponse", "psd_unit", "psd_unit_slug"]
 
 
 def _slug(text: str) -> str:
-    """``"w 1 - w 0"`` -> ``"w1_w0"``, ``"m/s^2"`` -> ``"m_s2"``: column-name parts."""
-    return re.sub(r"_+", "_", re.sub(r"[^0-9a-z]+", "_", text.lower().replace(" ", "")
-                                     .replace("^", ""))).strip("_")
+    """``"gap 0"`` -> ``"gap_0"``, ``"F hold-down plate0"`` -> ``"f_hold_down_plate0"``,
+    ``"w 1 - w 0"`` -> ``"w_1_w_0"``: column-name parts (lower case, words joined by ``_``)."""
+    return re.sub(r"[^0-9a-z]+", "_", text.lower()).strip("_")
+
+
+def psd_unit_slug(unit: str) -> str:
+    """The unit of a PSD of a quantity in ``unit`` for a column name: ``"m"`` ->
+    ``"m2_per_hz"``, ``"m/s^2"`` -> ``"m2_per_s4_per_hz"``, ``"N"`` -> ``"n2_per_hz"``,
+    ``"g"`` -> ``"g2_per_hz"`` (the unit squared per Hz; a unit that is not products and
+    quotients of integer powers keeps its letters, ``"..._2_per_hz"``)."""
+    def squared(part: str) -> str:
+        out = []
+        for token in re.split(r"[\s*.·]+", part.strip()):
+            base, _, power = token.partition("^")
+            if not re.fullmatch(r"[A-Za-z]+", base) or not re.fullmatch(r"-?\d*", power):
+                raise ValueError(token)
+            out.append(f"{base.lower()}{2 * int(power or 1)}")
+        return "_".join(out)
+
+    try:
+        parts = [squared(part) for part in unit.split("/")]
+    except ValueError:
+        parts = [f"{_slug(unit)}_2"]
+    return "_per_".join([*parts, "hz"])
+
+
+def psd_unit(unit: str) -> str:
+    """The unit of a PSD of a quantity in ``unit``, for axes and legends: ``"m"`` ->
+    ``"m^2/Hz"``, ``"m/s^2"`` -> ``"(m/s^2)^2/Hz"``."""
+    return f"{unit}^2/Hz" if re.fullmatch(r"[A-Za-z]+", unit) else f"({unit})^2/Hz"
 
 
 @dataclass
@@ -117,21 +145,35 @@ class RandomResponse:
                              ["s", "d", "s", ".4e", ".4e", ".1e", "s"], align="<>>>>><")
         return f"{head}\n{table}"
 
+    def _input_column(self) -> tuple[str, np.ndarray]:
+        """The input PSD's column: in g^2/Hz (g = 9.80665 m/s^2, the unit of launcher
+        specifications) for an acceleration in m/s^2, else in its unit squared per Hz."""
+        psd = np.asarray(self.input_psd, dtype=float)
+        if self.input_unit == "m/s^2":
+            return "input_psd_g2_per_hz", psd / G0**2
+        return f"input_psd_{psd_unit_slug(self.input_unit)}", psd
+
     def _psd_columns(self) -> dict[str, np.ndarray]:
-        cols = {"frequency_hz": np.asarray(self.frequency_hz, dtype=float),
-                f"input_psd_{_slug(self.input_unit)}2_hz": np.asarray(self.input_psd, float)}
+        name, values = self._input_column()
+        cols = {"frequency_hz": np.asarray(self.frequency_hz, dtype=float), name: values}
         for n in self.names:
-            u = _slug(self.units[n])
-            for k in range(self.psd[n].shape[1]):
-                cols[f"psd_{_slug(n)}_p{k}_{u}2_hz"] = self.psd[n][:, k]
+            u = psd_unit_slug(self.units[n])
+            k_points = self.psd[n].shape[1]
+            for k in range(k_points):
+                at = f"_point{k}" if k_points > 1 else ""
+                cols[f"psd_{_slug(n)}{at}_{u}"] = self.psd[n][:, k]
         return cols
 
     def to_csv(self, path: str | PathLike) -> Path:
         """Write the PSDs, one row per sampled frequency, to the CSV file ``path``.
 
-        Columns: ``frequency_hz``; ``input_psd_<unit>2_hz`` (e.g. ``input_psd_m_s22_hz`` for
-        (m/s^2)^2/Hz); per quantity and point k ``psd_<quantity>_p<k>_<unit>2_hz`` (quantity
-        and unit lower case, spaces removed, other characters ``_``). Read back with
+        Columns: ``frequency_hz``; the input PSD, ``input_psd_g2_per_hz`` for a base
+        acceleration (g^2/Hz, g = 9.80665 m/s^2, as launcher specifications give it; the
+        other outputs keep SI units), else e.g. ``input_psd_pa2_per_hz``; per quantity
+        ``psd_<quantity>_<unit>`` in the quantity's unit squared per Hz, e.g.
+        ``psd_gap_0_m2_per_hz``, ``psd_a_0_m2_per_s4_per_hz``, ``psd_f_hold_down_plate0_n2_per_hz``
+        (quantity lower case, words joined by ``_``), with ``_point<k>`` after the quantity
+        when it has several points (``psd_w_0_point1_m2_per_hz``). Read back with
         ``numpy.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)``. The RMS values are in
         :meth:`to_dict`.
         """
@@ -170,6 +212,10 @@ class RandomResponse:
         """The response PSDs against frequency on log-log axes, one line per quantity and
         point; ``path`` (e.g. ``"psd.png"``) also saves the figure.
 
+        The axis carries the PSD's unit (``PSD (m^2/Hz)``: a quantity's unit squared per Hz;
+        quantities of different units name theirs in the legend), the legend each line's RMS
+        with its unit (``gap 0: rms 0.000153 m``).
+
         Needs matplotlib (``pip install "skfem-narrowgap[figures]"``), imported here only.
 
         Returns
@@ -185,20 +231,30 @@ class RandomResponse:
             else list(names)
         for n in names:
             self._get(self.psd, n)
+        n_lines = sum(self.psd[n].shape[1] for n in names)
         if ax is None:
-            fig, ax = plt.subplots(constrained_layout=True)
+            fig, ax = plt.subplots(figsize=(7, 4.8) if n_lines <= 6 else (11, 6),
+                                   constrained_layout=True)
         else:
             fig = ax.figure
         f = np.asarray(self.frequency_hz)
+        psd_units = {psd_unit(self.units[n]) for n in names}
         for n in names:
-            for k in range(self.psd[n].shape[1]):
+            k_points = self.psd[n].shape[1]
+            for k in range(k_points):
                 y = np.where(self.psd[n][:, k] > 0, self.psd[n][:, k], np.nan)
-                ax.loglog(f, y, label=f"{n} p{k} ({self.units[n]})^2/Hz, rms "
-                                      f"{self.rms[n][k]:.3g}")
+                at = f", point {k}" if k_points > 1 else ""
+                per = f" [PSD in {psd_unit(self.units[n])}]" if len(psd_units) > 1 else ""
+                ax.loglog(f, y, label=f"{n}{at}: rms {self.rms[n][k]:.3g} {self.units[n]}"
+                                      f"{per}")
         ax.set_xlabel("frequency (Hz)")
-        ax.set_ylabel("PSD (unit^2/Hz)")
+        ax.set_ylabel(f"PSD ({psd_units.pop()})" if len(psd_units) == 1
+                      else "PSD (each quantity's unit^2/Hz, in the legend)")
         ax.set_title(f"response PSD, {self.input_name}")
-        ax.legend(fontsize="small")
+        if n_lines <= 6:
+            ax.legend(fontsize="small")
+        else:  # beside the axes: over them it hides the curves
+            ax.legend(fontsize="small", loc="upper left", bbox_to_anchor=(1.01, 1.0))
         if path is not None:
             fig.savefig(path, dpi=120)
         return fig

@@ -109,7 +109,7 @@ def test_result_tables_files_and_plot(tmp_path):
     path = res.to_csv(tmp_path / "psd.csv")
     data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
     header = path.read_text().splitlines()[0].split(",")
-    assert header[:3] == ["frequency_hz", "input_psd_m_s22_hz", "psd_z_p0_m2_hz"]
+    assert header[:3] == ["frequency_hz", "input_psd_g2_per_hz", "psd_z_m2_per_hz"]
     np.testing.assert_allclose(data[:, 0], res.frequency_hz)
     np.testing.assert_allclose(data[:, 2], res.psd["z"][:, 0])
     text = repr(res)
