@@ -8,6 +8,7 @@ and the valid range for a number out of range.
 
 from __future__ import annotations
 
+import math
 import numbers
 import os
 import warnings
@@ -76,8 +77,21 @@ def as_number_array(name: str, value) -> np.ndarray:
     return _as_array(name, value)
 
 
+def _real_scalar(value) -> float | None:
+    """``float(value)`` for a plain real scalar (a Python or NumPy float, a Python int; not
+    a bool), else None: the checks' fast path (they run inside solvers' inner loops, where
+    the general path's NumPy calls cost 30-40 us each)."""
+    t = type(value)
+    if t is float or t is np.float64 or t is int:
+        return float(value)
+    return None
+
+
 def check_finite(name: str, value):
     """Return ``value`` unchanged; raise ``ValueError`` if any entry is NaN or infinite."""
+    v = _real_scalar(value)
+    if v is not None and math.isfinite(v):
+        return value
     arr = _as_array(name, value)
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite, got {value!r}")
@@ -86,6 +100,9 @@ def check_finite(name: str, value):
 
 def check_positive(name: str, value, unit: str = ""):
     """Return ``value``; raise ``ValueError`` unless every entry is finite, real and > 0."""
+    v = _real_scalar(value)
+    if v is not None and math.isfinite(v) and v > 0:
+        return value
     arr = _as_array(name, value)
     u = f" {unit}" if unit else ""
     if np.iscomplexobj(arr):
@@ -99,6 +116,9 @@ def check_positive(name: str, value, unit: str = ""):
 
 def check_nonnegative(name: str, value, unit: str = ""):
     """Return ``value``; raise ``ValueError`` unless every entry is finite, real and >= 0."""
+    v = _real_scalar(value)
+    if v is not None and math.isfinite(v) and v >= 0:
+        return value
     arr = _as_array(name, value)
     u = f" {unit}" if unit else ""
     if np.iscomplexobj(arr):
@@ -112,6 +132,11 @@ def check_nonnegative(name: str, value, unit: str = ""):
 
 def check_in_range(name: str, value, low, high, unit: str = "", closed: str = "both"):
     """Return ``value``; raise ``ValueError`` unless ``low <= value <= high`` (see ``closed``)."""
+    v = _real_scalar(value)
+    if v is not None and math.isfinite(v) \
+            and (v >= low if closed in ("both", "left") else v > low) \
+            and (v <= high if closed in ("both", "right") else v < high):
+        return value
     arr = _as_array(name, value)
     u = f" {unit}" if unit else ""
     if np.iscomplexobj(arr) or not np.all(np.isfinite(arr)):

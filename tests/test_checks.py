@@ -33,3 +33,25 @@ def test_the_message_says_what_the_value_is(value, kind):
                                    np.array([1, 2])])
 def test_numbers_still_pass(value):
     assert check_positive("frequency", value) is value
+
+
+@pytest.mark.parametrize("value", [1.5, 0.0, -2.0, float("nan"), float("inf"), 3, 0,
+                                   np.float64(2.0), np.float64(-1.0), 1e-300, 7.0])
+def test_scalar_fast_path_agrees_with_the_array_path(value):
+    """The checks' fast path for plain scalars accepts and refuses exactly what the general
+    path does for the same number as a one-element array (with the same message)."""
+    from skfem_narrowgap import _checks as c
+
+    checks = [lambda v: c.check_positive("x", v, "m"), lambda v: c.check_nonnegative("x", v),
+              lambda v: c.check_finite("x", v),
+              lambda v: c.check_in_range("x", v, 0.0, 7.0),
+              lambda v: c.check_in_range("x", v, 0.0, 7.0, closed="neither")]
+    for check in checks:
+        outcomes = []
+        for v in (value, np.array([value])):
+            try:
+                check(v)
+                outcomes.append("ok")
+            except ValueError as e:
+                outcomes.append(str(e).split(", got")[0])
+        assert outcomes[0] == outcomes[1]
