@@ -228,7 +228,11 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
         Stop (with a :class:`SamplingWarning`) rather than exceed this many samples.
     progress : None, True or callable
         After each pass, ``progress(pass, None, samples so far)``
-        (:mod:`~skfem_narrowgap.solvers.progress`).
+        (:mod:`~skfem_narrowgap.solvers.progress`); ``True`` prints a line per pass with
+        the samples so far and the largest estimated relative RMS error against ``tol``
+        (``random response: pass 3, 159 samples, estimated RMS error 0.0021, tol 0.001
+        (1.0 s)``): the total number of samples is not known in advance, the error falls
+        to ``tol`` at the last pass.
     label : str
         The progress label.
 
@@ -247,10 +251,10 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
     bar = Progress(progress, label, unit="samples")
     F, R, cells = _initial_samples(response, (lo, hi), breakpoints, int(points_per_decade))
     batches, converged = 1, False
-    bar(batches, None, float(F.size))
     while True:
         simpson, err = _cell_simpson_and_error(F, R, psd, cells)
         value, estimate = simpson.sum(axis=0), err.sum(axis=0)
+        _report(bar, batches, F.size, value, estimate, tol)
         marks = _cells_to_halve(F, R, psd, cells, err, value, estimate, tol)
         if not marks.any():
             converged = True
@@ -263,11 +267,28 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
             break
         F, R, cells = _halved_cells(response, F, R, cells, marks, new)
         batches += 1
-        bar(batches, None, float(F.size))
     bar.close()
     order = np.argsort(F)
     return AdaptiveIntegral(value, estimate, F[order], R[order], psd(F[order]), batches,
                             converged, time.perf_counter() - t0)
+
+
+def _largest_rms_error(value: np.ndarray, estimate: np.ndarray) -> float:
+    """The largest estimated relative RMS error of the columns (half that of the mean
+    square; 0 for a column that is zero)."""
+    return float(np.max(0.5 * estimate / np.where(value > 0, value, 1), initial=0.0))
+
+
+def _report(bar: Progress, batches: int, n_samples: int, value: np.ndarray,
+            estimate: np.ndarray, tol: float) -> None:
+    """The progress after pass ``batches``: a line (``progress=True``) with the samples so
+    far and the largest estimated relative RMS error against ``tol``, or the callback
+    ``progress(pass, None, samples)``."""
+    if bar.progress is True:
+        bar.note(f"pass {batches}, {n_samples} samples, estimated RMS error "
+                 f"{_largest_rms_error(value, estimate):.2g}, tol {tol:g}")
+    else:
+        bar(batches, None, float(n_samples))
 
 
 def _checked_band_and_options(band, tol: float, points_per_decade: int) -> tuple[float, float]:
@@ -352,7 +373,7 @@ def _sample_cap_message(label: str, n_samples: int, max_samples: int, value: np.
     estimated relative RMS error of the columns."""
     return (f"{label}: stopped at {n_samples} samples (max_samples = {max_samples})"
             f" with the estimated RMS error up to "
-            f"{np.max(0.5 * estimate / np.where(value > 0, value, 1)):.2g} "
+            f"{_largest_rms_error(value, estimate):.2g} "
             f"(tol = {tol:g}); raise max_samples or tol")
 
 

@@ -138,3 +138,21 @@ def test_bad_input():
         integrate_adaptive(lambda f: np.full((f.size, 1), np.nan), flat, BAND)
     with pytest.raises(ValueError, match=r"shape \(n_frequencies, k\)"):
         integrate_adaptive(lambda f: np.ones((3, 1)), flat, BAND)
+
+
+def test_progress_lines_show_the_error_against_tol(capsys):
+    """progress=True: a line per pass with the samples so far and the largest estimated
+    relative RMS error against tol (the total is not known in advance); the last line's
+    error is within tol. A callback still gets (pass, None, samples)."""
+    seen = []
+    res = integrate_adaptive(lambda f: modes(f, 80.0, 0.02)[:, None], flat, BAND, tol=1e-3,
+                             progress=True, label="sampling")
+    integrate_adaptive(lambda f: modes(f, 80.0, 0.02)[:, None], flat, BAND, tol=1e-3,
+                       progress=lambda i, n, v: seen.append((i, n, v)))
+    lines = capsys.readouterr().err.splitlines()
+    assert len(lines) == res.batches == len(seen)
+    assert lines[0].startswith("sampling: pass 1, ") and ", tol 0.001 (" in lines[0]
+    last = lines[-1].split("estimated RMS error ")[1].split(",")[0]
+    assert float(last) == pytest.approx(float(np.max(res.rms_relative_error)), rel=0.05)
+    assert float(last) <= 1e-3 and f"{res.frequency_hz.size} samples" in lines[-1]
+    assert seen[-1] == (res.batches, None, float(res.frequency_hz.size))

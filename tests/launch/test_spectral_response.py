@@ -162,5 +162,6 @@ def test_progress_lines(capsys):
         b[2] > a[2] for a, b in zip(seen[:-1], seen[1:], strict=True))
     random_response(sdof(80.0, 0.02), FLAT, outputs=["z"], progress=True)
     lines = capsys.readouterr().err.splitlines()
-    assert lines[0].startswith("random response: 1, ") and "samples" in lines[0]
+    assert lines[0].startswith("random response: pass 1, ") and "samples" in lines[0]
+    assert "estimated RMS error" in lines[-1] and ", tol 0.001 (" in lines[-1]
     assert len(lines) == len(seen) and all("\r" not in line for line in lines)
