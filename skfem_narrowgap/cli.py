@@ -249,8 +249,9 @@ def _add_reproduce_command(sub) -> None:
         "reproduce", help="reproduce the paper's tables and figures",
         description="Compute every table and figure of the paper that the model reproduces "
                     "(Tables I-III, figures 3, 5, 6, 8, 9, 11, 12, 13 and the added masses quoted"
-                    " in the text) and write DIR/report.md (summary table first: the paper's "
-                    "value, ours, the difference), DIR/results.json, CSV files and PNG figures "
+                    " in the text) and the validation against the experiments (each rig "
+                    "calibrated at its widest gap, the other gaps predicted), and write "
+                    "DIR/report.md (summary table first: the paper's value, ours, the difference), DIR/results.json, CSV files and PNG figures "
                     "(PNGs need matplotlib: pip install 'skfem-narrowgap[figures]'), with "
                     "DIR/narrowgap-manifest.json listing them. Takes about half a minute on two "
                     "cores (the sweeps on a worker process). Everything is written to a "
