@@ -51,6 +51,27 @@ def test_mems_squeeze_film(tmp_path):
     assert png.exists() and png.stat().st_size > 10_000
 
 
+def test_mems_figure_shows_the_sign_of_the_stiffness_and_the_rarefaction():
+    """The stiffness axis shows the viscothermal film's negative stiffness (a log axis drops
+    it) beside the Reynolds gas spring; the damping against pressure, printed, is drawn."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    ns = runpy.run_path(str(EXAMPLES / "mems_squeeze_film.py"))
+    fig = ns["figure"]()
+    (stiff,) = [ax for ax in fig.axes if ax.get_ylabel().startswith("film stiffness")]
+    k = ns["stiffness"]
+    lo, hi = stiff.get_ylim()
+    assert stiff.get_yscale() in ("linear", "symlog") and lo < k["viscothermal"].min() < 0
+    assert hi > max(k["viscothermal"].max(), k["reynolds"].max())
+    drawn = [np.asarray(line.get_ydata(), dtype=float) for line in stiff.lines]
+    assert any(np.array_equal(y, k["viscothermal"]) for y in drawn)
+    (rare,) = [ax for ax in fig.axes if "pressure" in ax.get_xlabel()]
+    drawn = [np.asarray(line.get_ydata(), dtype=float) for line in rare.lines]
+    for c in ns["damping_vs_pressure"].values():
+        assert any(np.allclose(y, 1e6 * c, rtol=1e-12) for y in drawn)  # uN s/m
+
+
 def test_mems_damping_against_pressure_with_the_transition_model():
     """Down to 10 kPa (squeeze number <= 0.34: nearly incompressible) the transition model's
     damping is the no-slip one over Veijola's 1 + 9.638 Kn^1.159; with falling pressure it

@@ -35,6 +35,11 @@ depend on pressure) until the gas spring takes over, while the transition model
 (``rarefaction="transition"``, Veijola's effective viscosity) lets it fall with
 ``1 / (1 + 9.638 Kn^1.159)``.
 
+The figure (:func:`visualize`) draws the damping and the stiffness against frequency -- the
+stiffness on a symmetric-logarithmic axis, so that the viscothermal film's negative
+stiffness shows below zero where the Reynolds film is a gas spring above it -- and the
+damping at 1 kHz against the pressure (the Knudsen number on top), both wall models.
+
 Results (module level): ``frequencies`` (Hz), ``damping`` and ``stiffness`` per model
 (``"viscothermal"``, ``"reynolds"``), ``classical_damping`` (N s/m), ``shear_wave_numbers``;
 ``pressures`` (Pa), ``knudsen`` and ``damping_vs_pressure`` (N s/m at 1 kHz, ``"no-slip"``
@@ -94,8 +99,58 @@ with warnings.catch_warnings():
             damping_vs_pressure[key][i] = -z.imag / omega[0]  # N s/m
 
 
+def figure():
+    """The figure of the results (matplotlib.figure.Figure), three panels: the film's damping
+    c (uN s/m) and stiffness k (N/m) against frequency, and the damping at 1 kHz against the
+    mean pressure (Pa, the Knudsen number on top) with no-slip walls and the transition
+    model. The stiffness axis is symmetric-logarithmic (linear within +-0.01 N/m), so that
+    the viscothermal film's negative stiffness (its inertia: an added mass) shows below zero
+    beside the Reynolds gas spring above it."""
+    import matplotlib.pyplot as plt
+
+    fig, (a1, a2, a3) = plt.subplots(1, 3, figsize=(15, 4.4), constrained_layout=True)
+    for model, style in (("viscothermal", "-"), ("reynolds", "--")):
+        a1.semilogx(frequencies, damping[model] * 1e6, style, label=model)
+        a2.plot(frequencies, stiffness[model], style, label=model)
+    a1.axhline(classical_damping * 1e6, color="k", lw=0.8, ls=":",
+               label="0.4217 μL⁴/h0³ (incompressible)")
+    a1.set_xlabel("f (Hz)")
+    a1.set_ylabel("damping c = -Im Z/ω (μN s/m)")
+    a2.set_xscale("log")
+    a2.set_yscale("symlog", linthresh=1e-2)
+    a2.axhline(0.0, color="k", lw=0.8)
+    a2.axhspan(-1e4, 0.0, color="tab:red", alpha=0.07, lw=0)
+    a2.set_ylim(-1e4, 1e4)
+    a2.text(0.03, 0.08, "k < 0: the film's inertia (an added mass)", transform=a2.transAxes,
+            color="tab:red", fontsize=8)
+    a2.text(0.03, 0.92, "k > 0: gas spring", transform=a2.transAxes, fontsize=8)
+    a2.set_xlabel("f (Hz)")
+    a2.set_ylabel("film stiffness k = -Re Z (N/m, symlog)")
+    for key, style in (("no-slip", "o--"), ("transition", "s-")):
+        a3.loglog(pressures, damping_vs_pressure[key] * 1e6, style, ms=4,
+                  label=f"Reynolds, {key}")
+    kn_p = knudsen[0] * pressures[0]  # Kn p0, Pa (Kn ~ 1/p0): p0 <-> Kn both ways
+
+    def swap(x):
+        with np.errstate(divide="ignore"):
+            return kn_p / np.asarray(x, dtype=float)
+
+    top = a3.secondary_xaxis("top", functions=(swap, swap))
+    top.set_xlabel("Knudsen number Kn = λ/h0")
+    a3.invert_xaxis()
+    a3.set_xlabel("mean pressure p0 (Pa)")
+    a3.set_ylabel(f"damping c at {frequencies[0]:g} Hz (μN s/m)")
+    for ax in (a1, a2, a3):
+        ax.grid(True, which="major", lw=0.3)
+        ax.legend(fontsize=8, **({"loc": "upper left", "bbox_to_anchor": (0.0, 0.88)}
+                                 if ax is a2 else {}))
+    fig.suptitle(f"square plate {side * 1e6:g} μm, gap {h0 * 1e6:g} μm, air at 20 °C "
+                 f"(1 atm unless the pressure is swept)")
+    return fig
+
+
 def visualize(filename: str | Path = "mems_squeeze_film.png") -> Path | None:
-    """Damping and stiffness of the film against frequency (PNG); None without matplotlib."""
+    """Save :func:`figure` as a PNG (returns its path); None without matplotlib."""
     try:
         import matplotlib
 
@@ -104,19 +159,7 @@ def visualize(filename: str | Path = "mems_squeeze_film.png") -> Path | None:
     except ImportError:
         print("matplotlib is not installed: no figure")
         return None
-    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
-    for model, style in (("viscothermal", "-"), ("reynolds", "--")):
-        a1.semilogx(frequencies, damping[model] * 1e6, style, label=model)
-        a2.loglog(frequencies, stiffness[model], style, label=model)
-    a1.axhline(classical_damping * 1e6, color="k", lw=0.8, ls=":",
-               label="0.4217 μL⁴/h0³ (incompressible)")
-    a1.set_xlabel("f (Hz)")
-    a1.set_ylabel("damping c (μN s/m)")
-    a2.set_xlabel("f (Hz)")
-    a2.set_ylabel("film stiffness k (N/m)")
-    a1.legend()
-    a2.legend()
-    fig.suptitle(f"square plate {side * 1e6:g} μm, gap {h0 * 1e6:g} μm, air at 1 atm")
+    fig = figure()
     path = Path(filename)
     fig.savefig(path, dpi=120)
     plt.close(fig)
