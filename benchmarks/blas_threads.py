@@ -10,7 +10,8 @@ Each case runs in a fresh process (thread settings are read when numpy loads):
 * ``threads 1``: ``OPENBLAS_NUM_THREADS=1`` exported (the benchmarks' habit).
 
 The work: 3 coupled modes of the flexible panel on a 24 x 24 BFS mesh (about 3 000 unknowns)
-and a 100-frequency direct sweep of its harmonic response, each timed as the best of 3, beside
+and a 100-frequency direct sweep of its harmonic response, each timed as the best of 3, and
+a GEVS random vibration of it, 20-500 Hz to 1 % (reduced models: dense kernels), timed once; beside
 one single-threaded sparse LU of the same coupled operator timed in the same process (the
 yardstick of a noisy machine). "busy" runs a pure-Python loop on one core meanwhile.
 
@@ -54,7 +55,14 @@ modes = best(lambda: coupled_modes(system.with_gap_parameters(h0=3e-3), 3))
 f = np.linspace(2.0, 40.0, 100)
 sweep = best(lambda: system.harmonic_response(f, PointForce((0.0, 0.0), 1.0),
                                               method="direct", fields=False))
-print(json.dumps({"lu": lu, "modes": modes, "sweep": sweep, "unknowns": A.shape[0]}))
+from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
+from skfem_narrowgap.launch.vibration import random_vibration
+t = time.perf_counter()  # once: the reduced model's dense kernels, where threads matter most
+random_vibration(system, GEVS_COMPONENT_QUALIFICATION, points=[(0.0, 0.0)], tol=1e-2,
+                 band=(20.0, 500.0))
+rand = time.perf_counter() - t
+print(json.dumps({"lu": lu, "modes": modes, "sweep": sweep, "random": rand,
+                  "unknowns": A.shape[0]}))
 """
 
 CASES = {
@@ -95,14 +103,17 @@ def main(argv=None) -> None:
     print(f"flexible panel {args.n} x {args.n} (BFS), {unknowns} unknowns; best of "
           f"{args.repeats}; LU unit = one scaled SuperLU of the coupled operator, same process")
     print(f"{'machine':6} {'case':16} {'LU s':>7} {'3 modes s':>10} {'(LU)':>7} "
-          f"{'sweep s':>8} {'(LU)':>7} {'modes/thr1':>10} {'sweep/thr1':>10}")
+          f"{'sweep s':>8} {'(LU)':>7} {'random s':>9} {'(LU)':>7} {'modes/thr1':>10} "
+          f"{'sweep/thr1':>10} {'random/thr1':>11}")
     for (load, name), r in results.items():
         ref = results[(load, "threads 1")]
         print(f"{load:6} {name:16} {r['lu']:7.3f} {r['modes']:10.3f} "
               f"{r['modes'] / r['lu']:7.1f} {r['sweep']:8.3f} {r['sweep'] / r['lu']:7.1f} "
-              f"{r['modes'] / ref['modes']:10.2f} {r['sweep'] / ref['sweep']:10.2f}")
+              f"{r['random']:9.3f} {r['random'] / r['lu']:7.1f} "
+              f"{r['modes'] / ref['modes']:10.2f} {r['sweep'] / ref['sweep']:10.2f} "
+              f"{r['random'] / ref['random']:11.2f}")
     worst = max(results[("busy", "package default")][k] / results[("busy", "threads 1")][k]
-                for k in ("modes", "sweep"))
+                for k in ("modes", "sweep", "random"))
     print(f"busy machine, package default / threads 1: worst {worst:.2f} (goal <= 1.3)")
 
 
