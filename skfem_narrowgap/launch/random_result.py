@@ -52,6 +52,17 @@ def psd_unit(unit: str) -> str:
     return f"{unit}^2/Hz" if re.fullmatch(r"[A-Za-z]+", unit) else f"({unit})^2/Hz"
 
 
+def _log_line(f: np.ndarray, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """A PSD line for log axes: an isolated zero between positive neighbours left out (the
+    input of a band spectrum is zero at the exact band edge it is read at: the line runs
+    on), longer runs of zeros drawn as gaps (NaN)."""
+    pos = y > 0
+    prev = np.concatenate([[False], pos[:-1]])
+    nxt = np.concatenate([pos[1:], [False]])
+    keep = pos | ~(prev & nxt)
+    return f[keep], np.where(pos, y, np.nan)[keep]
+
+
 @dataclass
 class RandomResponse:
     """PSDs and RMS values of the outputs under a random input (``random_response``).
@@ -84,7 +95,9 @@ class RandomResponse:
     converged : bool
         Every RMS reached ``tol``.
     tol : float
-        The target relative error.
+        The target relative error of every RMS (estimated; ``rms_error`` holds the estimate
+        reached). Why the default is 1e-3 and what it costs:
+        :func:`~skfem_narrowgap.launch.sampling.integrate_adaptive`.
     seconds : float
         Wall time, s.
     """
@@ -242,10 +255,10 @@ class RandomResponse:
         for n in names:
             k_points = self.psd[n].shape[1]
             for k in range(k_points):
-                y = np.where(self.psd[n][:, k] > 0, self.psd[n][:, k], np.nan)
+                fk, y = _log_line(f, self.psd[n][:, k])
                 at = f", point {k}" if k_points > 1 else ""
                 per = f" [PSD in {psd_unit(self.units[n])}]" if len(psd_units) > 1 else ""
-                ax.loglog(f, y, label=f"{n}{at}: rms {self.rms[n][k]:.3g} {self.units[n]}"
+                ax.loglog(fk, y, label=f"{n}{at}: rms {self.rms[n][k]:.3g} {self.units[n]}"
                                       f"{per}")
         ax.set_xlabel("frequency (Hz)")
         ax.set_ylabel(f"PSD ({psd_units.pop()})" if len(psd_units) == 1

@@ -221,7 +221,18 @@ def integrate_adaptive(response: Callable[[np.ndarray], np.ndarray],
     breakpoints : sequence of float
         Frequencies (Hz) where ``psd`` has a kink or a jump: cell ends.
     tol : float
-        Target relative error of every RMS, in [1e-8, 0.1].
+        Target relative error of every RMS, in [1e-8, 0.1]. It bounds the *estimated*
+        error (a bound while every cell is resolved); the error reached is usually far
+        smaller. The default 1e-3 (also that of ``random_vibration``, ``acoustic_response``
+        and ``random_response``) is chosen so that a result can be signed off as it is --
+        every RMS, 3-sigma gap closure and hold-down load within 0.1 % by the estimate the
+        result reports -- without a convergence study. What it costs, measured on the
+        stowed wing of ``docs/examples/stowed_wing.py`` (6 x 6 mesh, viscothermal air):
+        under GEVS, 1647 frequencies (3.5 s) where 3e-3 takes 969 (2.4 s) and 1e-2 579
+        (1.9 s), the closures agreeing with those of tol = 1e-4 to 6e-7, 4e-6 and 2e-5
+        relative; under the 140 dB noise 637 frequencies (16 s) against 341 (6 s) and 211
+        (3 s), the closures to 7e-5, 1.5e-4 and 4e-4. For design iterations 3e-3 or 1e-2
+        give the same closures to 3-4 digits in a third to two thirds of the time.
     points_per_decade : int
         Samples per decade of the initial logarithmic grid, >= 2.
     max_samples : int

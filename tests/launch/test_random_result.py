@@ -58,3 +58,15 @@ def test_plot_axis_and_legend_carry_units(names, units, ylabel):
     else:
         assert legend == ["gap 0: rms 0.00015 m [PSD in m^2/Hz]",
                           "a 0: rms 0.00015 m/s^2 [PSD in (m/s^2)^2/Hz]"]
+
+
+def test_plot_runs_on_over_an_isolated_zero():
+    """A band spectrum's input is zero at the exact band edge where it is read: the PSD line
+    runs on across that sample (it used to break into pieces); a run of zeros stays a gap."""
+    res = result(["gap 0"], {"gap 0": "m"}, [1])
+    res.frequency_hz = np.array([20.0, 25.0, 31.5, 40.0, 50.0, 63.0, 80.0])
+    res.psd = {"gap 0": np.array([[1e-8], [0.0], [1e-8], [1e-8], [0.0], [0.0], [1e-8]])}
+    res.input_psd = np.ones(7)
+    (line,) = res.plot().axes[0].lines
+    np.testing.assert_array_equal(line.get_xdata(), [20.0, 31.5, 40.0, 50.0, 63.0, 80.0])
+    np.testing.assert_array_equal(np.isnan(line.get_ydata()), [0, 0, 0, 1, 1, 0])
