@@ -522,7 +522,9 @@ def channel_transfer_matrix(omega, channel: Channel, gas: Gas,
 
         T = E_in [[cosh GL, Z_c sinh GL], [sinh GL / Z_c, cosh GL]] E_out,
 
-    ``Gamma = sqrt(z y)`` (1/m, Re Gamma >= 0), ``Z_c = sqrt(z / y)`` (Pa s/m^3), ``E =
+    ``Gamma = sqrt(z y)`` (1/m), ``Z_c = sqrt(z / y)`` (Pa s/m^3; evaluated as
+    ``Z_c sinh GL = z L sinh(GL)/(GL)``, even in Gamma: no branch of the roots to choose, also
+    for complex omega), ``E =
     [[1, z dl], [0, 1]]`` the end corrections (series impedances). Exact within the model
     for any L; ``det T = 1`` (reciprocity). For ``|Gamma L| << 1`` it is
     ``[[1 + Z Y / 2, Z], [Y, 1 + Z Y / 2]]`` to a relative ``O(|Gamma L|^2)``, Z and Y of
@@ -535,14 +537,16 @@ def channel_transfer_matrix(omega, channel: Channel, gas: Gas,
     """
     z, y = _line(omega, channel, gas, model, rarefaction, warn)
     z, y = np.asarray(z), np.asarray(y)
-    gamma = np.sqrt(z * y)
-    gamma = np.where(gamma.real < 0, -gamma, gamma)
-    zc = np.sqrt(z / y)
-    zc = np.where(zc.real < 0, -zc, zc)
-    gl = gamma * channel.length
-    c, s = np.cosh(gl), np.sinh(gl)
+    # cosh(GL) and sinh(GL)/(GL) are even in Gamma: functions of Gamma^2 = z y, no root to pick
+    # (Z_c sinh GL = z L sinh(GL)/(GL), sinh(GL)/Z_c = y L sinh(GL)/(GL))
+    gl = np.sqrt(z * y) * channel.length
+    c = np.cosh(gl)
+    small = np.abs(gl) < 1e-4
+    with np.errstate(invalid="ignore", divide="ignore"):
+        shc = np.where(small, 1.0 + gl**2 / 6.0, np.sinh(gl) / np.where(small, 1.0, gl))
     t = np.empty(gl.shape + (2, 2), dtype=complex)
-    t[..., 0, 0], t[..., 0, 1], t[..., 1, 0], t[..., 1, 1] = c, zc * s, s / zc, c
+    t[..., 0, 0], t[..., 1, 1] = c, c
+    t[..., 0, 1], t[..., 1, 0] = z * channel.length * shc, y * channel.length * shc
     dl_in, dl_out = channel.end_lengths
     if dl_in or dl_out:
         e_in = np.zeros_like(t)

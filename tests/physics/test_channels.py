@@ -363,3 +363,18 @@ def test_no_warning_inside_the_model_and_end_corrections_silence_the_aspect_rati
     assert not _warnings(lambda: channel_impedance(100.0, Channel.round(1e-4, 1e-3), GAS))
     short = Channel.round(1e-4, 5e-5, inner="flanged", outer="flanged")
     assert not _warnings(lambda: channel_transfer_matrix(100.0, short, GAS))
+
+
+def test_complex_frequency_continues_the_matrix_analytically():
+    """For eigenvalue searches: det T = 1 off the real axis too, and the reflection symmetry
+    of a real time response, T(-conj omega) = conj T(omega); B_tube is the Womersley form of a
+    complex s."""
+    ch = Channel.round(1e-3, 0.05, inner="flanged", outer="flanged")
+    omega = 2 * np.pi * 1e3 * (1 + 0.2j)
+    t = channel_transfer_matrix(omega, ch, GAS, warn=False)
+    assert abs(np.linalg.det(t) - 1) < 1e-12
+    mirror = channel_transfer_matrix(-np.conj(omega), ch, GAS, warn=False)
+    np.testing.assert_allclose(mirror, np.conj(t), rtol=1e-12)
+    s = 3.0 * np.exp(0.2j)
+    z = np.exp(3j * np.pi / 4) * s
+    assert tube_B(s) == pytest.approx(1 - 2 * jv(1, z) / (z * jv(0, z)), rel=1e-13)
