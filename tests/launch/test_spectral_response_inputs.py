@@ -16,7 +16,11 @@ FLAT = AccelerationSpectrum([10.0, 1000.0], [0.04, 0.04], name="flat")
 def undamped(fn=80.0):
     """A base-excited oscillator without damping: |H| grows without bound at fn."""
     wn = 2 * np.pi * fn
-    return lambda f: {"z": (-1 / (wn**2 * (1 - (np.asarray(f) / fn) ** 2)))[:, None]}
+
+    def transfer(f):
+        with np.errstate(divide="ignore"):  # infinite at fn, on purpose
+            return {"z": (-1 / (wn**2 * (1 - (np.asarray(f) / fn) ** 2)))[:, None]}
+    return transfer
 
 
 def test_a_transfer_of_the_wrong_shape():
