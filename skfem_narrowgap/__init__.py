@@ -66,6 +66,7 @@ _EXPORTS = {
     "SkfemStructure": "structures.custom",
     "RigidBody": "structures.rigid",
     "SolidFace": "structures.solid",
+    "Membrane": "structures.membrane",
     # the solvers' contract and sweeps (matrices only)
     "SplitOperator": "solvers.operator",
     "Term": "solvers.operator",
@@ -100,6 +101,7 @@ _EXPORTS = {
     "random_vibration": "launch.vibration",
     "acoustic_response": "launch.acoustic_noise",
     "OuterRadiation": "coupled.radiation_terms",
+    "ElectrostaticSpring": "coupled.electrostatic",
     # parameter studies
     "Study": "study.run",
     "run_study": "study.run",
@@ -112,6 +114,7 @@ _EXPORTS = {
 
 if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/test_public_api.py)
     from ._checks import ModelValidityWarning
+    from .coupled.electrostatic import ElectrostaticSpring
     from .coupled.harmonic_result import HarmonicResponse
     from .coupled.loads import BaseMotion, OuterPressure, PointForce
     from .coupled.modes import coupled_modes
@@ -168,6 +171,7 @@ if TYPE_CHECKING:  # the names, statically, for IDEs and type checkers (tests/te
     from .solvers.rom import reduced_sweep
     from .structures.contract import Structure
     from .structures.custom import SkfemStructure
+    from .structures.membrane import Membrane
     from .structures.rigid import RigidBody
     from .structures.solid import SolidFace
     from .study.files.read import read_study

@@ -1,14 +1,14 @@
-r"""A drum head over a narrow gap: your own scikit-fem structure, coupled to the air.
+r"""A drum head over a narrow gap: a tensioned membrane, coupled to the air.
 
 The story. A circular membrane of radius :math:`a` = 0.15 m (a 0.25 mm Mylar film, mass per
 area :math:`\mu` = 0.35 kg/m^2, tensioned to :math:`T` = 3 kN/m on a rigid ring: a drum
-head) lies 2 mm above a rigid plate; the air between them escapes at the rim. The package has
-no membrane: we write one in scikit-fem (two bilinear forms, a mesh with a named rim) and hand
-it to the package as a :class:`~skfem_narrowgap.structures.custom.SkfemStructure`. The
-coupled modes, the reduced frequency sweep and the random vibration of a Kirchhoff plate then
-work for it unchanged. How far does the air lower the drum's modes, how much does it damp
-them, and does the head hit the plate when the assembly is shaken at the GEVS qualification
-level?
+head) lies 2 mm above a rigid plate; the air between them escapes at the rim. The membrane
+is the package's :class:`~skfem_narrowgap.structures.membrane.Membrane` (a mesh with a named
+rim, the tension and the mass per area: its two bilinear forms are written for it, a
+:class:`~skfem_narrowgap.structures.custom.SkfemStructure` underneath). The coupled modes, the
+reduced frequency sweep and the random vibration of a Kirchhoff plate work for it unchanged.
+How far does the air lower the drum's modes, how much does it damp them, and does the head
+hit the plate when the assembly is shaken at the GEVS qualification level?
 
 The mathematics. The membrane's displacement :math:`w` (m, +z opens the gap), time dependence
 :math:`\exp(i\omega t)`, obeys :math:`-T \nabla^2 w - \omega^2 \mu w = p` with :math:`w = 0` on
@@ -35,13 +35,13 @@ Incompressible and inviscid (:math:`B = 1`, :math:`n p_0 \to \infty`) the air ad
 mode: the air, not the film, is the drum's mass.
 
 What it shows. The finite element membrane (P1 on 1024 triangles) gives the Bessel
-frequencies to 0.2-0.8 % (the error falls as h^2: ``tests/structures/test_custom.py``). Over
+frequencies to 0.2-0.8 % (the error falls as h^2: ``tests/structures/test_membrane.py``). Over
 the gap the first mode drops from 236 Hz to 80.9 Hz, with a damping ratio of 6.3 %: 0.3 %
 above the root of the equation above (80.65 Hz, 6.28 %), the membrane's own discretization
 error. Its generalized added mass, 0.187 kg (the film weighs 0.025 kg), is 13 % above the
 incompressible inviscid 0.166 kg: the viscous boundary layers add inertia. The (1,1) pair
 drops less, from 376 Hz to 191.7 Hz (3.3 %): the added mass falls as :math:`1/j_{mn}^2`. The
-reduced sweep needs 3 factorizations for 381 frequencies. Shaken with 14.1 g rms (GEVS
+reduced sweep needs 5 factorizations for 381 frequencies. Shaken with 14.1 g rms (GEVS
 qualification) the centre of the head moves 0.41 mm rms, 0.11 mm rms relative to the plate:
 a 3-sigma closure of 16 % of the 2 mm gap.
 
@@ -58,15 +58,13 @@ from pathlib import Path
 import numpy as np
 from scipy.optimize import newton
 from scipy.special import jn_zeros
-from skfem import Basis, BilinearForm, ElementTriP1, MeshTri
-from skfem.helpers import dot, grad
+from skfem import ElementTriP1, MeshTri
 
-from skfem_narrowgap import CoupledPanel, GapFE, PointForce, air, coupled_modes
+from skfem_narrowgap import CoupledPanel, GapFE, Membrane, PointForce, air, coupled_modes
 from skfem_narrowgap.fe.plates.vacuum import free_vacuum_modes
 from skfem_narrowgap.launch import random_vibration
 from skfem_narrowgap.launch.spectra import GEVS_COMPONENT_QUALIFICATION
 from skfem_narrowgap.physics.narrow_gap import gap_coefficients
-from skfem_narrowgap.structures import SkfemStructure
 
 a = 0.15  # radius, m
 tension = 3000.0  # T, N/m
@@ -75,24 +73,10 @@ h0 = 2e-3  # gap width, m
 gas = air(101325.0, 293.15)
 wave_speed = np.sqrt(tension / mass_per_area)  # c, m/s
 
-# ---- the membrane in scikit-fem: a mesh of the disc with a named rim, two forms
+# ---- the membrane: a mesh of the disc with a named rim, its tension and mass per area
 mesh = MeshTri.init_circle(4).scaled(a)
 mesh = mesh.with_boundaries({"rim": mesh.boundary_facets()})
-
-
-@BilinearForm
-def stretching(u, v, _):
-    """T grad u . grad v (N/m)."""
-    return tension * dot(grad(u), grad(v))
-
-
-@BilinearForm
-def inertia(u, v, _):
-    """mu u v (kg/m^2)."""
-    return mass_per_area * u * v
-
-
-membrane = SkfemStructure(Basis(mesh, ElementTriP1()), stretching, inertia, name="membrane")
+membrane = Membrane(mesh, tension, mass_per_area)  # P1 on the triangles
 supports = {"rim": "w"}  # w = 0 on the rim
 
 # ---- in vacuum: the lowest six modes against the Bessel zeros

@@ -1,7 +1,9 @@
 """Structures coupled to narrow gaps: the coupled panel and the stack, their loads, the outer
-air as operator terms, harmonic response and complex modes. SI units, ``exp(i omega t)``."""
+air as operator terms, an electrostatic spring, harmonic response and complex modes. SI units,
+``exp(i omega t)``."""
 
 from .blocks import Block, BlockBase, LossFactor, SpringLinks
+from .electrostatic import ElectrostaticSpring
 from .harmonic_result import HarmonicResponse
 from .loads import BaseMotion, OuterPressure, PointForce
 from .modes import coupled_modes
@@ -12,5 +14,6 @@ from .stack import HoldDowns, PanelStack
 from .system import CoupledSystem
 
 __all__ = ["BaseMotion", "Block", "BlockBase", "CoupledModes", "CoupledPanel", "CoupledSystem",
-           "HarmonicResponse", "HoldDowns", "LossFactor", "OuterPressure", "OuterRadiation",
-           "PanelStack", "PointForce", "SpringLinks", "coupled_modes"]
+           "ElectrostaticSpring", "HarmonicResponse", "HoldDowns", "LossFactor",
+           "OuterPressure", "OuterRadiation", "PanelStack", "PointForce", "SpringLinks",
+           "coupled_modes"]

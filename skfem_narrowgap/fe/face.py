@@ -229,16 +229,21 @@ class Face:
         w = np.einsum("jeq,jek->eqk", qv.values, local)
         return w.reshape(-1, V.shape[1])
 
-    def area_matrix(self) -> sp.csr_matrix:
-        """``int w w' dA`` (m^2) on the structure's DOFs (the mass matrix of a unit mass per
-        area on the face); assembled once."""
+    def area_matrix(self, weight: np.ndarray | None = None) -> sp.csr_matrix:
+        """``int q w w' dA`` (m^2 times the unit of q) on the structure's DOFs: with ``weight``
+        None, q = 1 (the mass matrix of a unit mass per area on the face; assembled once),
+        else q given at the quadrature points (shape (cells, points), real; a spring per
+        unit area over part of the face)."""
+        if weight is not None:
+            return self._assemble_area(np.broadcast_to(weight, self.values.dx.shape))
         if self._area is None:
             self._area = self._assemble_area()
         return self._area
 
-    def _assemble_area(self) -> sp.csr_matrix:
+    def _assemble_area(self, weight: np.ndarray | None = None) -> sp.csr_matrix:
         qv = self.values
-        local = np.einsum("ieq,jeq,eq->ije", qv.values, qv.values, qv.dx)
+        dx = qv.dx if weight is None else weight * qv.dx
+        local = np.einsum("ieq,jeq,eq->ije", qv.values, qv.values, dx)
         dofs = qv.dof_basis.element_dofs
         rows = np.broadcast_to(dofs[:, None, :], local.shape)
         cols = np.broadcast_to(dofs[None, :, :], local.shape)

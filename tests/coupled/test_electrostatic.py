@@ -1,0 +1,197 @@
+r"""The electrostatic spring of a polarised gap (:class:`~skfem_narrowgap.coupled.electrostatic.
+ElectrostaticSpring`), k_e = -eps0 V^2 / h0^3 per unit area, where the frequency shift is
+exact: a membrane and a Kirchhoff plate whose mass is mu times the face's area matrix
+(omega^2 = omega0^2 - eps0 V^2 / (h0^3 mu), every mode, shapes unchanged), a rigid piston on a
+spring (omega^2 = (k - eps0 V^2 A / h0^3) / m, zero at the linear pull-in eps0 V^2 A / h0^3 =
+k), an electrode over half a piston, the membrane over a gap against its scalar equation, and
+the messages for bad input."""
+
+import numpy as np
+import pytest
+from scipy.linalg import eigh
+from scipy.optimize import newton
+from skfem import MeshQuad, MeshTri
+
+from skfem_narrowgap import (
+    CoupledPanel,
+    ElectrostaticSpring,
+    GapFE,
+    Membrane,
+    PanelStack,
+    Plate,
+    PlateMaterial,
+    RigidBody,
+    air,
+    coupled_modes,
+    rectangle_mesh,
+)
+from skfem_narrowgap.coupled.electrostatic import EPSILON_0
+from skfem_narrowgap.physics.narrow_gap import gap_coefficients
+
+pytestmark = pytest.mark.filterwarnings("error::numpy.exceptions.ComplexWarning")
+
+V, H0 = 150.0, 50e-6  # bias voltage (V), electrode gap (m)
+KE = EPSILON_0 * V**2 / H0**3  # |k_e|, N/m^3
+
+
+def vacuum_lambda(structure, supports, blocks=(), n=None) -> np.ndarray:
+    """omega^2 ((rad/s)^2) of the structure on its supports in vacuum (a PanelStack without
+    gaps), dense, with ``blocks``; the n lowest."""
+    stack = PanelStack([structure], [supports], None, blocks=list(blocks))
+    K, M = stack.plate_block("K", None).toarray(), stack.plate_block("M", None).toarray()
+    lam = eigh(K, M, eigvals_only=True)
+    return lam if n is None else lam[:n]
+
+
+def square_membrane(mu: float = 0.02) -> Membrane:
+    mesh = MeshQuad.init_tensor(np.linspace(0, 0.01, 11), np.linspace(0, 0.01, 11))
+    return Membrane(mesh.with_boundaries({"rim": mesh.boundary_facets()}), 500.0, mu)
+
+
+# ------------------------------------------------------------------ exact shifts
+def test_membrane_every_mode_shifts_by_eps0_v2_over_h0_cubed_mu():
+    """M = mu A_w, K_e = k_e A_w: K - |k_e| A_w has the shapes of K and omega^2 - omega0^2
+    = -eps0 V^2 / (h0^3 mu) for each of the 10 lowest modes, to round-off."""
+    mu = 0.02
+    mem = square_membrane(mu)
+    lam0 = vacuum_lambda(mem, {"rim": "w"}, n=10)
+    lam = vacuum_lambda(mem, {"rim": "w"}, [ElectrostaticSpring(V, H0)], n=10)
+    shift = -EPSILON_0 * V**2 / (H0**3 * mu)
+    print(f"\nshift {lam[:4] - lam0[:4]} (rad/s)^2, expected {shift:.6g}; "
+          f"f0 {np.sqrt(lam0[:2]) / 2 / np.pi} Hz -> {np.sqrt(lam[:2]) / 2 / np.pi} Hz")
+    assert np.allclose(lam - lam0, shift, rtol=1e-9, atol=1e-10 * lam0.max())
+    # a negative voltage is the same spring (V^2)
+    neg = vacuum_lambda(mem, {"rim": "w"}, [ElectrostaticSpring(-V, H0)], n=10)
+    assert np.allclose(neg, lam, rtol=1e-12)
+
+
+def test_kirchhoff_plate_every_mode_shifts_by_eps0_v2_over_h0_cubed_rho_t():
+    """A Kirchhoff plate's M is rho t times its face's area matrix (no rotary inertia): the
+    same exact shift with mu = rho t."""
+    rho, t = 2330.0, 20e-6  # silicon plate, 20 um
+    plate = Plate(rectangle_mesh(0.5e-3, 0.5e-3, 4, 4),
+                  PlateMaterial.isotropic(E=169e9, nu=0.22, thickness=t, density=rho))
+    supports = {"perimeter": "clamped"}
+    lam0 = vacuum_lambda(plate, supports, n=6)
+    lam = vacuum_lambda(plate, supports, [ElectrostaticSpring(V, H0)], n=6)
+    shift = -EPSILON_0 * V**2 / (H0**3 * rho * t)
+    print(f"\nplate: shift {lam - lam0}, expected {shift:.6g} (rad/s)^2")
+    assert np.allclose(lam - lam0, shift, rtol=1e-8)
+
+
+def piston(k: float = 10.0, m: float = 1e-9, side: float = 1e-3) -> RigidBody:
+    mesh = MeshTri.init_tensor(np.linspace(-side / 2, side / 2, 5),
+                               np.linspace(-side / 2, side / 2, 5))
+    return RigidBody(mesh, mass=m, stiffness=k)
+
+
+def test_rigid_piston_softens_to_zero_at_the_linear_pull_in():
+    """omega^2 = (k - eps0 V^2 A / h0^3) / m for a piston of face area A on a spring k; it
+    reaches zero at V_c = sqrt(k h0^3 / (eps0 A)), the limit of the spring linearised at the
+    gap h0. (The classical pull-in V_pi = sqrt(8 k h0^3 / (27 eps0 A)) = sqrt(8/27) V_c is the
+    nonlinear static problem's, whose equilibrium gap shrinks to 2 h0 / 3 first: not this.)"""
+    k, m, side = 10.0, 1e-9, 1e-3
+    body = piston(k, m, side)
+    area = side**2
+    v_c = np.sqrt(k * H0**3 / (EPSILON_0 * area))
+    for v in (0.0, 0.3 * v_c, 0.9 * v_c, v_c):
+        lam = vacuum_lambda(body, {}, [ElectrostaticSpring(v, H0)])[0]
+        exact = (k - EPSILON_0 * v**2 * area / H0**3) / m
+        print(f"V = {v:8.3f} V ({v / v_c:.2f} V_c): omega^2 {lam:.6e}, exact {exact:.6e}")
+        assert abs(lam - exact) < 1e-10 * k / m
+    print(f"V_c = {v_c:.3f} V; the nonlinear pull-in sqrt(8/27) V_c = "
+          f"{np.sqrt(8 / 27) * v_c:.3f} V")
+
+
+def test_an_electrode_over_half_the_piston_halves_the_spring():
+    """electrode(x, y) = 1 for x < 0 on a face with a row of vertices at x = 0: the spring
+    of half the area, exactly."""
+    k, m, side = 10.0, 1e-9, 1e-3
+    body = piston(k, m, side)
+    half = ElectrostaticSpring(V, H0, electrode=lambda x, y: (x < 0).astype(float))
+    lam = vacuum_lambda(body, {}, [half])[0]
+    assert lam == pytest.approx((k - KE * side**2 / 2) / m, rel=1e-12)
+
+
+def test_membrane_over_a_gap_with_the_spring_solves_the_scalar_equation():
+    """A membrane and the gap pressure on one mesh, both zero on the rim: each discrete vacuum
+    mode (K phi = lam M phi) stays a coupled mode, now the root of T k^2 + k_e - mu omega^2 -
+    omega^2 rho0 / (h0 (B k^2 - omega^2 rho0 / (n p0))) = 0 at k^2 = lam mu / T: the spring
+    enters the whole chain (vacuum reduction, eigen search) exactly."""
+    a, tension, mu, h = 0.15, 3000.0, 0.35, 2e-3
+    gas = air(101325.0, 293.15)
+    mesh = MeshTri.init_circle(3).scaled(a)
+    mesh = mesh.with_boundaries({"rim": mesh.boundary_facets()})
+    mem = Membrane(mesh, tension, mu)
+    gap = GapFE(mesh, h0=h, gas=gas, open=("rim",))
+    spring = ElectrostaticSpring(400.0, 1e-3)  # k_e = -1.4 MN/m^3 against T k^2 = 5.8 MN/m^3
+    modes = coupled_modes(CoupledPanel(mem, {"rim": "w"}, gap, blocks=[spring]), 2)
+    lam = vacuum_lambda(mem, {"rim": "w"}, n=6)
+    rho, p0 = gas.density, gas.mean_pressure
+
+    def root(k2, om0):
+        def residual(om):
+            B, n = gap_coefficients(om, h, gas)
+            return (tension * k2 + spring.stiffness_per_area - mu * om**2
+                    - om**2 * rho / (h * (B * k2 - om**2 * rho / (n * p0))))
+        return complex(newton(residual, om0, tol=1e-14, maxiter=200))
+
+    roots = np.array([root(lam[j] * mu / tension, om)
+                      for j, om in zip(modes.vacuum_mode, modes.omega, strict=True)])
+    print(f"\n{modes.frequency_hz} Hz, xi {modes.damping_ratio}, vacuum (with the spring) "
+          f"{modes.vacuum_frequency_hz} Hz; |omega / root - 1| {np.abs(modes.omega / roots - 1)}")
+    assert np.all(np.abs(modes.omega / roots - 1) < 1e-9)
+    assert modes.vacuum_frequency_hz[0] == pytest.approx(
+        np.sqrt(lam[0] + spring.stiffness_per_area / mu) / (2 * np.pi), rel=1e-9)
+
+
+# ------------------------------------------------------------------ messages
+@pytest.mark.parametrize("args, kwargs, error, match", [
+    ((np.nan, H0), {}, ValueError, r"voltage must be a finite number in \(-inf, inf\) V, "
+                                   r"got nan"),
+    ((V, -1e-6), {}, ValueError, r"h0 must be a finite number in \(0, inf\) m, got -1e-06"),
+    ((V, 0.0), {}, ValueError, r"h0 must be a finite number in \(0, inf\) m, got 0.0"),
+    ((V, np.inf), {}, ValueError, r"h0 must be a finite number in \(0, inf\) m, got inf"),
+    ((True, H0), {}, TypeError, r"voltage must be a real number \(V; valid range"),
+    ((V, "50 um"), {}, TypeError, r"h0 must be a real number \(m; valid range: \(0, inf\)\)"),
+    ((V, H0), {"relative_permittivity": 0.0}, ValueError, r"relative_permittivity must be a "
+                                                          r"finite number in \(0, inf\)"),
+    ((V, H0), {"structure": -1}, ValueError, r"structure must be an index >= 0"),
+    ((V, H0), {"electrode": 1.0}, TypeError, r"electrode must be None or a function"),
+])
+def test_bad_input(args, kwargs, error, match):
+    with pytest.raises(error, match=match):
+        ElectrostaticSpring(*args, **kwargs)
+
+
+def test_bad_input_found_when_the_system_is_built():
+    body = piston()
+    with pytest.raises(ValueError, match=r"ElectrostaticSpring.structure must be an index in "
+                                         r"\[0, 0\] \(the system's structures\), got 1"):
+        vacuum_lambda(body, {}, [ElectrostaticSpring(V, H0, structure=1)])
+    with pytest.raises(ValueError, match=r"electrode must return a coverage in \[0, 1\] .*"
+                                         r"got values in \[0, 2\]"):
+        vacuum_lambda(body, {}, [ElectrostaticSpring(V, H0, electrode=lambda x, y: 2.0
+                                                     * (x < 0))])
+
+
+def test_repr_and_stiffness():
+    s = ElectrostaticSpring(V, H0)
+    assert s.stiffness_per_area == pytest.approx(-KE, rel=1e-15)
+    assert "k_e = " in repr(s) and "whole face of structure 0" in repr(s)
+
+
+def everywhere(x, y):
+    """An electrode over the whole face (a module-level function: it pickles)."""
+    return np.ones_like(x)
+
+
+def test_a_system_with_the_spring_pickles():
+    """A system for a process pool: the block pickles with it (a module-level electrode)."""
+    import pickle
+
+    stack = PanelStack([square_membrane()], [{"rim": "w"}], None,
+                       blocks=[ElectrostaticSpring(V, H0, electrode=everywhere)])
+    again = pickle.loads(pickle.dumps(stack))
+    K, K2 = stack.plate_block("K", None), again.plate_block("K", None)
+    assert abs(K - K2).max() == 0
