@@ -195,3 +195,17 @@ def test_a_system_with_the_spring_pickles():
     again = pickle.loads(pickle.dumps(stack))
     K, K2 = stack.plate_block("K", None), again.plate_block("K", None)
     assert abs(K - K2).max() == 0
+
+
+def test_on_the_second_structure_of_a_stack():
+    """structure=1: the spring acts on plate 1 of a stack only (the offsets of its DOFs);
+    plate 0's modes stay, plate 1's shift by eps0 V^2 / (h0^3 mu)."""
+    mu0, mu1 = 0.02, 0.03
+    plates = [square_membrane(mu0), square_membrane(mu1)]
+    stack = PanelStack(plates, [{"rim": "w"}] * 2, None,
+                       blocks=[ElectrostaticSpring(V, H0, structure=1)])
+    lam0 = vacuum_lambda(plates[0], {"rim": "w"}, n=3)
+    lam1 = vacuum_lambda(plates[1], {"rim": "w"}, n=3)
+    for i, (lam, shift) in enumerate([(lam0, 0.0), (lam1, -KE / mu1)]):
+        K, M = stack.plate_block("K", i).toarray(), stack.plate_block("M", i).toarray()
+        assert np.allclose(eigh(K, M, eigvals_only=True)[:3], lam + shift, rtol=1e-9)
