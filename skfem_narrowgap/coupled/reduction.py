@@ -27,7 +27,8 @@ from ..solvers.linalg import ScaledLU
 from .gap_reduction import GapReduction
 from .system import CoupledSystem
 
-__all__ = ["VacuumReduction", "JointElimination", "DENSE_STRUCTURE_LIMIT"]
+__all__ = ["VacuumReduction", "JointElimination", "DENSE_STRUCTURE_LIMIT", "UnstableStructureError",
+           "ROUNDOFF_LAMBDA"]
 
 #: Free DOFs up to which a structure's vacuum modes are all its modes (dense; a rigid body)
 DENSE_STRUCTURE_LIMIT = DENSE_LIMIT
@@ -40,6 +41,32 @@ def _lowest_modes(K: sp.spmatrix, M: sp.spmatrix, k: int) -> tuple[np.ndarray, n
     if n <= DENSE_STRUCTURE_LIMIT:
         return eigh(K.toarray(), M.toarray())
     return free_vacuum_modes(K, M, min(k, n - 1))
+
+
+#: Negative omega^2 of a vacuum mode down to this fraction of the largest one computed are
+#: round-off (rigid-body modes) and count as zero.
+ROUNDOFF_LAMBDA = 1e-6
+
+
+class UnstableStructureError(ValueError):
+    """A structure is unstable in vacuum: a vacuum mode with omega^2 < 0."""
+
+
+def _stable(lam: np.ndarray, what: str) -> np.ndarray:
+    """``lam`` (omega^2 of vacuum modes) with round-off negatives set to zero; an
+    :class:`UnstableStructureError` naming ``what`` when one is negative beyond round-off
+    (a negative stiffness: it used to be set to zero silently, and the reduced model was then
+    of another structure)."""
+    scale = float(np.max(np.abs(lam))) if lam.size else 0.0
+    worst = float(np.min(lam)) if lam.size else 0.0
+    if worst < -ROUNDOFF_LAMBDA * scale:
+        raise UnstableStructureError(
+            f"unstable in vacuum ({what}): a mode has omega^2 = {worst:.4g} rad^2/s^2 < 0 "
+            f"(a negative stiffness: an electrostatic spring past its linear pull-in, "
+            f"eps0 V^2 A / h0^3 above the structure's stiffness, or a negative spring); the "
+            f"reduced model needs a structure stable on its own: lower the voltage or stiffen "
+            f"the structure")
+    return np.clip(lam, 0.0, None)
 
 
 class JointElimination:
@@ -126,10 +153,12 @@ class VacuumReduction:
 
     @staticmethod
     def _vacuum(system: CoupledSystem, n_vacuum: int) -> dict:
+        """The lowest vacuum modes of the structures (``lam`` = omega^2, rad^2/s^2, and
+        ``phi``, M-orthonormal); :class:`UnstableStructureError` if one is unstable."""
         if system.joined:  # springs join the structures: their vacuum modes together
             lam, phi = _lowest_modes(system.plate_block("K", None),
                                      system.plate_block("M", None), n_vacuum * len(system.plates))
-            lam = np.clip(lam, 0.0, None)
+            lam = _stable(lam, "the structures, joined by springs")
         else:
             phis, lams = [], []
             for i in range(len(system.plates)):
@@ -139,7 +168,7 @@ class VacuumReduction:
                 block = np.zeros((system.n_plate, lam.size))
                 block[system.offsets[i]:system.offsets[i + 1]] = modes
                 phis.append(block)
-                lams.append(np.clip(lam, 0.0, None))
+                lams.append(_stable(lam, f"structure {i}"))
             lam = np.concatenate(lams)
             order = np.argsort(lam, kind="stable")
             lam, phi = lam[order], np.hstack(phis)[:, order]  # Phi^T M Phi = I

@@ -146,10 +146,13 @@ def _new_points(om: np.ndarray, est: np.ndarray, tol: float, basis: ReducedBasis
                 room: int) -> list[float]:
     """The next expansion points of the greedy enrichment: the frequency of the largest
     estimate and those of the other peaks of the estimate above ``tol`` (local maxima over
-    the sorted frequencies, each a resonance the basis misses), at most :data:`PER_PASS`
-    and ``room``, none at an existing point. Several points a pass: every pass re-estimates
-    all frequencies (``n_f r^3``), which over a wide band with many resonances cost more
-    than the factorizations."""
+    the sorted frequencies, each a resonance the basis misses), none at an existing point.
+    :data:`PER_PASS` points (at most ``room``) while more than that many peaks are above the
+    tolerance, else the worst alone. Several points a pass where many resonances are
+    missing: every pass re-estimates all frequencies (``n_f r^3``), which over a wide band
+    cost more than the factorizations (the stowed wing); one a pass where few are, as a
+    point may serve its neighbours' peaks too (a 4-mode band of the 64 x 64 panel: 3
+    factorizations, against 5 with 4 a pass)."""
     order = np.argsort(om)
     e = est[order]
     peak = np.ones(e.size, dtype=bool)
@@ -161,7 +164,7 @@ def _new_points(om: np.ndarray, est: np.ndarray, tol: float, basis: ReducedBasis
         candidates = np.concatenate([[int(np.argmax(est))], candidates])
     have = [p.sigma.real for p in basis.points]
     chosen: list[float] = []
-    for i in candidates[: min(PER_PASS, room)]:
+    for i in candidates[: min(PER_PASS if candidates.size > PER_PASS else 1, room)]:
         if all(abs(s - om[i]) > 1e-12 * om[i] for s in have):
             chosen.append(float(om[i]))
     return chosen

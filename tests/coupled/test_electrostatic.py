@@ -209,3 +209,23 @@ def test_on_the_second_structure_of_a_stack():
     for i, (lam, shift) in enumerate([(lam0, 0.0), (lam1, -KE / mu1)]):
         K, M = stack.plate_block("K", i).toarray(), stack.plate_block("M", i).toarray()
         assert np.allclose(eigh(K, M, eigvals_only=True)[:3], lam + shift, rtol=1e-9)
+
+
+def test_past_the_linear_pull_in_the_reduction_refuses():
+    """Above V_c the piston's omega^2 < 0: the vacuum reduction raises, naming the structure
+    and the number (it used to set omega^2 to zero and solve another structure's problem)."""
+    from skfem_narrowgap.coupled.reduction import UnstableStructureError
+
+    k, m, side = 10.0, 1e-9, 1e-3
+    v_c = np.sqrt(k * H0**3 / (EPSILON_0 * side**2))
+    body = piston(k, m, side)
+    mesh = MeshTri.init_tensor(np.linspace(-side / 2, side / 2, 5),
+                               np.linspace(-side / 2, side / 2, 5))
+    gap = GapFE(mesh.with_boundaries({"edge": mesh.boundary_facets()}), h0=20e-6,
+                open=("edge",))
+    ok = CoupledPanel(body, {}, gap, blocks=[ElectrostaticSpring(0.9 * v_c, H0)])
+    coupled_modes(ok, 1)
+    bad = CoupledPanel(body, {}, gap, blocks=[ElectrostaticSpring(1.2 * v_c, H0)])
+    with pytest.raises(UnstableStructureError, match=r"unstable in vacuum \(.*\): a mode has "
+                                                     r"omega\^2 = -\d.* rad\^2/s\^2 < 0"):
+        coupled_modes(bad, 1)

@@ -238,21 +238,25 @@ def test_estimates_in_blocks_equal_one_block(panel, monkeypatch):
 
 
 def test_the_greedy_adds_a_point_at_each_peak_of_the_estimate():
-    """Several expansion points a pass: the largest estimate and the other peaks above the
-    tolerance, the largest first, at most PER_PASS, none at an existing point."""
+    """Several expansion points a pass while more than PER_PASS peaks of the estimate are
+    above the tolerance: the largest first, none at an existing point; the worst alone when
+    few are."""
     from types import SimpleNamespace
 
     from skfem_narrowgap.solvers.reduced_basis import _Point
     from skfem_narrowgap.solvers.rom import PER_PASS, _new_points
 
-    om = np.linspace(1.0, 20.0, 20)
+    om = np.linspace(1.0, 40.0, 40)
     est = np.full(om.size, 1e-12)
-    peaks = {3: 1e-3, 8: 1e-5, 12: 1e-2, 16: 1e-9}  # the last below the tolerance
+    peaks = {3: 1e-3, 8: 1e-5, 12: 1e-2, 16: 1e-9, 20: 1e-4, 24: 1e-6, 28: 1e-7, 32: 3e-3}
     for i, v in peaks.items():
         est[i] = v
         est[i - 1] = est[i + 1] = v / 10
-    basis = SimpleNamespace(points=[_Point(complex(om[8]), 1.0)])
+    basis = SimpleNamespace(points=[_Point(complex(om[3]), 1.0)])
     chosen = _new_points(om[::-1], est[::-1], 1e-8, basis, room=10)  # any frequency order
-    assert chosen == [om[12], om[3]]  # 8 has a point already, 16 is below the tolerance
-    assert len(_new_points(om, est, 1e-14, SimpleNamespace(points=[]), room=10)) == PER_PASS
+    # 7 peaks above 1e-8 (> PER_PASS = 4): of the 4 largest (12, 32, 3, 20) all but the one
+    # at the existing point (3)
+    assert PER_PASS == 4 and chosen == [om[12], om[32], om[20]]
     assert _new_points(om, est, 1e-8, basis, room=1) == [om[12]]
+    few = np.where(est > 1e-5, est, 1e-12)  # 3 peaks above the tolerance: the worst alone
+    assert _new_points(om, few, 1e-8, SimpleNamespace(points=[]), room=10) == [om[12]]
