@@ -182,6 +182,11 @@ def test_launch_ascent(tmp_path, panel_supports, panel_mass):
     _check_launch_ascent_with_slip(ns)
     png = ns["visualize"](tmp_path / "ascent.png")
     assert png.exists() and png.stat().st_size > 10_000
+    # the slip curves (fewer points) break across the overdamped pressures, not join them
+    p, y = ns["_broken"](np.array([1e5, 1e4, 1e3]), [np.array([1.0, 2.0, 3.0])],
+                         np.array([5e3]))
+    assert np.allclose(p, [1e5, 1e4, np.sqrt(1e7), 1e3]) and np.isnan(y[2])
+    assert np.array_equal(y[[0, 1, 3]], [1.0, 2.0, 3.0])
 
 
 def _check_launch_ascent_with_slip(ns):

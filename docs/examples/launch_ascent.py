@@ -148,6 +148,22 @@ knudsen_limit_pa = {h: float(pressures[0] * air(pressures[0], temperature).mean_
                              / (KNUDSEN_LIMIT * h * 1e-3)) for h in gaps_mm}
 
 
+def _broken(p: np.ndarray, ys: list, gaps: np.ndarray) -> tuple:
+    """``p`` and each of ``ys`` with a NaN between two neighbours that have a pressure of
+    ``gaps`` between them (a line plot then breaks there instead of joining across)."""
+    p_out, y_out = [p[0]], [[y[0]] for y in ys]
+    for i in range(1, p.size):
+        lo, hi = sorted((p[i - 1], p[i]))
+        if np.any((gaps > lo) & (gaps < hi)):
+            p_out.append(np.sqrt(lo * hi))
+            for y in y_out:
+                y.append(np.nan)
+        p_out.append(p[i])
+        for y, values in zip(y_out, ys, strict=True):
+            y.append(values[i])
+    return (np.array(p_out), *(np.array(y) for y in y_out))
+
+
 def visualize(filename: str | Path = "launch_ascent.png") -> Path | None:
     """First-mode frequency and damping ratio against the falling pressure (PNG).
 
@@ -166,10 +182,11 @@ def visualize(filename: str | Path = "launch_ascent.png") -> Path | None:
         r, rs = results[h], slip_results[h]
         a1.semilogx(pressures, r["f1_hz"], "o-", color=color, ms=4, label=f"h0 = {h} mm")
         a2.semilogx(pressures, 100 * r["xi"], "o-", color=color, ms=4, label=f"h0 = {h} mm")
-        a1.semilogx(slip_pressures, rs["f1_hz"], "x--", color=color, ms=5, lw=1,
-                    label=f"h0 = {h} mm, slip")
-        a2.semilogx(slip_pressures, 100 * rs["xi"], "x--", color=color, ms=5, lw=1,
-                    label=f"h0 = {h} mm, slip")
+        # the slip points are fewer: no line across the pressures where the mode is overdamped
+        p_slip, f_slip, xi_slip = _broken(slip_pressures, [rs["f1_hz"], 100 * rs["xi"]],
+                                          pressures[r["overdamped"]])
+        a1.semilogx(p_slip, f_slip, "x--", color=color, ms=5, lw=1, label=f"h0 = {h} mm, slip")
+        a2.semilogx(p_slip, xi_slip, "x--", color=color, ms=5, lw=1, label=f"h0 = {h} mm, slip")
         for ax in (a1, a2):
             ax.axvline(knudsen_limit_pa[h], color=color, ls=":", lw=1.2)
             if r["overdamped"].any():  # shade up to half a pressure step around the points
