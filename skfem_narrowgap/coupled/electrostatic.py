@@ -117,6 +117,7 @@ class ElectrostaticSpring(BlockBase):
 
     Examples
     --------
+    >>> from skfem_narrowgap import ElectrostaticSpring
     >>> spring = ElectrostaticSpring(voltage=200.0, h0=20e-6)
     >>> f"{spring.stiffness_per_area:.4g} N/m^3"
     '-4.427e+07 N/m^3'

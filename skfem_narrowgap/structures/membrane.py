@@ -119,6 +119,7 @@ class Membrane(SkfemStructure):
     Examples
     --------
     >>> from skfem import MeshTri
+    >>> from skfem_narrowgap import Membrane
     >>> mesh = MeshTri.init_circle(3).scaled(0.15)
     >>> mesh = mesh.with_boundaries({"rim": mesh.boundary_facets()})
     >>> drum = Membrane(mesh, tension=3000.0, surface_density=0.35)
