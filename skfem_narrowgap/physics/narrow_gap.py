@@ -74,21 +74,33 @@ def _one_minus_tanhc(x) -> np.ndarray:
     """
     x = np.asarray(x, dtype=complex)
     x = np.where(x.real < 0, -x, x)
-    out = np.empty_like(x)
     small = np.abs(x) < _SERIES_RADIUS
-    if np.any(small):
-        z = x[small] ** 2
-        # -(c_2 x^2 + c_3 x^4 + ...) by Horner in x^2
-        acc = np.zeros_like(z)
-        for c in _TANH_OVER_X[:0:-1]:
-            acc = acc * z + c
-        out[small] = -acc * z
+    # each branch on a flat copy of its entries; where all entries take one branch, on the
+    # flat array itself (the same operations on the same contiguous 1-D operands)
+    if not small.any():
+        return _tanhc_large(x.reshape(-1)).reshape(x.shape)
+    if small.all():
+        return _tanhc_small(x.reshape(-1)).reshape(x.shape)
+    out = np.empty_like(x)
+    out[small] = _tanhc_small(x[small])
     big = ~small
-    if np.any(big):
-        xb = x[big]
-        t = np.exp(-2.0 * xb)  # |t| <= 1
-        out[big] = 1.0 - (1.0 - t) / ((1.0 + t) * xb)
+    out[big] = _tanhc_large(x[big])
     return out
+
+
+def _tanhc_small(x: np.ndarray) -> np.ndarray:
+    """``1 - tanh(x)/x`` for ``|x| < 1/2`` (1-D): -(c_2 x^2 + c_3 x^4 + ...) by Horner."""
+    z = x**2
+    acc = np.zeros_like(z)
+    for c in _TANH_OVER_X[:0:-1]:
+        acc = acc * z + c
+    return -acc * z
+
+
+def _tanhc_large(x: np.ndarray) -> np.ndarray:
+    """``1 - tanh(x)/x`` for ``|x| >= 1/2``, ``Re x >= 0`` (1-D), from ``t = exp(-2x)``."""
+    t = np.exp(-2.0 * x)  # |t| <= 1
+    return 1.0 - (1.0 - t) / ((1.0 + t) * x)
 
 
 def _B_complex(beta2) -> np.ndarray:
@@ -350,9 +362,9 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
     check_positive("h0", h0, "m")
     check_gas(gas)
     om = np.asarray(omega, dtype=complex)
-    if not np.all(np.isfinite(om)) or np.any(om == 0):
+    if not np.isfinite(om).all() or (om == 0).any():
         raise ValueError(f"omega must be finite and nonzero (rad/s), got {omega!r}")
-    if np.all(om.imag == 0) and np.any(om.real < 0):
+    if (om.imag == 0).all() and (om.real < 0).any():
         raise ValueError(f"omega must be > 0 rad/s for a harmonic response, got {omega!r}")
     if warn:
         gap_validity_warnings(h0, None, gas, np.abs(om) / (2 * np.pi), stacklevel=2,

@@ -234,15 +234,16 @@ def _tail_sums(qn, p):
     return qn**-p + 1.0 / (2.0 * (p - 1) * qn ** (p - 1))
 
 
-def _tail_factors(qn, kap, beta):
+def _tail_factors(qn, kap, beta, kap_abs=None):
     """theta, rho, r_Q of the tail bounds at the next term Q (requires D0_Q^2 > |kappa'|).
 
     For q >= Q: |D_q^2| >= theta D0_q^2 and Re D_q >= rho D0_q (Re sqrt z >= sqrt Re z).
+    ``kap_abs``: ``|kappa'|`` if the caller has it.
     """
     d0sq = beta * (_HALF_PI * qn) ** 2
     # for Q >= Q0 (D0_Q^2 >= 2 |kappa'|) theta, rho^2 >= 1/2; the clip only touches the
     # entries with Q < Q0, which are not tested against the bound
-    theta = np.maximum(1.0 - np.abs(kap) / d0sq, 0.5)
+    theta = np.maximum(1.0 - (np.abs(kap) if kap_abs is None else kap_abs) / d0sq, 0.5)
     rho = np.sqrt(np.maximum(1.0 - np.maximum(kap.real, 0.0) / d0sq, 0.5))
     r_q = np.sqrt(d0sq) * rho
     return theta, rho, r_q
@@ -273,6 +274,66 @@ def _warn_truncation(what, n_terms, bound, tol, stacklevel):
 # Series cores (flat arrays; Lambda, kappa per entry)
 
 
+def _block_constants(q1, beta, odd_m, max_terms):
+    """The blocks of :func:`_blocks` with what depends on the block alone: ``(q, D0_q^2,
+    c_q^2, Q)``, ``Q`` the next term. Values as computed in :func:`modal_integral` before
+    (the same operations on the same numbers), kept for the last few panels (``beta``):
+    a sweep over frequencies calls the series thousands of times with the same blocks."""
+    key = (q1, beta, odd_m, max_terms)
+    cached = _BLOCK_CACHE.get(key)
+    if cached is None:
+        if len(_BLOCK_CACHE) >= _BLOCK_CACHE_PANELS:
+            _BLOCK_CACHE.clear()
+        cached = _BLOCK_CACHE[key] = []
+    yield from cached
+    n_cached = sum(c[0].size for c in cached)
+    for q in _blocks(q1, max_terms):
+        if q[0] < q1 + 2.0 * n_cached:  # already yielded from the cache
+            continue
+        block = (q, beta * (_HALF_PI * q) ** 2, _mode_coefficients(q, odd_m) ** 2, q[-1] + 2.0)
+        for a in block[:3]:
+            a.flags.writeable = False
+        if n_cached < _BLOCK_CACHE_TERMS:
+            cached.append(block)
+            n_cached += q.size
+        yield block
+
+
+#: Panels (``(q1, beta, odd_m, max_terms)``) and terms per panel of :func:`_block_constants`.
+_BLOCK_CACHE_PANELS, _BLOCK_CACHE_TERMS = 16, 8192
+_BLOCK_CACHE: dict[tuple, list] = {}
+
+
+def _block_values(d2, d0sq, k, kt, q, q0t, odd_p):
+    """``int F_p G dp`` (minus ``m_p / D0_q^2`` from ``Q0`` on) of one block: rows ``kt``
+    (kappa'), columns ``q``; ``d2 = D0_q^2 - kappa'``, ``k = kt[:, None]``.
+
+    Where the whole block is at or beyond every row's ``Q0`` (the usual case: ``Q0`` is the
+    first q unless ``|kappa'|`` is large), the corrected form on the flat block directly;
+    else the two forms by mask (:func:`_block_values_masked`). Both evaluate each entry by
+    the same operations on the same contiguous 1-D operands: the same numbers."""
+    if q0t.size and q[0] < q0t.max():
+        return _block_values_masked(d2, d0sq, k, q, q0t, odd_p)
+    rows = kt.size
+    dd = d0sq if rows == 1 else np.tile(d0sq, rows)
+    kk = kt.repeat(q.size)
+    return _int_corrected(d2.ravel(), dd, kk, odd_p).reshape(d2.shape)
+
+
+def _block_values_masked(d2, d0sq, k, q, q0t, odd_p):
+    """:func:`_block_values` entry by entry: the direct form below each row's ``Q0``."""
+    direct = q[None, :] < q0t[:, None]
+    val = np.empty(d2.shape, dtype=complex)
+    if np.any(direct):
+        val[direct] = _int_direct(d2[direct], odd_p)
+    corr = ~direct
+    if np.any(corr):
+        dd = np.broadcast_to(d0sq, d2.shape)
+        kk = np.broadcast_to(k, d2.shape)
+        val[corr] = _int_corrected(d2[corr], dd[corr], kk[corr], odd_p)
+    return val
+
+
 def modal_integral(K2, lam, l_m, l_p, odd_m, odd_p, tol, max_terms, what):
     """iint F_m(m) F_p(p) P dm dp for a_m P_mm + a_p P_pp + K^2 P = -Lambda F_m F_p.
 
@@ -287,45 +348,49 @@ def modal_integral(K2, lam, l_m, l_p, odd_m, odd_p, tol, max_terms, what):
     tail0 = m_p * 64.0 / (math.pi**4 * beta) * zeta(4.0, q0 / 2.0) / 16.0
     acc = np.zeros(kap.shape, dtype=complex)
     todo = np.arange(kap.size)
-    n_used, worst = 0, 0.0
-    for q in _blocks(_first_q(odd_m), max_terms):
-        k = kap[todo][:, None]
-        d0sq = beta * (_HALF_PI * q) ** 2
+    n_used, last = 0, None
+    b2, b32 = beta * _HALF_PI**2, (beta * _HALF_PI**2) ** 1.5
+    kabs = np.abs(kap)
+    # the rows still summed; while that is all of them (a scalar omega: always), the arrays
+    # themselves instead of copies by index (the same numbers)
+    kt, kabs_t, q0t, tail0_t = kap, kabs, q0, tail0
+    for q, d0sq, c2, qn in _block_constants(_first_q(odd_m), beta, odd_m, max_terms):
+        full = todo.size == kap.size
+        if not full:
+            kt, kabs_t, q0t, tail0_t = kap[todo], kabs[todo], q0[todo], tail0[todo]
+        k = kt[:, None]
         d2 = d0sq[None, :] - k
-        direct = q[None, :] < q0[todo][:, None]
-        val = np.empty(d2.shape, dtype=complex)
-        if np.any(direct):
-            val[direct] = _int_direct(d2[direct], odd_p)
-        corr = ~direct
-        if np.any(corr):
-            dd = np.broadcast_to(d0sq, d2.shape)
-            kk = np.broadcast_to(k, d2.shape)
-            val[corr] = _int_corrected(d2[corr], dd[corr], kk[corr], odd_p)
-        acc[todo] += val @ (_mode_coefficients(q, odd_m) ** 2)
+        block = _block_values(d2, d0sq, k, kt, q, q0t, odd_p) @ c2
+        if full:
+            acc += block
+            acc_t = acc
+        else:
+            acc[todo] += block
+            acc_t = acc[todo]
         n_used += q.size
         # tail bound for q >= Q (valid once Q >= Q0, where D0_Q^2 >= 2|kappa'|)
-        qn = q[-1] + 2.0
-        kt = kap[todo]
-        theta, _, r_q = _tail_factors(qn, kt, beta)
-        kabs = np.abs(kt)
-        b2, b32 = beta * _HALF_PI**2, (beta * _HALF_PI**2) ** 1.5
+        theta, _, r_q = _tail_factors(qn, kt, beta, kabs_t)
         coth_r = 1.0 / np.tanh(r_q)
         if odd_p:
-            a6 = ((2.0 / 3.0) * kabs / theta + 2.0 / theta**2) / b2**2
+            a6 = ((2.0 / 3.0) * kabs_t / theta + 2.0 / theta**2) / b2**2
             a5 = 2.0 * coth_r / (theta**1.5 * b32)
         else:
-            a6 = 2.0 * kabs / (theta * b2**2)
+            a6 = 2.0 * kabs_t / (theta * b2**2)
             a5 = 2.0 * coth_r / (theta**1.5 * b32)
         bound = 16.0 / math.pi**2 * (a6 * _tail_sums(qn, 6) + a5 * _tail_sums(qn, 5))
-        total = np.abs(acc[todo] + tail0[todo])
-        ok = (qn >= q0[todo]) & (bound <= tol * total)
-        rel = np.where(qn >= q0[todo], bound / np.maximum(total, 1e-300), np.inf)
-        worst = float(np.max(rel[~ok])) if np.any(~ok) else 0.0
-        todo = todo[~ok]
-        if todo.size == 0:
+        total = np.abs(acc_t + tail0_t)
+        valid = qn >= q0t
+        ok = valid & (bound <= tol * total)
+        last = (valid, bound, total, ok)
+        if ok.all():
+            todo = todo[:0]
             break
+        if ok.any():
+            todo = todo[~ok]
     if todo.size:
-        _warn_truncation(what, n_used, worst, tol, 7)
+        valid, bound, total, ok = last
+        rel = np.where(valid, bound / np.maximum(total, 1e-300), np.inf)
+        _warn_truncation(what, n_used, float(np.max(rel[~ok])), tol, 7)
     return pref * (acc + tail0)
 
 

@@ -225,3 +225,16 @@ def test_polytropic_constant_vectorised_over_complex_and_real():
     n = polytropic_constant(s, sig, g)
     assert n.shape == (3,)
     np.testing.assert_allclose(n, [1.0, g, g], rtol=1e-8)
+
+
+def test_B_of_an_array_across_the_series_radius_equals_its_parts():
+    """``1 - tanh(x)/x`` takes a series below |x| = 1/2 and exp(-2x) above; an array with
+    entries on both sides gives, entry by entry, the values of the arrays of one side only
+    (the branches of a mixed array and of a one-branch array are the same operations)."""
+    s = np.array([0.3, 2.5, 0.9, 40.0, 1.9, 2.1, 1e3, 0.0])  # |x| = s/2: both sides of 1/2
+    x = np.abs(s / 2) < 0.5
+    mixed = B(s)
+    assert x.any() and not x.all()
+    assert np.array_equal(mixed[x], B(s[x])) and np.array_equal(mixed[~x], B(s[~x]))
+    assert np.array_equal(mixed.reshape(2, 4), B(s.reshape(2, 4)))
+    assert all(mixed[i] == B(float(v)) for i, v in enumerate(s))
