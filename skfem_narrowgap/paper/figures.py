@@ -69,9 +69,9 @@ def write_figures(out: Path, results: dict, say: Callable[[str], None],
     """Write the PNG figures into ``out``; return (file name, caption) pairs in the order of
     the report.
 
-    ``rendered``: figures already drawn (:func:`render_sweep_figures` on the worker process,
-    :func:`render_table_figures` here while the worker ran), written as they are; the
-    others (all, for empty or None) are drawn here.
+    ``rendered``: figures already drawn (:func:`render_sweep_figures` and
+    :func:`render_table_figures`, on the worker process or here while it ran), written as
+    they are; the others (all, for empty or None) are drawn here.
     """
     rendered = rendered or {}
     written = []
@@ -109,7 +109,8 @@ def render_sweep_figures(sweeps: dict) -> dict[str, tuple[bytes, str]]:
 
 
 def render_table_figures(results: dict) -> dict[str, tuple[bytes, str]]:
-    """The figures of the tables' results (the outer air, the validation) as PNG files in
+    """The figures of the tables' results (the outer air, the validation; those of them
+    ``results`` holds, with ``table1`` and ``table2`` for the validation's) as PNG files in
     memory, as :func:`render_sweep_figures` does for the sweeps; empty without matplotlib."""
     return _rendered(_table_figures, results)
 

@@ -122,7 +122,7 @@ def run(out: str | os.PathLike = "reproduction",
     target = target_path(out)
     previous_outputs(target, overwrite)  # refuse before the work, not after
     stages = Stages(progress, len(STAGES))
-    stages.render_figures = True  # with two workers, the sweeps' figures drawn on the worker
+    stages.render_figures = True  # with two workers, figures drawn as their data are ready
     target.parent.mkdir(parents=True, exist_ok=True)
     tmp = make_tmp(target)
     try:

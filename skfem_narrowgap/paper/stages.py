@@ -33,7 +33,7 @@ from ..solvers.progress import Progress
 from ..study.run import process_pool
 from .data import FLEXIBLE_PANEL, QUOTED, TABLE_I, TABLE_II
 from .experiments import fe_gap_load_factory, gap_sweep, table1, table2
-from .figures import SWEEP_KEYS, render_sweep_figures, render_table_figures
+from .figures import FIGURE_FILES, SWEEP_KEYS, render_sweep_figures, render_table_figures
 from .flexible_panel import (
     QUOTED_ADDED_MASS_KG,
     ascent_pressure_sweep,
@@ -71,6 +71,8 @@ STAGES = (
 #: The stages of the sweeps (indices into :data:`STAGES`), on the worker process with
 #: ``workers=2``.
 SWEEP_STAGES = (3, 4, 5)
+#: The results the validation's two figures are drawn from (on the worker process).
+VALIDATION_FIGURE_KEYS = ("validation", "table1", "table2")
 
 
 class Stages:
@@ -85,10 +87,12 @@ class Stages:
     With :attr:`render_figures` set (``run`` sets it), :func:`compute` with two workers has
     the worker process draw the figures of the sweeps
     (:func:`~skfem_narrowgap.paper.figures.render_sweep_figures`) as soon as the sweeps are
-    done, while this process computes the tables and then draws theirs
-    (:func:`~skfem_narrowgap.paper.figures.render_table_figures`) while the worker still
-    runs, and leaves them all in :attr:`rendered_figures` (``{file name: (PNG bytes,
-    caption)}``, empty otherwise) for :func:`~skfem_narrowgap.paper.figures.write_figures`.
+    done and the two of the validation as soon as this process has computed it
+    (:func:`~skfem_narrowgap.paper.figures.render_table_figures`), while this process
+    computes the rest of the tables and then draws the outer air's figure (the split that
+    ends the two processes together), and leaves them all in :attr:`rendered_figures`
+    (``{file name: (PNG bytes, caption)}`` in the report's order, empty otherwise) for
+    :func:`~skfem_narrowgap.paper.figures.write_figures`.
     """
 
     def __init__(self, progress, total: int):
@@ -237,19 +241,33 @@ def _in_parallel(results: dict, stages: Stages, n_sweep: int) -> None:
     say = stages.say
     say("stages 4-6 (the studies of the flexible panel and of the model curves) run on a "
         "worker process while stages 1-3 (the tables) run here")
+    render = stages.render_figures
     with ThreadPoolExecutor(1, thread_name_prefix="narrowgap-sweeps") as thread, \
             process_pool(1) as pool:
-        sweeps = thread.submit(_sweeps_and_figures, n_sweep, pool, stages.render_figures)
-        _tables(results, stages)
-        # the tables' figures drawn while the worker still computes (it finishes last)
-        tables = render_table_figures(results) if stages.render_figures else {}
+        sweeps = thread.submit(_sweeps_and_figures, n_sweep, pool, render)
+        validation_figures = []  # drawn on the worker while Table III is computed here
+
+        def validated(res: dict) -> None:
+            if render:
+                validation_figures.append(pool.submit(
+                    render_table_figures, {k: res[k] for k in VALIDATION_FIGURE_KEYS}))
+
+        _tables(results, stages, validated)
+        # the outer air's figure drawn here while the worker still runs
+        tables = (render_table_figures({"outer_air": results["outer_air"]}) if render
+                  else {})
         if not sweeps.done():
             say("waiting for stages 4-6 on the worker process")
         out, drawn = sweeps.result()
+        for f in validation_figures:
+            drawn.update(f.result())
         results.update(out)
     if drawn:
-        say(f"{len(drawn)} figures of the sweeps drawn on the worker process")
-    stages.rendered_figures = {**drawn, **tables} if drawn else {}
+        say(f"{len(drawn)} figures drawn on the worker process (the sweeps' and the "
+            f"validation's), {len(tables)} here")
+    everything = {**drawn, **tables}
+    stages.rendered_figures = ({name: everything[name] for name in FIGURE_FILES
+                                if name in everything} if drawn else {})
     for k in SWEEP_STAGES:
         say(f"stage {k + 1}/{len(STAGES)}: {STAGES[k]}: done on the worker process")
         for line in _stage_lines(k, results):
@@ -268,8 +286,10 @@ def _sweeps_and_figures(n_sweep: int, pool: Executor, render: bool
     return out, figures.result()
 
 
-def _tables(results: dict, stages: Stages) -> None:
-    """Stages 1-3 (Tables I and II, Table III) into ``results``."""
+def _tables(results: dict, stages: Stages,
+            validated: Callable[[dict], None] | None = None) -> None:
+    """Stages 1-3 (Tables I and II, Table III) into ``results``; ``validated(results)``
+    called once the validation is in it (before Table III)."""
     say = stages.say
     stages.start(0)
     results["table1"] = table1(progress=say)
@@ -294,6 +314,8 @@ def _tables(results: dict, stages: Stages) -> None:
     say("validation: each rig's suspension identified at its widest gap, the other gaps "
         "predicted")
     results["validation"] = validation(faces=faces, lengthened=lengthened)
+    if validated is not None:
+        validated(results)
     stages.end(1)
     stages.start(2)
     results["table3"] = [{**r, "label": list(r["label"]),

@@ -432,21 +432,24 @@ def test_the_worker_process_gives_the_same_numbers_and_report_every_stage(comput
 def test_the_worker_process_draws_the_sweeps_figures_as_this_one_would(computed, submitted,
                                                                       monkeypatch, tmp_path):
     """With ``render_figures`` (as run() sets it), workers=2 has the worker process draw the
-    figures of the sweeps once they are done and this one the tables' figures while it
-    waits: the same PNG bytes and captions as the serial run of the module drew here;
-    write_figures then draws none and lists all in the report's order (the module's results
-    replayed: the stages are not computed again)."""
+    figures of the sweeps once they are done and the validation's once it is computed, and
+    this one the outer air's: the same PNG bytes and captions as the serial run of the
+    module drew here, in the report's order; write_figures then draws none and lists all in
+    that order (the module's results replayed: the stages are not computed again)."""
     out_dir, serial = computed[0], computed[1]
     sweeps = {k: serial[k] for k in ("flexible_panel", "launch_ascent", "flexible_refinement",
                                      "figure3", "figures_5_6", "figures_8_9")}
     monkeypatch.setattr(stages, "_sweeps", lambda n, st, executor: copy.deepcopy(sweeps))
-    monkeypatch.setattr(stages, "_tables", lambda results, st: results.update(
-        {k: copy.deepcopy(v) for k, v in serial.items() if k not in sweeps
-         and k not in ("meta", "summary")}))
+    def tables(results, st, validated):
+        results.update({k: copy.deepcopy(v) for k, v in serial.items() if k not in sweeps
+                        and k not in ("meta", "summary")})
+        validated(results)
+
+    monkeypatch.setattr(stages, "_tables", tables)
     progress = stages.Stages(False, len(stages.STAGES) - 1)
     progress.render_figures = True
     results = reproduce.compute(4, progress, workers=2)
-    assert submitted == ["render_sweep_figures"]
+    assert sorted(submitted) == ["render_sweep_figures", "render_table_figures"]
     rendered = progress.rendered_figures
     assert list(rendered) == list(figures.FIGURE_FILES)
     report = (out_dir / "report.md").read_text()
