@@ -16,6 +16,7 @@ B depends on ``x^2 = i s^2 / 4`` only, so it continues analytically to complex f
 
 from __future__ import annotations
 
+import cmath
 from enum import StrEnum
 from fractions import Fraction
 from math import comb, factorial
@@ -77,9 +78,10 @@ def _one_minus_tanhc(x) -> np.ndarray:
     small = np.abs(x) < _SERIES_RADIUS
     # each branch on a flat copy of its entries; where all entries take one branch, on the
     # flat array itself (the same operations on the same contiguous 1-D operands)
-    if not small.any():
+    n_small = np.count_nonzero(small)
+    if n_small == 0:
         return _tanhc_large(x.reshape(-1)).reshape(x.shape)
-    if small.all():
+    if n_small == x.size:
         return _tanhc_small(x.reshape(-1)).reshape(x.shape)
     out = np.empty_like(x)
     out[small] = _tanhc_small(x[small])
@@ -362,15 +364,18 @@ def gap_coefficients(omega, h0, gas, model: Model | str = Model.VISCOTHERMAL, *,
     check_positive("h0", h0, "m")
     check_gas(gas)
     om = np.asarray(omega, dtype=complex)
-    if not np.isfinite(om).all() or (om == 0).any():
+    z = complex(om) if om.ndim == 0 else None  # a scalar checked as a Python complex
+    if (not cmath.isfinite(z) or z == 0) if z is not None else (
+            not np.isfinite(om).all() or (om == 0).any()):
         raise ValueError(f"omega must be finite and nonzero (rad/s), got {omega!r}")
-    if (om.imag == 0).all() and (om.real < 0).any():
+    if (z.imag == 0 and z.real < 0) if z is not None else (
+            (om.imag == 0).all() and (om.real < 0).any()):
         raise ValueError(f"omega must be > 0 rad/s for a harmonic response, got {omega!r}")
     if warn:
         gap_validity_warnings(h0, None, gas, np.abs(om) / (2 * np.pi), stacklevel=2,
                               rarefaction=rare)
     beta2 = 1j * om * gas.density * np.asarray(h0, dtype=float) ** 2 / gas.viscosity
-    one = np.ones_like(beta2)
+    one = np.ones_like(beta2) if model is not Model.VISCOTHERMAL else None
     Bt = None  # B(s sigma) of the temperature problem, viscothermal model only
     if model is Model.INVISCID:
         Bv, n = one, gas.gamma * one
