@@ -7,6 +7,10 @@ time (user + system) from the resource usage of the process and its worker proce
 progress lines give the time at the end of each stage (stages 4-6 run on the worker process
 and are reported when the tables are done, so only stages 1-3 and the writing end there).
 
+Whether the machine was idle: the CPU time the other processes used during each run (from
+``/proc/stat``, Linux; not printed elsewhere), printed beside it; a run is idle when that is
+well below its wall time.
+
 The yardstick, timed in this process before and after the runs: one single-threaded
 symmetric-scaled SuperLU factorization (``ScaledLU``) of a fixed operator, the flexible panel of
 section 4.4 on a 16 x 16 BFS mesh at 3 mm and 10 Hz (an LU unit); a machine that is busy or
@@ -56,12 +60,26 @@ def lu_unit(repeats: int = 5) -> float:
     return min(times)
 
 
+def busy_cpu_seconds() -> float | None:
+    """CPU seconds all processes of the machine have used since boot (``/proc/stat``: all
+    but idle and I/O wait), or None where there is no such file."""
+    try:
+        with open("/proc/stat") as f:
+            ticks = [int(v) for v in f.readline().split()[1:]]
+    except (OSError, ValueError):
+        return None
+    idle = ticks[3] + (ticks[4] if len(ticks) > 4 else 0)
+    return (sum(ticks[:8]) - idle) / os.sysconf("SC_CLK_TCK")
+
+
 def run_once(workers: int) -> dict:
-    """One ``narrowgap reproduce`` in a fresh process: wall and CPU seconds, stage ends."""
+    """One ``narrowgap reproduce`` in a fresh process: wall and CPU seconds, stage ends, and
+    the CPU seconds the machine's other processes used meanwhile (None if unknown)."""
     env = {k: v for k, v in os.environ.items() if k not in THREAD_VARIABLES}
     out = tempfile.mkdtemp(prefix="reproduce-speed-")
     command = shutil.which("narrowgap") or "narrowgap"
     before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    busy = busy_cpu_seconds()
     t = time.perf_counter()
     try:
         proc = subprocess.run([command, "reproduce", "--out", os.path.join(out, "r"),
@@ -70,10 +88,12 @@ def run_once(workers: int) -> dict:
     finally:
         wall = time.perf_counter() - t
         shutil.rmtree(out, ignore_errors=True)
+    busy_after = busy_cpu_seconds()
     after = resource.getrusage(resource.RUSAGE_CHILDREN)
     cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    others = None if busy is None or busy_after is None else max(busy_after - busy - cpu, 0.0)
     stages = {int(m[1]): float(m[3]) for m in STAGE_END.finditer(proc.stderr)}
-    return {"wall": wall, "cpu": cpu, "stages": stages}
+    return {"wall": wall, "cpu": cpu, "stages": stages, "others_cpu": others}
 
 
 def main(argv=None) -> None:
@@ -87,8 +107,10 @@ def main(argv=None) -> None:
         r = run_once(args.workers)
         runs.append(r)
         ends = ", ".join(f"{k}: {v:.1f}" for k, v in sorted(r["stages"].items()))
-        print(f"run {i + 1}/{args.runs}: wall {r['wall']:.1f} s, CPU {r['cpu']:.1f} s; "
-              f"stage ends (s) {ends}", flush=True)
+        others = ("" if r["others_cpu"] is None
+                  else f", other processes' CPU meanwhile {r['others_cpu']:.1f} s")
+        print(f"run {i + 1}/{args.runs}: wall {r['wall']:.1f} s, CPU {r['cpu']:.1f} s"
+              f"{others}; stage ends (s) {ends}", flush=True)
     unit = min(unit_before, lu_unit())
     wall = [r["wall"] for r in runs]
     cpu = [r["cpu"] for r in runs]
