@@ -153,6 +153,7 @@ def _reproduce(args: argparse.Namespace) -> int:
         raise UsageError(f"--out must name a directory (for the current one: --out .), got "
                          f"{args.out!r}")
     _check_out("--out", args.out)
+    _steady_allocator()
     try:
         run(args.out, progress=not args.quiet, n_sweep=args.n_sweep, overwrite=args.overwrite,
             workers=args.workers)
@@ -241,6 +242,34 @@ def _limit_blas_threads() -> None:
     if "numpy" not in sys.modules:  # only effective before numpy loads its BLAS
         for name in BLAS_THREAD_VARIABLES:
             os.environ.setdefault(name, "1")
+
+
+#: glibc malloc's thresholds (bytes) that ``narrowgap reproduce`` fixes unless the user set
+#: them: by default glibc raises its mmap threshold to the largest block freed and trims the
+#: heap's top above twice that, so that a run alternating large and small temporary arrays
+#: (the series on 81 frequencies at once, then on one) returns memory to the system and
+#: faults it back in: 310 000 page faults and 1.8 s of system time in a run, 130 000 and
+#: 0.9 s with these. The environment variables reach the worker processes (read as they
+#: start), the ``mallopt`` calls this process.
+MALLOC_THRESHOLDS = {"MALLOC_MMAP_THRESHOLD_": (-3, 32 << 20),
+                     "MALLOC_TRIM_THRESHOLD_": (-1, 64 << 20)}
+
+
+def _steady_allocator() -> None:
+    """Fix glibc malloc's thresholds (:data:`MALLOC_THRESHOLDS`) for this process and its
+    workers, unless the user set one (or ``GLIBC_TUNABLES``); nothing where the C library
+    has no ``mallopt`` (not glibc). Speed only: no number changes."""
+    if "GLIBC_TUNABLES" in os.environ or any(n in os.environ for n in MALLOC_THRESHOLDS):
+        return
+    import ctypes
+
+    try:
+        mallopt = ctypes.CDLL(None).mallopt
+    except (OSError, AttributeError):
+        return
+    for name, (param, value) in MALLOC_THRESHOLDS.items():
+        os.environ[name] = str(value)
+        mallopt(param, value)
 
 
 def _add_reproduce_command(sub) -> None:
