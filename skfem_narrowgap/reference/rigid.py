@@ -214,23 +214,23 @@ class RigidPanel:
         naming the frequency when it is not a finite number (a NaN would stop the root
         searches with a message that names neither)."""
         z = self.gap_load(omega)
-        om = complex(omega)
-        at = f"{om.real:.6g}" if om.imag == 0 else f"{om:.6g}"
         try:
             value = complex(z) if not isinstance(z, str | bytes) else None
         except (TypeError, ValueError):
             value = None
+        if value is not None and cmath.isfinite(value):
+            return value
+        om = complex(omega)
+        at = f"{om.real:.6g}" if om.imag == 0 else f"{om:.6g}"
         if value is None:
             raise TypeError(f"gap_load(omega) must return a number (N/m per unit motion, "
                             f"exp(i omega t)), got {type(z).__name__} {z!r} at omega = {at} "
                             f"rad/s")
-        if not cmath.isfinite(value):
-            raise ValueError(f"gap_load(omega) returned {value} at omega = {at} rad/s "
-                             f"(f = {abs(om) / (2 * math.pi):.6g} Hz): the gap load "
-                             f"must be a finite number at every frequency the panel is "
-                             f"evaluated at (real ones for the resonances, complex ones for "
-                             f"the eigenfrequency)")
-        return value
+        raise ValueError(f"gap_load(omega) returned {value} at omega = {at} rad/s "
+                         f"(f = {abs(om) / (2 * math.pi):.6g} Hz): the gap load "
+                         f"must be a finite number at every frequency the panel is "
+                         f"evaluated at (real ones for the resonances, complex ones for "
+                         f"the eigenfrequency)")
 
     def dynamic_stiffness(self, omega: complex) -> complex:
         """``D(omega) = K - omega^2 m - Z(omega)`` (N/m or N m/rad)."""
