@@ -5,7 +5,7 @@ tests can use them; the gap load comes from the analytical series
 (:mod:`skfem_narrowgap.reference.analytical`) or, with ``gap_load_factory``, from any other
 source such as the finite element gap. The model curves over the gap width (:func:`gap_sweep`)
 are parameter studies (:func:`gap_sweep_studies`: the panels built by :class:`ExperimentPanel`,
-the tasks :class:`~skfem_narrowgap.study.tasks.RigidResponse` and :class:`PhaseResonance`) run
+the tasks :class:`PhaseAndEigenvalue` and :class:`PhaseResonance`) run
 by :func:`~skfem_narrowgap.study.run.run_study`. Time convention ``exp(i omega t)``; SI units,
 with the gap width also given in mm (``h0_mm``) as in the paper's tables.
 """
@@ -25,7 +25,7 @@ from ..physics.parameters import check_validity
 from ..reference.analytical import rotating_panel_moment, translating_panel_force
 from ..reference.rigid import CriticalDampingError, RigidPanel, RigidPanelResponse
 from ..study.run import Study, run_study
-from ..study.tasks import PointResult, RigidResponse
+from ..study.tasks import PointResult
 from .data import ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
 
 __all__ = [
@@ -35,6 +35,7 @@ __all__ = [
     "table2",
     "ExperimentPanel",
     "PhaseResonance",
+    "PhaseAndEigenvalue",
     "gap_sweep_studies",
     "gap_sweep",
     "once_per_frequency",
@@ -257,12 +258,48 @@ class PhaseResonance:
         return PointResult({"f_phase_hz": [panel.phase_resonance() / (2 * math.pi)]})
 
 
+@dataclass(frozen=True)
+class PhaseAndEigenvalue:
+    """Study task: what the model curves draw of a
+    :class:`~skfem_narrowgap.reference.rigid.RigidPanel`, the phase resonance and the
+    complex eigenfrequency; the values of
+    :class:`~skfem_narrowgap.study.tasks.RigidResponse` (the same calls of the panel, in the
+    same order) without its amplitude resonance, a third of its gap loads.
+
+    One row: ``f_phase_hz`` (Hz, ``Re D = 0``), ``xi_phase`` (``Im D / 2K`` there), and from
+    the root of ``D(omega) = 0`` (:meth:`RigidPanel.eigenfrequency
+    <skfem_narrowgap.reference.rigid.RigidPanel.eigenfrequency>`, ``exp(i omega t)``)
+    ``f_eig_hz`` (``|omega_e| / 2 pi``, Hz) and ``xi_eig`` (``Im omega_e / |omega_e|``), both
+    None where the mode is critically damped or overdamped. Damping ratios dimensionless,
+    not %.
+    """
+
+    kind = "phase_and_eigenvalue"
+
+    def request(self) -> dict:
+        """The task's description for the point keys."""
+        return {"kind": self.kind}
+
+    def __call__(self, panel: RigidPanel) -> PointResult:
+        """The phase resonance and the eigenvalue of ``panel`` as one table row."""
+        wp = panel.phase_resonance()
+        xi_p = panel.dynamic_stiffness(wp).imag / (2 * panel.stiffness)
+        try:
+            we = panel.eigenfrequency()
+        except CriticalDampingError:
+            we = None
+        two_pi = 2 * math.pi
+        return PointResult({"f_phase_hz": [wp / two_pi], "xi_phase": [xi_p],
+                            "f_eig_hz": [None if we is None else abs(we) / two_pi],
+                            "xi_eig": [None if we is None else we.imag / abs(we)]})
+
+
 def gap_sweep_studies(kind: str, h0_values: Iterable[float],
                       gas: Gas = PAPER_AIR) -> tuple[Study, Study]:
     """The studies of :func:`gap_sweep`: one point per gap width (``kind``, ``h0_m``,
-    ``model``), the characteristics of the viscothermal panel
-    (:class:`~skfem_narrowgap.study.tasks.RigidResponse`) and the phase resonance of the
-    inviscid one (:class:`PhaseResonance`)."""
+    ``model``), the phase resonance and the eigenvalue of the viscothermal panel
+    (:class:`PhaseAndEigenvalue`) and the phase resonance of the inviscid one
+    (:class:`PhaseResonance`)."""
     if kind not in ("translating", "rotating"):
         raise ValueError(f"kind must be 'translating' or 'rotating', got {kind!r}")
     h0 = [float(h) for h in h0_values]
@@ -271,7 +308,8 @@ def gap_sweep_studies(kind: str, h0_values: Iterable[float],
     def points(model: Model) -> list[dict]:
         return [{"kind": kind, "h0_m": h, "model": model.value} for h in h0]
 
-    return (Study(build, points(Model.VISCOTHERMAL), RigidResponse(), name=f"{kind} panel"),
+    return (Study(build, points(Model.VISCOTHERMAL), PhaseAndEigenvalue(),
+                  name=f"{kind} panel"),
             Study(build, points(Model.INVISCID), PhaseResonance(),
                   name=f"{kind} panel, inviscid"))
 

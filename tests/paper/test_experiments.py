@@ -18,6 +18,7 @@ import pytest
 from skfem_narrowgap.paper.data import QUOTED, ROTATING_PANEL, TABLE_I, TABLE_II, TRANSLATING_PANEL
 from skfem_narrowgap.paper.experiments import (
     ExperimentPanel,
+    PhaseAndEigenvalue,
     gap_sweep,
     gap_sweep_studies,
     rotating_panel,
@@ -211,11 +212,32 @@ def test_gap_sweep_points_equal_direct_calls_and_go_through_the_executor(kind, r
     assert curves == gap_sweep(kind, h0)  # serially, the same
 
 
+@pytest.mark.parametrize("make, h0", [(translating_panel, 10e-3), (rotating_panel, 2.5e-3)])
+def test_phase_and_eigenvalue_is_the_response_without_the_amplitude_resonance(make, h0):
+    """The model curves' task gives RigidPanel.response()'s numbers, bit for bit: at 10 mm
+    (an eigenvalue) and on the rotating panel at 2.5 mm (overdamped: None), with fewer gap
+    loads (no amplitude resonance)."""
+    calls = []
+    panel = make(h0, "viscothermal")
+    load = panel.gap_load
+    panel.gap_load = lambda omega: calls.append(np.size(omega)) or load(omega)
+    row = PhaseAndEigenvalue()(panel).columns
+    n_task = len(calls)
+    r = make(h0, "viscothermal").response()
+    assert row == {"f_phase_hz": [r.f_phase_hz], "xi_phase": [r.xi_phase],
+                   "f_eig_hz": [r.f_eig_hz], "xi_eig": [r.xi_eig]}
+    assert (r.xi_eig is None) == (make is rotating_panel)
+    panel.response()
+    assert len(calls) - n_task > n_task // 2  # the response evaluates the load more often
+    assert PhaseAndEigenvalue().request() == {"kind": "phase_and_eigenvalue"}
+
+
 def test_gap_sweep_studies_and_bad_kind():
     viscous, inviscid = gap_sweep_studies("rotating", [3e-3])
     assert viscous.points == [{"kind": "rotating", "h0_m": 3e-3, "model": "viscothermal"}]
     assert inviscid.points == [{"kind": "rotating", "h0_m": 3e-3, "model": "inviscid"}]
     assert isinstance(viscous.build, ExperimentPanel) and viscous.keys != inviscid.keys
+    assert isinstance(viscous.task, PhaseAndEigenvalue)
     with pytest.raises(ValueError, match="kind must be 'translating' or 'rotating', got 'x'"):
         gap_sweep("x", [3e-3])
     with pytest.raises(ValueError, match="kind must be 'translating' or 'rotating', got 'x'"):
