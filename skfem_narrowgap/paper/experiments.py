@@ -33,6 +33,7 @@ __all__ = [
     "rotating_panel",
     "table1",
     "table2",
+    "phase_and_eigenvalue_table",
     "ExperimentPanel",
     "PhaseResonance",
     "PhaseAndEigenvalue",
@@ -220,6 +221,32 @@ def table2(gas: Gas = PAPER_AIR, gap_load_factory: GapLoadFactory | None = None,
         return rotating_panel(h0, model, gas, gap_load_factory)
     return _table(TABLE_II, make, gas, "added_inertia_kgm2", ROTATING_PANEL.ly, progress,
                   "Table II")
+
+
+def phase_and_eigenvalue_table(kind: str, gas: Gas = PAPER_AIR,
+                               gap_load_factory: GapLoadFactory | None = None,
+                               progress: Callable[[str], None] | None = None) -> list[dict]:
+    """Table I (``kind`` "translating") or II ("rotating"), the phase resonance and the
+    eigenvalue only: per measured gap ``h0_mm``, ``f_phase_hz``, ``f_eig_hz`` (Hz) and
+    ``xi_eig_pct`` (%, None where the mode is overdamped), the numbers of :func:`table1` and
+    :func:`table2` (:class:`PhaseAndEigenvalue` of the same panels) without the amplitude
+    resonance and the inviscid gap they compute too: for a costly gap load (the finite
+    element gap of :func:`fe_gap_load_factory`) where only these are wanted."""
+    if kind not in ("translating", "rotating"):
+        raise ValueError(f"kind must be 'translating' or 'rotating', got {kind!r}")
+    measured, make, label = ((TABLE_I, translating_panel, "Table I") if kind == "translating"
+                             else (TABLE_II, rotating_panel, "Table II"))
+    rows = []
+    for i, (h0_mm, _, _) in enumerate(measured):
+        if progress:
+            progress(f"{label}: h0 = {h0_mm} mm ({i + 1}/{len(measured)})")
+        c = PhaseAndEigenvalue()(make(h0_mm * 1e-3, Model.VISCOTHERMAL, gas,
+                                      gap_load_factory)).columns
+        xi = c["xi_eig"][0]
+        rows.append({"h0_mm": float(h0_mm), "f_phase_hz": c["f_phase_hz"][0],
+                     "f_eig_hz": c["f_eig_hz"][0],
+                     "xi_eig_pct": None if xi is None else 100 * xi})
+    return rows
 
 
 @dataclass(frozen=True)

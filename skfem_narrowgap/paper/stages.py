@@ -32,7 +32,13 @@ from ..physics.profiles import velocity_profile
 from ..solvers.progress import Progress
 from ..study.run import process_pool
 from .data import FLEXIBLE_PANEL, QUOTED, TABLE_I, TABLE_II
-from .experiments import fe_gap_load_factory, gap_sweep, table1, table2
+from .experiments import (
+    fe_gap_load_factory,
+    gap_sweep,
+    phase_and_eigenvalue_table,
+    table1,
+    table2,
+)
 from .figures import FIGURE_FILES, SWEEP_KEYS, render_sweep_figures, render_table_figures
 from .flexible_panel import (
     QUOTED_ADDED_MASS_KG,
@@ -296,11 +302,12 @@ def _tables(results: dict, stages: Stages,
     results["table2"] = table2(progress=say)
     stages.end(0)
     stages.start(1)
-    for key, fn, kind in (("table1", table1, "translating"), ("table2", table2, "rotating")):
+    for key, kind in (("table1", "translating"), ("table2", "rotating")):
         with warnings.catch_warnings():  # the series rows list the same validity warnings
             warnings.simplefilter("ignore", ModelValidityWarning)
-            fe_rows = fn(gap_load_factory=fe_gap_load_factory(kind, **FE_GAP),
-                         progress=lambda m: say(f"{m}, finite element gap"))
+            fe_rows = phase_and_eigenvalue_table(
+                kind, gap_load_factory=fe_gap_load_factory(kind, **FE_GAP),
+                progress=lambda m: say(f"{m}, finite element gap"))
         for row, fe in zip(results[key], fe_rows, strict=True):
             for k in FE_KEYS:
                 row[f"{k.removesuffix('_hz').removesuffix('_pct')}_fe"

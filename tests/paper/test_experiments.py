@@ -19,8 +19,10 @@ from skfem_narrowgap.paper.data import QUOTED, ROTATING_PANEL, TABLE_I, TABLE_II
 from skfem_narrowgap.paper.experiments import (
     ExperimentPanel,
     PhaseAndEigenvalue,
+    fe_gap_load_factory,
     gap_sweep,
     gap_sweep_studies,
+    phase_and_eigenvalue_table,
     rotating_panel,
     table1,
     table2,
@@ -230,6 +232,28 @@ def test_phase_and_eigenvalue_is_the_response_without_the_amplitude_resonance(ma
     panel.response()
     assert len(calls) - n_task > n_task // 2  # the response evaluates the load more often
     assert PhaseAndEigenvalue().request() == {"kind": "phase_and_eigenvalue"}
+
+
+@pytest.mark.parametrize("kind, fe", [("translating", False), ("rotating", False),
+                                      ("translating", True)])
+def test_phase_and_eigenvalue_table_is_the_tables_columns(t1, t2, kind, fe):
+    """The three columns the finite element gap adds to Tables I and II, without the rest of
+    the tables: table1/table2's numbers, bit for bit, with the series load and with a (coarse)
+    finite element gap; the progress names each gap."""
+    keys = ("h0_mm", "f_phase_hz", "f_eig_hz", "xi_eig_pct")
+    if fe:
+        factory = fe_gap_load_factory(kind, 4, "Q2")
+        table = table1 if kind == "translating" else table2
+        full = table(gap_load_factory=fe_gap_load_factory(kind, 4, "Q2"))
+    else:
+        factory, full = None, list((t1 if kind == "translating" else t2).values())
+    said = []
+    rows = phase_and_eigenvalue_table(kind, gap_load_factory=factory, progress=said.append)
+    assert rows == [{k: r[k] for k in keys} for r in full]
+    measured = TABLE_I if kind == "translating" else TABLE_II
+    assert len(said) == len(measured) and said[0].endswith(f"(1/{len(measured)})")
+    with pytest.raises(ValueError, match="kind must be 'translating' or 'rotating'"):
+        phase_and_eigenvalue_table("x")
 
 
 def test_gap_sweep_studies_and_bad_kind():
