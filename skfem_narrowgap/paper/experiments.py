@@ -290,8 +290,10 @@ class PhaseAndEigenvalue:
     """Study task: what the model curves draw of a
     :class:`~skfem_narrowgap.reference.rigid.RigidPanel`, the phase resonance and the
     complex eigenfrequency; the values of
-    :class:`~skfem_narrowgap.study.tasks.RigidResponse` (the same calls of the panel, in the
-    same order) without its amplitude resonance, a third of its gap loads.
+    :class:`~skfem_narrowgap.study.tasks.RigidResponse`
+    (:meth:`RigidPanel.phase_and_eigenvalue
+    <skfem_narrowgap.reference.rigid.RigidPanel.phase_and_eigenvalue>`, the first part of
+    its ``response()``) without the amplitude resonance, a third of its gap loads.
 
     One row: ``f_phase_hz`` (Hz, ``Re D = 0``), ``xi_phase`` (``Im D / 2K`` there), and from
     the root of ``D(omega) = 0`` (:meth:`RigidPanel.eigenfrequency
@@ -309,12 +311,7 @@ class PhaseAndEigenvalue:
 
     def __call__(self, panel: RigidPanel) -> PointResult:
         """The phase resonance and the eigenvalue of ``panel`` as one table row."""
-        wp = panel.phase_resonance()
-        xi_p = panel.dynamic_stiffness(wp).imag / (2 * panel.stiffness)
-        try:
-            we = panel.eigenfrequency()
-        except CriticalDampingError:
-            we = None
+        wp, xi_p, we = panel.phase_and_eigenvalue()
         two_pi = 2 * math.pi
         return PointResult({"f_phase_hz": [wp / two_pi], "xi_phase": [xi_p],
                             "f_eig_hz": [None if we is None else abs(we) / two_pi],

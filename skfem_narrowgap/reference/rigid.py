@@ -380,14 +380,22 @@ class RigidPanel:
             dt = min(2 * dt, 0.5)
         return z
 
-    def response(self) -> RigidPanelResponse:
-        """All characteristics of :class:`RigidPanelResponse` (definitions in the module)."""
+    def phase_and_eigenvalue(self) -> tuple[float, float, complex | None]:
+        """The phase resonance ``omega_p`` (rad/s), the damping ratio there ``xi_phase =
+        Im D(omega_p) / 2K`` and the complex eigenfrequency (rad/s, ``exp(i omega t)``; None
+        when the mode is critically damped or overdamped): :meth:`response` without the
+        amplitude resonance (about a third of its gap loads)."""
         wp = self.phase_resonance()
         xi_p = self.dynamic_stiffness(wp).imag / (2 * self.stiffness)
         try:
             we = self.eigenfrequency()
         except CriticalDampingError:
             we = None
+        return wp, xi_p, we
+
+    def response(self) -> RigidPanelResponse:
+        """All characteristics of :class:`RigidPanelResponse` (definitions in the module)."""
+        wp, xi_p, we = self.phase_and_eigenvalue()
         wa = self.amplitude_resonance()
         two_pi = 2 * math.pi
         return RigidPanelResponse(

@@ -83,6 +83,21 @@ def test_from_vacuum_frequency():
         RigidPanel.from_vacuum_frequency(1.53, 0.0, lambda w: 0.0)
 
 
+@pytest.mark.parametrize("xi", [0.05, 0.9, 1.5])
+def test_phase_and_eigenvalue_of_a_viscous_damper(xi):
+    """Z = -i omega c: phase resonance wn, xi_phase = xi, root wn (sqrt(1 - xi^2) + i xi)
+    (None above critical damping); the numbers response() reports, bit for bit."""
+    c = 2 * xi * M * WN
+    wp, xi_p, we = RigidPanel(M, K, lambda w: -1j * w * c).phase_and_eigenvalue()
+    assert wp == pytest.approx(WN, rel=1e-12) and xi_p == pytest.approx(xi, rel=1e-12)
+    if xi < 1:
+        assert we == pytest.approx(WN * complex(math.sqrt(1 - xi**2), xi), rel=1e-10)
+    else:
+        assert we is None
+    r = RigidPanel(M, K, lambda w: -1j * w * c).response()
+    assert (r.f_phase_hz, r.xi_phase, r.omega_eig) == (wp / (2 * math.pi), xi_p, we)
+
+
 def test_overdamped_mode_is_reported_not_hidden():
     c = 2 * 1.5 * M * WN  # xi = 1.5: both roots on the imaginary axis
     with pytest.raises(RuntimeError, match="critical damping"):
