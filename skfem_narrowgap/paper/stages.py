@@ -95,8 +95,9 @@ class Stages:
     (:func:`~skfem_narrowgap.paper.figures.render_sweep_figures`) as soon as the sweeps are
     done and the two of the validation as soon as this process has computed it
     (:func:`~skfem_narrowgap.paper.figures.render_table_figures`), while this process
-    computes the rest of the tables and then draws the outer air's figure (the split that
-    ends the two processes together), and leaves them all in :attr:`rendered_figures`
+    computes the rest of the tables; then the outer air's figure is drawn here if the worker
+    still runs, else there (the split that ends the two processes together on an idle
+    machine), and leaves them all in :attr:`rendered_figures`
     (``{file name: (PNG bytes, caption)}`` in the report's order, empty otherwise) for
     :func:`~skfem_narrowgap.paper.figures.write_figures`.
     """
@@ -251,26 +252,31 @@ def _in_parallel(results: dict, stages: Stages, n_sweep: int) -> None:
     with ThreadPoolExecutor(1, thread_name_prefix="narrowgap-sweeps") as thread, \
             process_pool(1) as pool:
         sweeps = thread.submit(_sweeps_and_figures, n_sweep, pool, render)
-        validation_figures = []  # drawn on the worker while Table III is computed here
+        worker_figures = []  # the tables' figures drawn on the worker process
 
         def validated(res: dict) -> None:
             if render:
-                validation_figures.append(pool.submit(
+                worker_figures.append(pool.submit(
                     render_table_figures, {k: res[k] for k in VALIDATION_FIGURE_KEYS}))
 
         _tables(results, stages, validated)
-        # the outer air's figure drawn here while the worker still runs
-        tables = (render_table_figures({"outer_air": results["outer_air"]}) if render
-                  else {})
+        # the outer air's figure: drawn here while the worker still runs, or there (where
+        # matplotlib is loaded already) if it has nothing left to do
+        tables: dict = {}
+        if render:
+            outer = {"outer_air": results["outer_air"]}
+            if sweeps.done() and all(f.done() for f in worker_figures):
+                worker_figures.append(pool.submit(render_table_figures, outer))
+            else:
+                tables = render_table_figures(outer)
         if not sweeps.done():
             say("waiting for stages 4-6 on the worker process")
         out, drawn = sweeps.result()
-        for f in validation_figures:
+        for f in worker_figures:
             drawn.update(f.result())
         results.update(out)
     if drawn:
-        say(f"{len(drawn)} figures drawn on the worker process (the sweeps' and the "
-            f"validation's), {len(tables)} here")
+        say(f"{len(drawn)} figures drawn on the worker process, {len(tables)} here")
     everything = {**drawn, **tables}
     stages.rendered_figures = ({name: everything[name] for name in FIGURE_FILES
                                 if name in everything} if drawn else {})

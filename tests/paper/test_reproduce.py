@@ -17,6 +17,7 @@ import re
 import shutil
 import tempfile
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -390,10 +391,19 @@ def test_the_sweeps_are_studies_run_by_run_study(computed):
     assert inviscid.column("f_phase_hz").tolist() == results["figures_5_6"]["f_inviscid_hz"]
 
 
+class _Submitted(list):
+    """The names of the functions submitted to a pool, and (``futures``) their futures."""
+
+    def __init__(self):
+        super().__init__()
+        self.futures = []
+
+
 @pytest.fixture
 def submitted(monkeypatch):
-    """The names of the functions submitted to the reproduction's worker pool."""
-    names, real = [], stages.process_pool
+    """The names of the functions submitted to the reproduction's worker pool (and their
+    futures, ``.futures``)."""
+    names, real = _Submitted(), stages.process_pool
 
     @contextlib.contextmanager
     def pool_spy(workers):
@@ -402,7 +412,8 @@ def submitted(monkeypatch):
 
             def recording(fn, *args, **kwargs):
                 names.append(fn.__name__)
-                return submit(fn, *args, **kwargs)
+                names.futures.append(submit(fn, *args, **kwargs))
+                return names.futures[-1]
 
             pool.submit = recording
             yield pool
@@ -429,13 +440,16 @@ def test_the_worker_process_gives_the_same_numbers_and_report_every_stage(comput
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("worker_idle", [False, True])
 def test_the_worker_process_draws_the_sweeps_figures_as_this_one_would(computed, submitted,
-                                                                      monkeypatch, tmp_path):
+                                                                      monkeypatch, tmp_path,
+                                                                      worker_idle):
     """With ``render_figures`` (as run() sets it), workers=2 has the worker process draw the
     figures of the sweeps once they are done and the validation's once it is computed, and
-    this one the outer air's: the same PNG bytes and captions as the serial run of the
-    module drew here, in the report's order; write_figures then draws none and lists all in
-    that order (the module's results replayed: the stages are not computed again)."""
+    the outer air's this one while the worker runs, or the worker if it is idle when the
+    tables are done: the same PNG bytes and captions as the serial run of the module drew
+    here, in the report's order; write_figures then draws none and lists all in that order
+    (the module's results replayed: the stages are not computed again)."""
     out_dir, serial = computed[0], computed[1]
     sweeps = {k: serial[k] for k in ("flexible_panel", "launch_ascent", "flexible_refinement",
                                      "figure3", "figures_5_6", "figures_8_9")}
@@ -444,12 +458,19 @@ def test_the_worker_process_draws_the_sweeps_figures_as_this_one_would(computed,
         results.update({k: copy.deepcopy(v) for k, v in serial.items() if k not in sweeps
                         and k not in ("meta", "summary")})
         validated(results)
+        # idle: the tables end after the worker's figures (the sweeps' and the validation's)
+        deadline = time.monotonic() + 300
+        while worker_idle and not (len(submitted.futures) == 2 and
+                                   all(f.done() for f in submitted.futures)):
+            assert time.monotonic() < deadline, "the worker's figures took 5 minutes"
+            time.sleep(0.05)
 
     monkeypatch.setattr(stages, "_tables", tables)
     progress = stages.Stages(False, len(stages.STAGES) - 1)
     progress.render_figures = True
     results = reproduce.compute(4, progress, workers=2)
-    assert sorted(submitted) == ["render_sweep_figures", "render_table_figures"]
+    assert sorted(submitted) == ["render_sweep_figures"] + ["render_table_figures"] * (
+        2 if worker_idle else 1)
     rendered = progress.rendered_figures
     assert list(rendered) == list(figures.FIGURE_FILES)
     report = (out_dir / "report.md").read_text()
