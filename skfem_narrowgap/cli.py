@@ -283,7 +283,7 @@ def _add_reproduce_command(sub) -> None:
                     "DIR/report.md (summary table first: the paper's value, ours, the "
                     "difference), DIR/results.json, CSV files and PNG figures "
                     "(PNGs need matplotlib: pip install 'skfem-narrowgap[figures]'), with "
-                    "DIR/narrowgap-manifest.json listing them. Takes about 15 s on two idle "
+                    "DIR/narrowgap-manifest.json listing them. Takes about 12 s on two idle "
                     "cores (the sweeps on a worker process). Everything is written to a "
                     "temporary directory beside DIR and moved into place only when the run has "
                     "succeeded: a failure or Ctrl-C leaves DIR as it was. A previous reproduction"
