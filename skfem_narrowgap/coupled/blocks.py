@@ -34,7 +34,8 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 import scipy.sparse as sp
 
-from ..solvers.operator import Field, Remainder, Scalar, Term, constant
+from ..solvers.coefficients import Scalar, constant
+from ..solvers.operator import Field, Remainder, Term
 
 __all__ = ["Block", "BlockBase", "SpringLinks", "LossFactor", "RemainderSum", "check_block"]
 

@@ -50,7 +50,8 @@ import scipy.sparse as sp
 from .._checks import check_positive, warn_validity
 from ..physics.gas import PAPER_AIR, Gas, check_gas
 from ..physics.narrow_gap import gap_coefficients
-from ..solvers.operator import Field, Term, constant
+from ..solvers.coefficients import constant
+from ..solvers.operator import Field, Term
 from .blocks import BlockBase
 from .gap_block import rows_shared
 

@@ -101,7 +101,8 @@ from collections.abc import Callable
 import numpy as np
 import scipy.sparse as sp
 
-from ..solvers.operator import Field, Term, constant
+from ..solvers.coefficients import constant
+from ..solvers.operator import Field, Term
 from .blocks import BlockBase
 from .layout import embed
 

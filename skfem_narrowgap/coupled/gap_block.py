@@ -34,12 +34,47 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..fe.gap.gap_fe import GapFE
-from ..solvers.operator import Field, Term, constant
+from ..solvers.coefficients import constant
+from ..solvers.operator import Field, Term
 from .blocks import BlockBase
 from .gap_reduction import GapReduction
 from .layout import embed
 
-__all__ = ["GapBlock", "EmbeddedBlock", "rows_shared"]
+__all__ = ["GapBlock", "GapScalar", "EmbeddedBlock", "rows_shared"]
+
+
+class GapScalar:
+    """The coefficient ``g_K`` (``index`` 0) or ``g_M`` (1) of a gap block's terms, as a
+    function of omega (rad/s, ``exp(i omega t)``; a number or a 1-D array): two are equal
+    when they are the same scalar of gaps of the same physics
+    (:meth:`~skfem_narrowgap.fe.gap.gap_fe.GapFE.coefficient_identity`), so that a solver
+    may add their terms' matrices once (:func:`~skfem_narrowgap.solvers.coefficients.
+    merge_terms`). Picklable with its block."""
+
+    def __init__(self, block: GapBlock, index: int) -> None:
+        if index not in (0, 1):
+            raise ValueError(f"index must be 0 (g_K) or 1 (g_M), got {index!r}")
+        self.block, self.index = block, index
+
+    def __call__(self, omega):
+        return self.block.scalars(omega)[self.index]
+
+    def _identity(self):
+        key = self.block.gap.coefficient_identity()
+        if key is None:  # a varying gap: equal to itself only
+            return (self.index, id(self.block))
+        return (self.index, self.block.rho0, key)
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, GapScalar):
+            return NotImplemented
+        return other is self or self._identity() == other._identity()
+
+    def __hash__(self) -> int:
+        return hash(self._identity())
+
+    def __repr__(self) -> str:
+        return f"GapScalar({'g_K' if self.index == 0 else 'g_M'} of gap {self.block.suffix!r})"
 
 
 class GapBlock(BlockBase):
@@ -145,8 +180,8 @@ class GapBlock(BlockBase):
                                                       (rows, cols)), shape=(n, n)),
                     constant(1.0))]
         if self.uniform:
-            out += [Term("S" + self.suffix, embed(self.S, start, n), self.g_K),
-                    Term("Ma" + self.suffix, embed(self.Ma, start, n), self.g_M)]
+            out += [Term("S" + self.suffix, embed(self.S, start, n), GapScalar(self, 0)),
+                    Term("Ma" + self.suffix, embed(self.Ma, start, n), GapScalar(self, 1))]
         return out
 
     def remainder(self, system):

@@ -34,7 +34,8 @@ from ..physics.perforation import (
     cell_transfer_matrix,
     perforation_admittance,
 )
-from ..solvers.operator import Term, constant
+from ..solvers.coefficients import constant
+from ..solvers.operator import Term
 from .blocks import BlockBase
 from .layout import embed
 

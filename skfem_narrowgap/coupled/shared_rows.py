@@ -37,7 +37,7 @@ from __future__ import annotations
 import numpy as np
 import scipy.sparse as sp
 
-from ..solvers.operator import is_constant
+from ..solvers.coefficients import is_constant
 from ..solvers.reduced_basis import evaluate
 from .gap_reduction import FastAirLoad
 

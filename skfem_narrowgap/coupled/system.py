@@ -26,8 +26,9 @@ from .._copying import SharedCopy
 from ..fe.face import hash_layout
 from ..fe.gap.gap_fe import GapFE
 from ..fe.meshes.checks import check_mesh_scales
+from ..solvers.coefficients import constant, minus_omega_squared
 from ..solvers.linalg import ScaledLU, check_omega
-from ..solvers.operator import DofMap, Field, SplitOperator, Term, constant, minus_omega_squared
+from ..solvers.operator import DofMap, Field, SplitOperator, Term
 from ..structures.contract import Structure
 from .blocks import LossFactor, RemainderSum, SpringLinks, check_block
 from .gap_block import GapBlock

@@ -2,18 +2,10 @@
 contract between models and solvers), the scaled sparse LU, frequency sweeps (direct and
 reduced) and nonlinear eigenvalue solvers. ``exp(i omega t)``, omega in rad/s."""
 
+from .coefficients import constant, minus_omega_squared
 from .harmonic import Sweep, sweep
 from .linalg import ScaledLU
-from .operator import (
-    DofMap,
-    Field,
-    Remainder,
-    SplitOperator,
-    SplitVector,
-    Term,
-    constant,
-    minus_omega_squared,
-)
+from .operator import DofMap, Field, Remainder, SplitOperator, SplitVector, Term
 from .rom import reduced_sweep
 from .threads import set_blas_threads
 

@@ -32,50 +32,10 @@ from dataclasses import dataclass, field
 import numpy as np
 import scipy.sparse as sp
 
+from .coefficients import Scalar, constant
 from .linalg import STENCIL, ScaledLU, check_omega, derivative, stencil_slope, stencil_step
 
-__all__ = ["Field", "DofMap", "Term", "Remainder", "SplitVector", "SplitOperator",
-           "constant", "is_constant", "minus_omega_squared"]
-
-Scalar = Callable[[complex], complex]
-
-
-def constant(value: complex = 1.0) -> Scalar:
-    """The coefficient ``f(omega) = value``, picklable (no lambda)."""
-    return _Constant(complex(value))
-
-
-def is_constant(coefficient) -> bool:
-    """True for a coefficient made by :func:`constant` (independent of omega)."""
-    return isinstance(coefficient, _Constant)
-
-
-@dataclass(frozen=True)
-class _Constant:
-    value: complex
-
-    def __call__(self, omega: complex) -> complex:
-        return self.value
-
-    def derivative(self, omega: complex) -> complex:
-        return 0.0
-
-
-class _MinusOmegaSquared:
-    """The coefficient of a mass matrix, ``f(omega) = -omega^2`` (rad^2/s^2)."""
-
-    def __call__(self, omega: complex) -> complex:
-        return -omega * omega
-
-    def derivative(self, omega: complex) -> complex:
-        return -2.0 * omega
-
-    def __reduce__(self):
-        return "minus_omega_squared"  # pickles as the module's one instance
-
-
-#: The coefficient of a mass matrix, ``f(omega) = -omega^2`` (rad^2/s^2).
-minus_omega_squared = _MinusOmegaSquared()
+__all__ = ["Field", "DofMap", "Term", "Remainder", "SplitVector", "SplitOperator"]
 
 
 @dataclass(frozen=True)
@@ -92,8 +52,10 @@ class Term:
         ``f(omega)`` (complex omega in rad/s -> complex).
     derivative : callable, optional
         ``f'(omega)``; default: the coefficient's own ``derivative`` method if it has one
-        (:func:`constant`, :data:`minus_omega_squared`), else the five-point difference of
-        :func:`~skfem_narrowgap.solvers.linalg.derivative` (relative error about 1e-12).
+        (:func:`~skfem_narrowgap.solvers.coefficients.constant`,
+        :data:`~skfem_narrowgap.solvers.coefficients.minus_omega_squared`), else the
+        five-point difference of :func:`~skfem_narrowgap.solvers.linalg.derivative` (relative
+        error about 1e-12).
     """
 
     name: str

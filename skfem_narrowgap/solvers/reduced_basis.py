@@ -18,16 +18,21 @@ import scipy.linalg
 import scipy.sparse as sp
 from scipy.sparse.linalg import LinearOperator, onenormest
 
+from .coefficients import merge_terms
 from .linalg import ScaledLU
 from .operator import SplitOperator, SplitVector
 
 __all__ = ["taylor_coefficients", "evaluate", "inverse_norm", "ReducedBasis", "ReducedModel",
-           "MOMENTS", "CIRCLE_POINTS", "MAX_DUALS"]
+           "MOMENTS", "CIRCLE_POINTS", "MAX_DUALS", "REFINE_BELOW"]
 
 #: Taylor moments per expansion point.
 MOMENTS = 8
 #: Points on the circle for the Taylor coefficients of the scalar functions.
 CIRCLE_POINTS = 64
+#: Tolerances below which each moment's solve is refined once (ReducedBasis.add_point): an
+#: unrefined solve carries errors of 1e-9..1e-8 (the 64 x 64 flexible panel: 7.5e-9), which a
+#: looser tolerance does not see.
+REFINE_BELOW = 1e-7
 #: Outputs up to which their dual problems enter the basis (the dual-weighted estimate);
 #: with more, the tolerance applies to the state.
 MAX_DUALS = 8
@@ -67,8 +72,12 @@ class _Point:
 def _condition_estimate(A: sp.spmatrix, lu: ScaledLU) -> float:
     """``|A|_1 |A^-1|_1`` (Hager-Higham estimate of the inverse's norm, a few solves)."""
     n = A.shape[0]
-    inv = LinearOperator((n, n), matvec=lu.solve, dtype=complex,
-                         rmatvec=lambda x: np.conj(lu.solve(np.conj(x), trans="T")))
+    def adjoint(x):
+        return np.conj(lu.solve(np.conj(x), trans="T"))
+
+    # the estimator's blocks of columns in one solve each (half the time of one per column)
+    inv = LinearOperator((n, n), matvec=lu.solve, matmat=lu.solve, dtype=complex,
+                         rmatvec=adjoint, rmatmat=adjoint)
     return float(abs(A).sum(axis=0).max() * onenormest(inv))
 
 
@@ -92,7 +101,11 @@ class ReducedBasis:
                              "direct sweep for a gap whose matrices change with frequency")
         self.operator, self.rhs, self.d = operator, rhs, d
         D = sp.diags(d)
-        self.A = [(D @ t.matrix @ D).tocsr() for t in operator.terms]
+        # terms of one coefficient are one term here (merge_terms): every product, residual
+        # and moment below costs a merged term once
+        self.f, matrices = merge_terms([t.coefficient for t in operator.terms],
+                                       [t.matrix for t in operator.terms])
+        self.A = [(D @ A @ D).tocsr() for A in matrices]
         self.b = [d * np.asarray(v, dtype=complex) for v in rhs.vectors]
         #: scaled output functionals l~ = D l (columns), whose dual solutions the basis holds
         self.duals = np.zeros((operator.n, 0)) if duals is None else np.asarray(duals)
@@ -103,39 +116,42 @@ class ReducedBasis:
         # (basis size, frequencies estimated at that size, residual factor or None)
         self._rq: tuple[int, int, np.ndarray | None] | None = None
         self._reduced: tuple | None = None  # (basis size, reduced matrices, right-hand sides)
-        self._stack: tuple[int, np.ndarray] | None = None  # (basis size, S of residual_factor)
 
     @property
     def size(self) -> int:
         """Number of basis vectors."""
         return self.V.shape[1]
 
-    def add_point(self, sigma: complex, radius: float, moments: int = MOMENTS) -> int:
+    def add_point(self, sigma: complex, radius: float, moments: int = MOMENTS,
+                  refine: bool = True) -> int:
         """Factorize T(sigma), add its Taylor moments (orthonormalized) to V; the number of
-        vectors added."""
-        op = self.operator
-        c = np.array([taylor_coefficients(t.coefficient, sigma, radius, moments)
-                      for t in op.terms])  # (terms, moments + 1)
+        vectors added. ``refine``: one step of iterative refinement per moment (for
+        tolerances near the round-off of a direct solve, :data:`REFINE_BELOW`)."""
+        c = np.array([taylor_coefficients(f, sigma, radius, moments)
+                      for f in self.f])  # (merged terms, moments + 1)
         g = np.array([taylor_coefficients(gj, sigma, radius, moments)
                       for gj in self.rhs.coefficients])
         T0 = sum(ck[0] * Ak for ck, Ak in zip(c, self.A, strict=True))
         lu = ScaledLU(T0)
-        primal = self._moments(lu, T0, c, [g[:, m] @ np.array(self.b) for m in range(moments + 1)])
+        primal = self._moments(lu, T0, c, [g[:, m] @ np.array(self.b) for m in range(moments + 1)],
+                               refine)
         # the dual problems T^T q = l~ (T symmetric: the same LU), fixed right-hand sides
         m_dual = max(2, moments // 2)  # the dual enters the estimate's second-order term only
-        duals = [self._moments(lu, T0, c[:, : m_dual + 1], [lj] + [np.zeros_like(lj)] * m_dual)
+        duals = [self._moments(lu, T0, c[:, : m_dual + 1], [lj] + [np.zeros_like(lj)] * m_dual,
+                               refine)
                  for lj in self.duals.T.astype(complex)]
         conditioning = _condition_estimate(T0, lu)
         del lu
         self.points.append(_Point(complex(sigma), float(radius), conditioning))
         return self._extend(np.column_stack(primal + [x for q in duals for x in q]))
 
-    def _moments(self, lu: ScaledLU, T0: sp.spmatrix, c: np.ndarray, b: list[np.ndarray]
-                 ) -> list[np.ndarray]:
+    def _moments(self, lu: ScaledLU, T0: sp.spmatrix, c: np.ndarray, b: list[np.ndarray],
+                 refine: bool = True) -> list[np.ndarray]:
         """Taylor moments x_m = T0^-1 (b_m - sum_i T_i x_(m-i)) (module docstring, step 2),
-        each solve refined once (on the 64 x 64 flexible panel the reduced outputs then agree
-        with a direct solve refined three times to 3.4e-9, closer than an unrefined direct
-        solve does, 7.5e-9)."""
+        with ``refine`` each solve refined once (on the 64 x 64 flexible panel the reduced
+        outputs then agree with a direct solve refined three times to 3.4e-9, closer than
+        an unrefined direct solve does, 7.5e-9). The refinement only sharpens the basis:
+        the error estimate takes the exact residual of whatever the basis holds."""
         xs: list[np.ndarray] = []
         for m in range(len(b)):
             rhs = b[m]
@@ -143,7 +159,7 @@ class ReducedBasis:
                 rhs = rhs - sum(ck[i] * (Ak @ xs[m - i])
                                 for ck, Ak in zip(c, self.A, strict=True) if ck[i] != 0)
             x = lu.solve(rhs)
-            xs.append(x + lu.solve(rhs - T0 @ x))  # one step of iterative refinement
+            xs.append(x + lu.solve(rhs - T0 @ x) if refine else x)  # one refinement step
         return xs
 
     def _extend(self, X: np.ndarray) -> int:
@@ -192,37 +208,49 @@ class ReducedBasis:
 
     def coefficients(self, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """``f_k(omega_i)`` (n_f x terms) and ``g_j(omega_i)`` (n_f x right-hand sides)."""
-        f = np.column_stack([evaluate(t.coefficient, omega) for t in self.operator.terms])
+        f = np.column_stack([evaluate(fk, omega) for fk in self.f])
         g = np.column_stack([evaluate(gj, omega) for gj in self.rhs.coefficients])
         return f, g
 
-    def residual_factor(self, frequencies: int) -> np.ndarray:
-        """A matrix ``R`` with ``|S c| = |R c|`` for any combination ``S c`` of the columns
-        ``S = [A_1 V, ..., A_K V, b_1, ..., b_J, l~_1, ...]`` (n x m): the residual norms
-        of every frequency.
+    def residual_factor(self, frequencies: int) -> np.ndarray | None:
+        """The triangular ``R`` of the thin QR of ``S = [A_1 V, ..., A_K V, b_1, ..., b_J,
+        l~_1, ...]`` (n x m), with ``|S c| = |R c|`` for every combination of its columns, or
+        None: :meth:`residual_norms` then forms ``S c`` from the kept products.
 
-        ``R`` is the factor of the thin QR of S (m x m: as accurate as forming the
-        residuals) once the QR's cost (``n m^2``) is repaid by the products it saves
-        (``(n - m) m`` per frequency) over the ``frequencies`` about to be estimated or the
-        earlier estimates at this basis size; else S itself. While a basis grows by a point
-        every few estimates, a QR per size cost more than every product it saved (the
-        12 x 12 stowed wing: 3-5 s a point against 29 ms for a factorization).
+        ``R`` (m x m: as accurate as forming the residuals) once the QR's cost (``n m^2``)
+        is repaid by the products it saves (``(n - m) m`` per frequency) over the
+        ``frequencies`` about to be estimated and the earlier estimates at this basis size.
+        While a basis grows by a point every few estimates, a QR per size cost more than
+        every product it saved (the 12 x 12 stowed wing: 3-5 s a point against 29 ms for a
+        factorization). S itself is never kept: stacking it anew at every size cost more
+        than the products (the stowed wing: 0.8 s of 8).
         """
         if self._rq is not None and self._rq[0] == self.size and self._rq[2] is not None:
             return self._rq[2]
         seen = frequencies + (self._rq[1] if self._rq is not None and self._rq[0] == self.size
                               else 0)
-        if self._stack is None or self._stack[0] != self.size:  # formed once per size
-            self._stack = (self.size, np.hstack([*self.AV, np.column_stack(self.b),
-                                                 self.duals.astype(complex)]))
-        S = self._stack[1]
-        n, m = S.shape
+        n = self.operator.n
+        m = len(self.AV) * self.size + len(self.b) + self.duals.shape[1]
         if m >= n or seen * (n - m) < n * m:
             self._rq = (self.size, seen, None)
-            return S
-        self._stack = None  # the factor replaces it
+            return None
+        S = np.hstack([*self.AV, np.column_stack(self.b), self.duals.astype(complex)])
         self._rq = (self.size, seen, np.linalg.qr(S, mode="r"))
         return self._rq[2]
+
+    def residual_norms(self, factor: np.ndarray | None, Z: np.ndarray, f: np.ndarray,
+                       tail: np.ndarray) -> np.ndarray:
+        """``|sum_k f_k A_k V z + [b, l~] tail|`` per frequency (the columns of ``Z``, r x
+        n_f; ``f`` n_f x terms; ``tail`` n_f x (J + duals)), from the ``factor`` of
+        :meth:`residual_factor`."""
+        if factor is not None:
+            c = np.vstack([Z * f[:, k] for k in range(f.shape[1])] + [tail.T])
+            return np.linalg.norm(factor @ c, axis=0)
+        fixed = np.column_stack(self.b + [self.duals.astype(complex)])
+        R = fixed @ tail.T
+        for k, W in enumerate(self.AV):
+            R += W @ (Z * f[:, k])
+        return np.linalg.norm(R, axis=0)
 
     def solve(self, omega: np.ndarray):
         """Reduced solutions ``z`` (r x n_f), the coefficients, the reduced matrices ``M``

@@ -68,7 +68,7 @@ import scipy.sparse as sp
 from .harmonic import Sweep
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
-from .reduced_basis import MAX_DUALS, MOMENTS, ReducedBasis, ReducedModel
+from .reduced_basis import MAX_DUALS, MOMENTS, REFINE_BELOW, ReducedBasis, ReducedModel
 from .threads import solver_threads
 
 __all__ = ["estimate", "reduced_sweep", "DEFAULT_TOL"]
@@ -81,14 +81,6 @@ PER_PASS = 4
 BLOCK_BYTES = 64 * 2**20
 #: Unit round-off of double precision.
 EPS = float(np.finfo(float).eps)
-
-
-def _residual_norms(Rq: np.ndarray, Z: np.ndarray, f: np.ndarray, tail: np.ndarray
-                    ) -> np.ndarray:
-    """``|sum_k f_k A_k V z + [b, l~] tail|`` per frequency from the residual factor ``Rq``:
-    coefficient vectors ``[f_1 z; ...; f_K z; tail]`` (tail: n_f x (J + k))."""
-    c = np.vstack([Z * f[:, k] for k in range(f.shape[1])] + [tail.T])
-    return np.linalg.norm(Rq @ c, axis=0)
 
 
 def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -104,9 +96,9 @@ def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.nda
     return np.hstack([z for z, _ in parts]), np.concatenate([e for _, e in parts])
 
 
-def _estimate(basis: ReducedBasis, omega: np.ndarray, Rq: np.ndarray
+def _estimate(basis: ReducedBasis, omega: np.ndarray, Rq: np.ndarray | None
               ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`estimate` for one block of frequencies (``Rq``: the residual factor).
+    """:func:`estimate` for one block of frequencies (``Rq``: the residual factor, or None).
 
     With outputs (the basis' ``duals``), the dual-weighted residual: for output i, with the
     reduced dual solution ``q_i = V w_i`` (``A_r^T w_i = V^T l~_i``; T symmetric and the
@@ -118,7 +110,7 @@ def _estimate(basis: ReducedBasis, omega: np.ndarray, Rq: np.ndarray
     """
     Z, f, g, M, lu, inv_norm, rhs = basis.solve(omega)
     nj, nd = len(basis.b), basis.duals.shape[1]
-    res = _residual_norms(Rq, Z, f, np.hstack([-g, np.zeros((omega.size, nd))]))
+    res = basis.residual_norms(Rq, Z, f, np.hstack([-g, np.zeros((omega.size, nd))]))
     if nd == 0:
         return Z, inv_norm * res / np.maximum(np.linalg.norm(Z, axis=0), 1e-300)
     ls = basis.duals.astype(complex)
@@ -135,7 +127,7 @@ def _estimate(basis: ReducedBasis, omega: np.ndarray, Rq: np.ndarray
         Wd = W_all[:, :, i].T
         tail = np.zeros((omega.size, nj + nd), dtype=complex)
         tail[:, nj + i] = -1.0
-        res_d = _residual_norms(Rq, Wd, f, tail)
+        res_d = basis.residual_norms(Rq, Wd, f, tail)
         dwr = np.abs(np.einsum("rf,rf->f", Wd, reduced_residual))  # q_i^T r~
         worst = np.maximum(worst, dwr + inv_norm * res_d * res)
     return Z, worst / scale
@@ -257,7 +249,7 @@ def _sweep_band(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
         for sigma in sigmas:
             report.note(f"expansion point {len(basis.points) + 1} at "
                         f"{sigma / (2 * math.pi):.4g} Hz")
-            basis.add_point(sigma, _radius(sigma, om), moments)
+            basis.add_point(sigma, _radius(sigma, om), moments, refine=tol < REFINE_BELOW)
             added += 1
             report(len(basis.points), None, sigma / (2 * math.pi))
         # the tolerance is on what the sweep returns: the outputs alone (states not kept),

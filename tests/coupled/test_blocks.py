@@ -31,7 +31,8 @@ from skfem_narrowgap import (
 from skfem_narrowgap.coupled.blocks import BlockBase, LossFactor, check_block
 from skfem_narrowgap.coupled.modes import coupled_modes
 from skfem_narrowgap.coupled.reduction import JointElimination, VacuumReduction
-from skfem_narrowgap.solvers.operator import Field, Term, constant, minus_omega_squared
+from skfem_narrowgap.solvers.coefficients import constant, minus_omega_squared
+from skfem_narrowgap.solvers.operator import Field, Term
 from skfem_narrowgap.structures import RigidBody
 
 LX, LY = 0.3, 0.2

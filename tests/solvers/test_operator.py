@@ -17,18 +17,11 @@ from skfem_narrowgap import GapFE, rectangle_mesh
 from skfem_narrowgap.coupled.panel import CoupledPanel
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.fe.plates.material import PlateMaterial
+from skfem_narrowgap.solvers.coefficients import constant, minus_omega_squared
 from skfem_narrowgap.solvers.harmonic import sweep
 from skfem_narrowgap.solvers.linalg import ScaledLU, check_omega
 from skfem_narrowgap.solvers.nep import contour_roots, refine_eigenpair
-from skfem_narrowgap.solvers.operator import (
-    DofMap,
-    Field,
-    SplitOperator,
-    SplitVector,
-    Term,
-    constant,
-    minus_omega_squared,
-)
+from skfem_narrowgap.solvers.operator import DofMap, Field, SplitOperator, SplitVector, Term
 
 OMEGA = 2 * np.pi * 20.0
 

@@ -242,8 +242,8 @@ def test_inverse_norm_against_the_smallest_singular_value(spread):
 
 
 def test_the_residual_factor_gives_the_residual_norms(panel):
-    """|S c| = |R c| whether the basis returns S itself (few frequencies) or its QR factor
-    (many): against residuals formed from the assembled operator."""
+    """The residual norms from the kept products (few frequencies: no factor) and from the
+    QR factor (many) both equal the residuals formed from the assembled operator."""
     from skfem_narrowgap.solvers.rom import _new_basis, estimate
 
     rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
@@ -251,15 +251,16 @@ def test_the_residual_factor_gives_the_residual_norms(panel):
     basis.add_point(OMEGA[30], 0.5 * OMEGA[30])
     few = basis.residual_factor(1)
     many = basis.residual_factor(10**6)
-    assert few.shape[0] == panel.operator.n and many.shape[0] == many.shape[1] < few.shape[0]
+    assert few is None and many.shape[0] == many.shape[1] < panel.operator.n
     Z, _ = estimate(basis, OMEGA[:3])
     f, g = basis.coefficients(OMEGA[:3])
-    c = np.vstack([Z * f[:, k] for k in range(f.shape[1])] + [-g.T])
+    by_products = basis.residual_norms(None, Z, f, -g)
+    by_factor = basis.residual_norms(many, Z, f, -g)
     for i, w in enumerate(OMEGA[:3]):
         x = basis.d * (basis.V @ Z[:, i])
         exact = np.linalg.norm(basis.d * (panel.operator.matrix(w) @ x - rhs(w)))
-        assert np.isclose(np.linalg.norm(few @ c[:, i]), exact, rtol=1e-8)
-        assert np.isclose(np.linalg.norm(many @ c[:, i]), exact, rtol=1e-8)
+        assert np.isclose(by_products[i], exact, rtol=1e-8)
+        assert np.isclose(by_factor[i], exact, rtol=1e-8)
 
 
 def test_estimates_in_blocks_equal_one_block(panel, monkeypatch):

@@ -396,6 +396,14 @@ class GapFE(SplitFormGap, WallMotion, SharedCopy):
         return complex(self.h0 * B), complex(self.h0 * self.gas.density
                                              / (n * self.gas.mean_pressure))
 
+    def coefficient_identity(self) -> tuple | None:
+        """What :meth:`coefficients` depends on, ``(h0, gas, model, rarefaction)``: uniform
+        gaps with equal identities have the same scalars at every omega (a solver may merge
+        their terms); None for a gap whose width varies."""
+        if not self.uniform:
+            return None
+        return (float(self.h0), self.gas, self.model, self.rarefaction)
+
     def _scalars(self, om: complex) -> tuple[complex, complex]:
         """Factors of the frequency-independent stiffness and mass matrices."""
         if self.uniform:

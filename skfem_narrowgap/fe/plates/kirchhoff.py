@@ -55,12 +55,20 @@ from ..._copying import SharedCopy
 from ..assembly import QuadratureValues, assemble_bilinear, assemble_with_values
 from ..face import Face
 from ..forms import plate_bending, plate_mass
-from ..meshes.location import SNAP_WARNING_FRACTION, PointSnapWarning, locate_points, probe_matrix
+from ..meshes.location import (
+    SNAP_WARNING_FRACTION,
+    PointSnapWarning,
+    as_points,
+    locate_points,
+    probe_matrix,
+)
 from .material import PlateMaterial
 
 __all__ = ["Plate"]
 
 CONDITIONS = ("clamped", "simply_supported", "free")
+#: Probe matrices a plate keeps (:meth:`Plate.probes`), the oldest dropped first.
+PROBE_SETS_KEPT = 16
 
 # DOFs to fix on an edge, by element, condition, and edge direction ("x": the edge runs along
 # x, i.e. y = const; "y": x = const). w = 0 along an edge fixes w and its tangential
@@ -184,6 +192,7 @@ class Plate(SharedCopy):
         #: the quadrature ``(X, W)`` of the plate's forms, on the reference cell
         self.quadrature = get_quadrature(mesh.refdom, intorder or _INTORDER[element_type])
         self._full: dict = {}  # the full basis, once built (shared by shallow copies)
+        self._probes: dict = {}  # probe matrices by their points (probes)
         (self._K, self._M), self.quadrature_values = assemble_with_values(
             [plate_bending(material.D), plate_mass(material.mass_per_area)], mesh,
             self.element, self.quadrature)
@@ -195,7 +204,7 @@ class Plate(SharedCopy):
         global elements hold lambdas, which do not pickle; the quadrature travels) and the
         cached :attr:`w_dofs`."""
         state = self.__dict__.copy()
-        for key in ("w_dofs", "_full", "face"):
+        for key in ("w_dofs", "_full", "face", "_probes"):
             state.pop(key, None)
         qv = state.pop("quadrature_values")
         state["values"] = (qv.values, qv.dx, qv.x)
@@ -212,6 +221,7 @@ class Plate(SharedCopy):
         self.quadrature_values = QuadratureValues(
             self.mesh, element, self.quadrature, Basis(self.mesh, element, intorder=1), *values)
         self._full = {}
+        self._probes = {}
 
     @cached_property
     def face(self) -> Face:
@@ -410,7 +420,15 @@ class Plate(SharedCopy):
             the median edge length of the boundary counts as on it), or ``points`` has another
             shape.
         """
-        return probe_matrix(self.dof_basis, points, name, "the plate mesh")
+        pts = as_points(name, points)
+        key = pts.tobytes()
+        probes = self._probes.get(key)
+        if probes is None:  # a launch analysis asks for the same points at every batch
+            probes = probe_matrix(self.dof_basis, pts, name, "the plate mesh")
+            if len(self._probes) >= PROBE_SETS_KEPT:
+                self._probes.pop(next(iter(self._probes)))
+            self._probes[key] = probes
+        return probes.copy()
 
     def dofs_for(self, bc_by_edge: dict[str, str], point_supports=()) -> np.ndarray:
         """DOF indices to eliminate (e.g. ``skfem.condense(K, M, D=...)``) for the supports.
