@@ -14,7 +14,7 @@ pivots and a fill close to a symmetric factorization: on the 64 x 64 flexible pa
 2.8-3x faster than COLAMD on the same scaled matrix; unscaled, the same ordering is over 30x
 slower than COLAMD, so the scaling is what makes it work (``benchmarks/sweep_speed.py``).
 Earlier versions used three set-ups with thresholds 0.01 (gap, unscaled) and 0.1 (coupled,
-plate); on the scaled matrix one threshold serves all three.
+plate); on the scaled matrix one threshold, 0.01, serves all three.
 
 The same scaled matrix can be factored by Intel MKL PARDISO instead
 (:mod:`skfem_narrowgap.solvers.pardiso`, an optional extra): ``NARROWGAP_LU=pardiso`` in the
@@ -56,8 +56,12 @@ def lu_backend() -> str:
 #: SuperLU column ordering: minimum degree on ``A + A^T`` (module docstring).
 PERMC_SPEC = "MMD_AT_PLUS_A"
 #: SuperLU diagonal pivot threshold (with ``SymmetricMode``): a diagonal pivot is kept unless
-#: it is 10x smaller than the largest entry of its column in the scaled matrix.
-PIVOT_THRESHOLD = 0.1
+#: it is 100x smaller than the largest entry of its column in the scaled matrix. Near a
+#: resonance some scaled diagonals fall below a tenth of their column: with 0.1 the stowed
+#: wing's factors at 25 frequencies of 20-2000 Hz had up to 2.7x the fill of the symmetric
+#: ordering (mean 1.13x), with 0.01 never more, and the residuals of the solves stayed at
+#: 4e-13 -- 6e-13 (``tests/solvers/test_linalg.py`` checks both).
+PIVOT_THRESHOLD = 0.01
 
 
 class ScaledLU:
