@@ -50,7 +50,7 @@ from ..coupled.response import probe_outputs
 from ..physics.gas import PAPER_AIR
 from ..solvers.progress import Progress, ProgressLike
 from ..solvers.reduced_basis import ReducedModel
-from ..solvers.rom import reduced_sweep
+from ..solvers.rom import reduced_sweeps
 from ..solvers.threads import solver_threads
 from .plane_wave_sums import CellOffsets, plane_wave_sums
 from .vibration import ROM_BAND_OCTAVES
@@ -163,13 +163,12 @@ class AdjointFields:
 
     ``method="direct"``: one sparse LU per frequency solves every probe's problem at once.
     ``"rom"``: a reduced model of each probe's problem, kept between batches
-    (:func:`~skfem_narrowgap.solvers.rom.reduced_sweep` with one
+    (:func:`~skfem_narrowgap.solvers.rom.reduced_sweeps` with one
     :class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel` per probe, on octave
-    bands; the operator must be split and complex symmetric, ``T^T = T``), ``tol`` relative
-    to each field. ``"auto"`` (default): ``"rom"`` for a split, symmetric operator and up to
-    :data:`ROM_MAX_PROBES` probes, else ``"direct"``. The stowed wing 12 x 12 under the
-    140 dB diffuse field, three probes, 569 frequencies: 21 s of processor time by reduced
-    models against 29 s by LUs. ``exp(i omega t)``.
+    bands, the factorizations shared by the probes; the operator must be split and complex
+    symmetric, ``T^T = T``), ``tol`` relative to each field. ``"auto"`` (default):
+    ``"rom"`` for a split, symmetric operator and up to :data:`ROM_MAX_PROBES` probes,
+    else ``"direct"``. ``exp(i omega t)``.
     """
 
     def __init__(self, system, C: sp.csr_matrix, *, method: str = "auto",
@@ -198,9 +197,9 @@ class AdjointFields:
         step = max(8, STATE_BYTES // (16 * n * k))
         for a in range(0, f.size, step):  # the states of a block of frequencies at a time
             om = 2 * np.pi * f[a: a + step]
-            X = np.stack([reduced_sweep(self.system.operator, om, self.C[:, j], tol=self.tol,
-                                        reduced_model=self.models[j]).states
-                          for j in range(k)], axis=2)  # (n_f, n, K)
+            sweeps = reduced_sweeps(self.system.operator, om, list(self.C.T), tol=self.tol,
+                                    reduced_models=self.models)  # the LUs shared by the probes
+            X = np.stack([s.states for s in sweeps], axis=2)  # (n_f, n, K)
             yield from zip(f[a: a + step], X, strict=True)
 
 

@@ -18,7 +18,9 @@ Two savings, both exact:
   for every cell, so that :math:`e^{-i\kappa\cdot x_{cq}} = e^{-i\kappa\cdot o_c}
   e^{-i\kappa\cdot\delta_q}`: (cells + points per cell) exponentials per wave instead of
   cells x points per cell (the stowed wing's 12 x 12 face: 160 instead of 2 304), the
-  products and sums on top. Cells are grouped by their offsets (equal to
+  products and sums on top. Where the cells' origins are the nodes of a tensor grid
+  :math:`(x_i, y_j)`, :math:`e^{-i\kappa\cdot o_c} = e^{-i\kappa_x x_i} e^{-i\kappa_y y_j}`:
+  nx + ny exponentials per wave for the origins (24 instead of 144). Cells are grouped by their offsets (equal to
   :data:`OFFSET_RTOL` of the face's size, a phase error below ``OFFSET_RTOL`` times
   :math:`|\kappa|` times the size); a face of all different cells (an unstructured mesh)
   takes the plain sums.
@@ -76,6 +78,7 @@ class CellOffsets:
                        for g, c in enumerate(first)]
         cells, q = self.shape
         self.worthwhile = cells + len(self.groups) * q < cells * q / 2
+        self.grid = _tensor_grid(self.origins, scale)
 
     def sums(self, weighted: np.ndarray, kappa: np.ndarray) -> np.ndarray:
         """``sum_q weighted[q, k] exp(-i kappa_j . x_q)``, (k, m), for ``weighted``
@@ -87,14 +90,40 @@ class CellOffsets:
         step = max(1, BLOCK // max(1, cells * K))
         for a in range(0, kappa.shape[1], step):
             kap = kappa[:, a:a + step]
-            e_origin = np.exp(-1j * (self.origins.T @ kap))  # (cells, m)
+            e_origin = self._origin_exponentials(kap)  # (cells, m)
             for members, delta in self.groups:
                 e_offset = np.exp(-1j * (delta.T @ kap))  # (q, m)
-                # per cell and output the sum over its points, (cells, K, m)
-                Wg = np.ascontiguousarray(W[members].transpose(0, 2, 1)).reshape(-1, q)
-                T = (Wg @ e_offset).reshape(members.size, K, -1)
-                out[:, a:a + step] += np.einsum("cm,ckm->km", e_origin[members], T)
+                # per offset and output the sum over the cells, (q, K, m): one product
+                Wg = np.ascontiguousarray(W[members].reshape(members.size, q * K).T)
+                G = (Wg @ e_origin[members]).reshape(q, K, -1)
+                out[:, a:a + step] += np.einsum("qkm,qm->km", G, e_offset)
         return out
+
+    def _origin_exponentials(self, kappa: np.ndarray) -> np.ndarray:
+        """``exp(-i kappa . o_c)`` (cells, m): on a tensor grid of origins the products of
+        the exponentials of its x and y lines (nx + ny exponentials per wave, not nx ny)."""
+        if self.grid is None:
+            return np.exp(-1j * (self.origins.T @ kappa))
+        xs, ys, ix, iy = self.grid
+        ex = np.exp(-1j * np.outer(xs, kappa[0]))
+        ey = np.exp(-1j * np.outer(ys, kappa[1]))
+        return ex[ix] * ey[iy]
+
+
+def _tensor_grid(origins: np.ndarray, scale: float):
+    """``(xs, ys, ix, iy)`` when the points ``origins`` (2, cells) are the nodes of a tensor
+    grid, ``origins[:, c] = (xs[ix[c]], ys[iy[c]])`` (each node once, coordinates equal to
+    ``scale``), else None."""
+    if origins.shape[1] == 0:
+        return None
+    kx, ix = np.unique(np.round(origins[0] / scale), return_inverse=True)
+    ky, iy = np.unique(np.round(origins[1] / scale), return_inverse=True)
+    ix, iy = ix.ravel(), iy.ravel()
+    if kx.size * ky.size != origins.shape[1] or np.unique(ix * ky.size + iy).size != ix.size:
+        return None
+    xs = np.array([origins[0, ix == i][0] for i in range(kx.size)])
+    ys = np.array([origins[1, iy == j][0] for j in range(ky.size)])
+    return xs, ys, ix, iy
 
 
 def _exponential_sums(x: np.ndarray, weighted: np.ndarray, kappa: np.ndarray,

@@ -22,8 +22,8 @@ from .coefficients import merge_terms
 from .linalg import ScaledLU
 from .operator import SplitOperator, SplitVector
 
-__all__ = ["taylor_coefficients", "evaluate", "inverse_norm", "ReducedBasis", "ReducedModel",
-           "MOMENTS", "CIRCLE_POINTS", "MAX_DUALS", "REFINE_BELOW"]
+__all__ = ["taylor_coefficients", "evaluate", "inverse_norm", "Expansion", "ReducedBasis",
+           "ReducedModel", "MOMENTS", "CIRCLE_POINTS", "MAX_DUALS", "REFINE_BELOW"]
 
 #: Taylor moments per expansion point.
 MOMENTS = 8
@@ -67,6 +67,20 @@ class _Point:
     sigma: complex
     radius: float
     conditioning: float = np.nan  # 1-norm condition estimate of the scaled T(sigma)
+
+
+@dataclass
+class Expansion:
+    """One expansion point of a reduced basis: ``sigma`` and ``radius`` (rad/s), the Taylor
+    coefficients ``c`` of the terms (terms x (moments + 1)), ``T0 = T(sigma)`` scaled, its
+    LU and the 1-norm condition estimate of ``T0``."""
+
+    sigma: complex
+    radius: float
+    c: np.ndarray
+    T0: sp.spmatrix
+    lu: ScaledLU
+    conditioning: float
 
 
 def _condition_estimate(A: sp.spmatrix, lu: ScaledLU) -> float:
@@ -127,22 +141,38 @@ class ReducedBasis:
         """Factorize T(sigma), add its Taylor moments (orthonormalized) to V; the number of
         vectors added. ``refine``: one step of iterative refinement per moment (for
         tolerances near the round-off of a direct solve, :data:`REFINE_BELOW`)."""
+        return self.add_moments(self.expansion(sigma, radius, moments), refine)
+
+    def expansion(self, sigma: complex, radius: float, moments: int = MOMENTS) -> Expansion:
+        """The factorization of T(sigma) in this basis' scaled coordinates and the Taylor
+        coefficients of its terms on the circle of ``radius`` about sigma (rad/s): what
+        :meth:`add_moments` needs, and what the bases of other right-hand sides of the same
+        operator and scaling can share (:meth:`shares_expansions`)."""
         c = np.array([taylor_coefficients(f, sigma, radius, moments)
                       for f in self.f])  # (merged terms, moments + 1)
-        g = np.array([taylor_coefficients(gj, sigma, radius, moments)
-                      for gj in self.rhs.coefficients])
         T0 = sum(ck[0] * Ak for ck, Ak in zip(c, self.A, strict=True))
         lu = ScaledLU(T0)
-        primal = self._moments(lu, T0, c, [g[:, m] @ np.array(self.b) for m in range(moments + 1)],
-                               refine)
+        return Expansion(complex(sigma), float(radius), c, T0, lu, _condition_estimate(T0, lu))
+
+    def shares_expansions(self, other: ReducedBasis) -> bool:
+        """True if an :meth:`expansion` of ``other`` serves this basis: the same operator
+        and the same scaling."""
+        return other.operator is self.operator and np.array_equal(other.d, self.d)
+
+    def add_moments(self, e: Expansion, refine: bool = True) -> int:
+        """Add the Taylor moments at the expansion ``e`` (of this basis or one that
+        :meth:`shares_expansions`) to V, orthonormalized; the number of vectors added."""
+        moments = e.c.shape[1] - 1
+        g = np.array([taylor_coefficients(gj, e.sigma, e.radius, moments)
+                      for gj in self.rhs.coefficients])
+        primal = self._moments(e.lu, e.T0, e.c,
+                               [g[:, m] @ np.array(self.b) for m in range(moments + 1)], refine)
         # the dual problems T^T q = l~ (T symmetric: the same LU), fixed right-hand sides
         m_dual = max(2, moments // 2)  # the dual enters the estimate's second-order term only
-        duals = [self._moments(lu, T0, c[:, : m_dual + 1], [lj] + [np.zeros_like(lj)] * m_dual,
-                               refine)
+        duals = [self._moments(e.lu, e.T0, e.c[:, : m_dual + 1],
+                               [lj] + [np.zeros_like(lj)] * m_dual, refine)
                  for lj in self.duals.T.astype(complex)]
-        conditioning = _condition_estimate(T0, lu)
-        del lu
-        self.points.append(_Point(complex(sigma), float(radius), conditioning))
+        self.points.append(_Point(e.sigma, e.radius, e.conditioning))
         return self._extend(np.column_stack(primal + [x for q in duals for x in q]))
 
     def _moments(self, lu: ScaledLU, T0: sp.spmatrix, c: np.ndarray, b: list[np.ndarray],
@@ -151,15 +181,24 @@ class ReducedBasis:
         with ``refine`` each solve refined once (on the 64 x 64 flexible panel the reduced
         outputs then agree with a direct solve refined three times to 3.4e-9, closer than
         an unrefined direct solve does, 7.5e-9). The refinement only sharpens the basis:
-        the error estimate takes the exact residual of whatever the basis holds."""
+        the error estimate takes the exact residual of whatever the basis holds.
+
+        Each moment's products ``A_k x_m`` are formed once and kept for the later
+        right-hand sides (``K m`` products instead of ``K m^2 / 2``), for the terms whose
+        coefficients vary (constants have no higher Taylor coefficients)."""
+        varying = [k for k in range(c.shape[0]) if np.any(c[k, 1:] != 0)]
         xs: list[np.ndarray] = []
+        products: list[dict[int, np.ndarray]] = []  # A_k x_j of the varying terms
         for m in range(len(b)):
             rhs = b[m]
             for i in range(1, m + 1):
-                rhs = rhs - sum(ck[i] * (Ak @ xs[m - i])
-                                for ck, Ak in zip(c, self.A, strict=True) if ck[i] != 0)
+                for k in varying:
+                    if c[k, i] != 0:
+                        rhs = rhs - c[k, i] * products[m - i][k]
             x = lu.solve(rhs)
             xs.append(x + lu.solve(rhs - T0 @ x) if refine else x)  # one refinement step
+            if m + 1 < len(b):
+                products.append({k: self.A[k] @ xs[-1] for k in varying})
         return xs
 
     def _extend(self, X: np.ndarray) -> int:

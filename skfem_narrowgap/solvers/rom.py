@@ -58,7 +58,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -71,7 +71,7 @@ from .progress import Progress, ProgressLike
 from .reduced_basis import MAX_DUALS, MOMENTS, REFINE_BELOW, ReducedBasis, ReducedModel
 from .threads import solver_threads
 
-__all__ = ["estimate", "reduced_sweep", "DEFAULT_TOL"]
+__all__ = ["estimate", "reduced_sweep", "reduced_sweeps", "DEFAULT_TOL"]
 
 #: Default relative tolerance on the requested outputs.
 DEFAULT_TOL = 1e-8
@@ -211,8 +211,9 @@ def _new_basis(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
 
 @dataclass
 class _Band:
-    """One band's part of a sweep: states (n x n_f), estimates, round-off, the frequencies
-    solved directly (indices into the band), expansion points added, the basis size."""
+    """One right-hand side's part of a band's sweep: states (n x n_f), estimates, round-off,
+    the frequencies solved directly (indices into the band), expansion points added to its
+    basis, the basis size."""
 
     X: np.ndarray
     estimate: np.ndarray
@@ -222,48 +223,99 @@ class _Band:
     basis_size: int
 
 
-def _sweep_band(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
-                L: sp.spmatrix | None, holder: ReducedModel, tol: float, max_points: int,
-                moments: int, keep_states: bool, report: Progress) -> _Band:
-    """:func:`reduced_sweep` on the basis of one model (one band of frequencies)."""
-    basis = holder.basis_for(operator, b_of, L, lambda: _new_basis(operator, om, b_of, L))
-    d = basis.d
-    added = 0
-    Z = None  # the reduced solutions so far (basis.size x n_f), once estimated
-    freeze = not keep_states or L is None  # converged frequencies keep their solutions
+@dataclass
+class _Problem:
+    """One right-hand side in a band's greedy enrichment: its model and basis, the reduced
+    solutions (None until estimated) and estimates, and whether no better point is left."""
+
+    rhs: SplitVector
+    holder: ReducedModel
+    basis: ReducedBasis
+    Z: np.ndarray | None
+    est: np.ndarray
+    added: int = 0
+    stuck: bool = False
+
+
+def _start(operator: SplitOperator, om: np.ndarray, b_of: SplitVector, L: sp.spmatrix | None,
+           holder: ReducedModel, tol: float, max_points: int) -> _Problem:
+    """A right-hand side's problem on its kept basis (estimated at ``om``) or a new one."""
+    def make() -> ReducedBasis:
+        return _new_basis(operator, om, b_of, L)
+
+    basis = holder.basis_for(operator, b_of, L, make)
     if basis.points:  # a kept basis: new points only where these frequencies need them
         Z, est = estimate(basis, om)
-        if np.max(est) > tol and len(basis.points) >= max_points:
-            # full, and not enough here: a new basis for these frequencies (a kept basis
-            # growing past max_points would make every later estimate dearer, O(r^3))
-            basis = holder.restart(lambda: _new_basis(operator, om, b_of, L))
-            d, est, Z = basis.d, np.array([np.inf]), None
-    else:
-        est = np.array([np.inf])
-    sigmas = [float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])]
-    while np.max(est) > tol and len(basis.points) < max_points:
-        if basis.points:
-            sigmas = _new_points(om, est, tol, basis, max_points - len(basis.points))
+        if np.max(est) <= tol or len(basis.points) < max_points:
+            return _Problem(b_of, holder, basis, Z, est)
+        # full, and not enough here: a new basis for these frequencies (a kept basis
+        # growing past max_points would make every later estimate dearer, O(r^3))
+        basis = holder.restart(make)
+    return _Problem(b_of, holder, basis, None, np.array([np.inf]))
+
+
+def _sweep_band(operator: SplitOperator, om: np.ndarray, rhs: list[SplitVector],
+                L: sp.spmatrix | None, holders: list[ReducedModel], tol: float,
+                max_points: int, moments: int, keep_states: bool, report: Progress
+                ) -> tuple[list[_Band], int]:
+    """:func:`reduced_sweeps` on one band of frequencies: a basis per right-hand side
+    (``holders``), their expansion points shared. Each pass takes the new points of the
+    right-hand side whose estimate is worst (:func:`_new_points`); one factorization per
+    point adds its moments to every basis still above the tolerance. Returns the bands and
+    the factorizations."""
+    problems = [_start(operator, om, b, L, h, tol, max_points)
+                for b, h in zip(rhs, holders, strict=True)]
+    # the tolerance is on what the sweep returns: the outputs alone (states not kept), or
+    # the states (no outputs); states kept beside outputs are all solved on the final basis
+    freeze = not keep_states or L is None  # converged frequencies keep their solutions
+    refine = tol < REFINE_BELOW
+    centre = float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])
+    factorizations = 0
+    while True:
+        pending = [p for p in problems if not p.stuck and np.max(p.est) > tol
+                   and len(p.basis.points) < max_points]
+        if not pending:
+            break
+        targets = [p for p in pending if not p.basis.points]
+        if targets:
+            sigmas = [centre]
+        else:
+            worst = max(pending, key=lambda p: float(np.max(p.est)))
+            sigmas = _new_points(om, worst.est, tol, worst.basis,
+                                 max_points - len(worst.basis.points))
             if not sigmas:
-                break  # no better point to add: the rest is solved directly
+                worst.stuck = True  # no better point to add: its rest is solved directly
+                continue
+            targets = pending
         for sigma in sigmas:
-            report.note(f"expansion point {len(basis.points) + 1} at "
+            report.note(f"expansion point {factorizations + 1} at "
                         f"{sigma / (2 * math.pi):.4g} Hz")
-            basis.add_point(sigma, _radius(sigma, om), moments, refine=tol < REFINE_BELOW)
-            added += 1
-            report(len(basis.points), None, sigma / (2 * math.pi))
-        # the tolerance is on what the sweep returns: the outputs alone (states not kept),
-        # or the states (no outputs); states kept beside outputs are all solved on the
-        # final basis
-        Z, est = _re_estimate(basis, om, Z if freeze else None, est, tol)
-    holder.factorizations += added
-    X = (basis.V @ Z) * d[:, None]  # (n, n_f)
-    direct = np.flatnonzero(est > tol)
-    _solve_directly(operator, om, b_of, direct, X, est)
-    sigmas = np.array([p.sigma.real for p in basis.points])
-    nearest = np.argmin(np.abs(om[:, None] - sigmas[None, :]), axis=1)
-    roundoff = EPS * np.array([p.conditioning for p in basis.points])[nearest]
-    return _Band(X, est, roundoff, direct, added, basis.size)
+            shared, owner = None, None
+            for p in targets:
+                if len(p.basis.points) >= max_points or any(
+                        abs(q.sigma.real - sigma) <= 1e-12 * sigma for q in p.basis.points):
+                    continue
+                if owner is None or not p.basis.shares_expansions(owner):
+                    shared, owner = p.basis.expansion(sigma, _radius(sigma, om), moments), p.basis
+                    factorizations += 1
+                p.basis.add_moments(shared, refine)
+                p.added += 1
+            del shared  # the factorization freed before the next
+            report(factorizations, None, sigma / (2 * math.pi))
+        for p in targets:
+            p.Z, p.est = _re_estimate(p.basis, om, p.Z if freeze else None, p.est, tol)
+    bands = []
+    for p in problems:
+        p.holder.factorizations += p.added
+        X = (p.basis.V @ p.Z) * p.basis.d[:, None]  # (n, n_f)
+        est = p.est.copy()
+        direct = np.flatnonzero(est > tol)
+        _solve_directly(operator, om, p.rhs, direct, X, est)
+        sigmas = np.array([q.sigma.real for q in p.basis.points])
+        nearest = np.argmin(np.abs(om[:, None] - sigmas[None, :]), axis=1)
+        roundoff = EPS * np.array([q.conditioning for q in p.basis.points])[nearest]
+        bands.append(_Band(X, est, roundoff, direct, p.added, p.basis.size))
+    return bands, factorizations
 
 
 def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray, *,
@@ -311,6 +363,39 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
         With ``error_estimate`` per frequency, ``factorizations`` (of this call) and
         ``direct`` (the frequencies solved directly).
     """
+    return reduced_sweeps(operator, omega, [rhs], outputs=outputs, tol=tol,
+                          keep_states=keep_states, max_points=max_points, moments=moments,
+                          progress=progress, label=label,
+                          reduced_models=None if reduced_model is None else [reduced_model])[0]
+
+
+def reduced_sweeps(operator: SplitOperator, omega, rhs: Sequence[SplitVector | np.ndarray], *,
+                   outputs: Mapping[str, sp.spmatrix] | None = None,
+                   tol: float = DEFAULT_TOL, keep_states: bool = True, max_points: int = 40,
+                   moments: int = MOMENTS, progress: ProgressLike = None,
+                   label: str = "frequency sweeps (reduced)",
+                   reduced_models: Sequence[ReducedModel] | None = None) -> list[Sweep]:
+    """:func:`reduced_sweep` of several right-hand sides of one operator, each on its own
+    reduced basis, the factorizations shared: an expansion point chosen for one right-hand
+    side adds its moments to every basis that still needs some, from one LU. The adjoint
+    fields of a launch acoustic analysis (a right-hand side per probe) need points at the
+    same resonances, and pay for them once instead of once per probe.
+
+    Parameters
+    ----------
+    rhs : sequence of SplitVector or ndarray
+        The right-hand sides ``b_j(omega)`` (or fixed vectors (n,)).
+    reduced_models : sequence of ReducedModel, optional
+        One per right-hand side (all with the same ``octaves``), kept between calls.
+    operator, omega, outputs, tol, keep_states, max_points, moments, progress, label
+        As for :func:`reduced_sweep`; ``outputs`` apply to every right-hand side.
+
+    Returns
+    -------
+    list of Sweep
+        One per right-hand side, in order; ``factorizations`` of each is those of the call
+        (shared) plus its own direct solves. ``exp(i omega t)``, omega in rad/s.
+    """
     with solver_threads():
         om = np.atleast_1d(np.asarray(omega, dtype=float))
         if om.ndim != 1 or om.size == 0 or not np.all(np.isfinite(om)) or np.any(om <= 0):
@@ -318,29 +403,50 @@ def reduced_sweep(operator: SplitOperator, omega, rhs: SplitVector | np.ndarray,
                              f"> 0 (rad/s), got {omega!r}")
         if not (isinstance(tol, float | int) and not isinstance(tol, bool) and 0 < tol <= 1e-2):
             raise ValueError(f"tol must lie in (0, 1e-2] (relative), got {tol!r}")
-        b_of = rhs if isinstance(rhs, SplitVector) else SplitVector.fixed(np.asarray(rhs))
+        rhs = list(rhs)
+        if not rhs:
+            raise ValueError("rhs must hold at least one right-hand side, got none")
+        b_of = [b if isinstance(b, SplitVector) else SplitVector.fixed(np.asarray(b))
+                for b in rhs]
+        holders = ([ReducedModel() for _ in b_of] if reduced_models is None
+                   else list(reduced_models))
+        if len(holders) != len(b_of):
+            raise ValueError(f"reduced_models must give one ReducedModel per right-hand side "
+                             f"({len(b_of)}), got {len(holders)}")
+        if len({h.octaves for h in holders}) > 1:
+            raise ValueError(f"reduced_models must share one octaves, got "
+                             f"{[h.octaves for h in holders]}")
         outputs = dict(outputs or {})
         report = Progress(progress, label, total=None, unit="Hz")
         t0 = time.perf_counter()
         L = sp.vstack(list(outputs.values())).tocsr() if outputs else None
-        holder = ReducedModel() if reduced_model is None else reduced_model
-        X = np.empty((operator.n, om.size), dtype=complex)
-        est = np.empty(om.size)
-        roundoff = np.empty(om.size)
-        direct, added, size = [], 0, 0
-        for idx, model in holder.bands(om):
-            band = _sweep_band(operator, om[idx], b_of, L, model, tol, max_points, moments,
-                               keep_states, report)
-            X[:, idx], est[idx], roundoff[idx] = band.X, band.estimate, band.roundoff
-            direct.append(idx[band.direct])
-            added += band.added
-            size = max(size, band.basis_size)
-        if holder.octaves is not None:
-            holder.factorizations += added
-        direct = np.sort(np.concatenate(direct))
+        n, nb = operator.n, len(b_of)
+        X = [np.empty((n, om.size), dtype=complex) for _ in b_of]
+        est = [np.empty(om.size) for _ in b_of]
+        roundoff = [np.empty(om.size) for _ in b_of]
+        direct = [[] for _ in b_of]
+        size = [0] * nb
+        shared = 0
+        for parts in zip(*(h.bands(om) for h in holders), strict=True):
+            idx = parts[0][0]
+            bands, made = _sweep_band(operator, om[idx], b_of, L, [m for _, m in parts], tol,
+                                      max_points, moments, keep_states, report)
+            shared += made
+            for j, band in enumerate(bands):
+                X[j][:, idx], est[j][idx], roundoff[j][idx] = (band.X, band.estimate,
+                                                                band.roundoff)
+                direct[j].append(idx[band.direct])
+                size[j] = max(size[j], band.basis_size)
+                if holders[j].octaves is not None:  # (each band's model counts its own)
+                    holders[j].factorizations += band.added
         report.close()
-        ys = {k: np.asarray(L @ X).T for k, L in outputs.items()}
-        return Sweep(om, X.T.copy() if keep_states else None, ys, np.full(om.size, np.nan),
-                     time.perf_counter() - t0, error_estimate=est,
-                     factorizations=added + direct.size, direct=direct,
-                     basis_size=size, roundoff=roundoff)
+        seconds = time.perf_counter() - t0
+        out = []
+        for j in range(nb):
+            dj = np.sort(np.concatenate(direct[j]))
+            ys = {k: np.asarray(Lk @ X[j]).T for k, Lk in outputs.items()}
+            out.append(Sweep(om, X[j].T.copy() if keep_states else None, ys,
+                             np.full(om.size, np.nan), seconds, error_estimate=est[j],
+                             factorizations=shared + dj.size, direct=dj, basis_size=size[j],
+                             roundoff=roundoff[j]))
+        return out

@@ -33,6 +33,7 @@ def test_equal_cells_take_the_shared_offsets(waves):
     face = _face(rectangle_mesh(0.8375, 0.625, 6, 5))
     cells = CellOffsets(face.cell_points)
     assert len(cells.groups) == 1 and cells.worthwhile
+    assert cells.grid is not None and cells.grid[0].size == 6 and cells.grid[1].size == 5
     rng = np.random.default_rng(4)
     W = rng.standard_normal((face.points.shape[1], 3)) + 1j * rng.standard_normal(
         (face.points.shape[1], 3))
@@ -60,6 +61,24 @@ def test_a_graded_mesh_groups_its_cells_by_size(waves):
     p[:, inner] += rng.uniform(-0.02, 0.02, (2, inner.sum()))
     bent = CellOffsets(_face(MeshQuad1(p, mesh.t).to_meshtri()).cell_points)  # Morley
     assert not bent.worthwhile
+
+
+def test_equal_cells_off_a_tensor_grid_take_the_exponentials_of_each_origin(waves):
+    """An L-shaped face of equal squares: one group of cells, but its origins are not a
+    tensor grid (a quadrant is missing), so each origin has its own exponential: the same
+    sums as wave by wave."""
+    full = MeshQuad1.init_tensor(np.linspace(-0.8, 0.8, 9), np.linspace(-0.6, 0.6, 7))
+    centre = full.p[:, full.t].mean(axis=1)
+    keep = ~((centre[0] > 0) & (centre[1] > 0))
+    mesh = MeshQuad1(full.p, full.t[:, keep]).remove_unused_nodes()
+    face = _face(mesh)
+    cells = CellOffsets(face.cell_points)
+    assert len(cells.groups) == 1 and cells.grid is None
+    rng = np.random.default_rng(6)
+    W = rng.standard_normal((face.points.shape[1], 2)) + 1j
+    ref = _wave_by_wave(face.points, W, waves)
+    assert np.abs(plane_wave_sums(face.points, W, waves, cells) - ref).max() <= \
+        1e-12 * np.abs(W).sum(axis=0).max()
 
 
 def test_cell_points_are_the_face_points_cell_by_cell():

@@ -325,3 +325,35 @@ def test_local_bases_per_octave_equal_direct_solves(panel):
 def test_band_octaves_are_checked(octaves):
     with pytest.raises(ValueError, match="octaves must be None or a number of octaves"):
         ReducedModel(octaves=octaves)
+
+
+def test_sweeps_of_several_right_hand_sides_share_their_factorizations(panel):
+    """Two loads (a point force, the base motion) by reduced_sweeps: each output within the
+    tolerance of refined direct solves, as alone, and the factorizations of the two together
+    fewer than of each alone added (the points one load needs serve the other's basis)."""
+    from skfem_narrowgap.solvers.rom import reduced_sweeps
+
+    problems = [_problem(panel, load) for load in (PointForce((0.31, 0.17)), BaseMotion())]
+    alone = [reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8)
+             for rhs, outputs in problems]
+    together = reduced_sweeps(panel.operator, OMEGA, [rhs for rhs, _ in problems],
+                              outputs=problems[0][1], tol=1e-8)
+    for (rhs, outputs), r in zip(problems, together, strict=True):
+        ref = _direct(panel, rhs, outputs["w 0"])
+        assert np.max(np.abs(r.outputs["w 0"][:, 0] - ref) / np.abs(ref)) < 1e-8
+        assert np.all(r.error_estimate <= 1e-8) and r.direct.size == 0
+    assert together[0].factorizations == together[1].factorizations
+    assert together[0].factorizations < sum(a.factorizations for a in alone)
+
+
+def test_sweeps_of_several_right_hand_sides_refuse_mismatched_models(panel):
+    from skfem_narrowgap.solvers.rom import reduced_sweeps
+
+    rhs, _ = _problem(panel, BaseMotion())
+    with pytest.raises(ValueError, match=r"one ReducedModel per right-hand side \(2\), got 1"):
+        reduced_sweeps(panel.operator, OMEGA, [rhs, rhs], reduced_models=[ReducedModel()])
+    with pytest.raises(ValueError, match="share one octaves"):
+        reduced_sweeps(panel.operator, OMEGA, [rhs, rhs],
+                       reduced_models=[ReducedModel(), ReducedModel(octaves=1.0)])
+    with pytest.raises(ValueError, match="at least one right-hand side"):
+        reduced_sweeps(panel.operator, OMEGA, [])
