@@ -183,7 +183,8 @@ class AdjointFields:
             method = "rom" if reducible and C.shape[0] <= ROM_MAX_PROBES else "direct"
         self.system, self.method, self.tol = system, method, tol
         self.C = np.asarray(C.T.todense(), dtype=complex)  # (n, K)
-        self.models = [ReducedModel(octaves=ROM_BAND_OCTAVES) for _ in range(self.C.shape[1])]
+        self.models = [ReducedModel(octaves=ROM_BAND_OCTAVES, roundoff=False)
+                       for _ in range(self.C.shape[1])]
 
     def __call__(self, frequency_hz: np.ndarray):
         """``(f_i, Z_i)`` for every frequency (Hz) of the batch, Z_i (n, K), in order."""

@@ -20,9 +20,10 @@ Two savings, both exact:
   cells x points per cell (the stowed wing's 12 x 12 face: 160 instead of 2 304), the
   products and sums on top. Where the cells' origins are the nodes of a tensor grid
   :math:`(x_i, y_j)`, :math:`e^{-i\kappa\cdot o_c} = e^{-i\kappa_x x_i} e^{-i\kappa_y y_j}`:
-  nx + ny exponentials per wave for the origins (24 instead of 144). Cells are grouped by their offsets (equal to
-  :data:`OFFSET_RTOL` of the face's size, a phase error below ``OFFSET_RTOL`` times
-  :math:`|\kappa|` times the size); a face of all different cells (an unstructured mesh)
+  nx + ny exponentials per wave for the origins (24 instead of 144). Cells are grouped by
+  their offsets (equal to :data:`OFFSET_RTOL` of the face's size, a phase error below
+  ``OFFSET_RTOL`` times :math:`|\kappa|` times the size); a face of all different cells
+  (an unstructured mesh)
   takes the plain sums.
 
 The exponentials of a complex argument are most of the time of an acoustic response; they

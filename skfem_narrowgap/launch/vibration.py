@@ -44,7 +44,7 @@ DEFAULT_ROM_TOL_FACTOR = 1e-3
 #: all of them (the stowed wing 12 x 12: 16.2 s of processor time on one basis, 9.4 s on
 #: octave bands, 8.9 s on two-octave bands, 11.0 on half octaves; 16 x 16: 31.0 / 23.9 / 26.9
 #: s).
-ROM_BAND_OCTAVES = 1.0
+ROM_BAND_OCTAVES = 2.0
 
 __all__ = ["plate_point_sets", "base_transfer", "default_gaps", "default_gap_widths",
            "random_vibration", "panel_random_response"]
@@ -136,7 +136,9 @@ def base_transfer(system, plate_points, pressure_points=None, *, springs: bool =
     if held:  # a stack's hold-downs (PanelStack): their names from the panel
         units.update({f"F hold-down {n}": "N" for n in system.hold_down_outputs()[0]})
 
-    reduced = ReducedModel(octaves=ROM_BAND_OCTAVES)  # kept for every batch of frequencies
+    # kept for every batch of frequencies; no round-off estimate (a random response does
+    # not report it)
+    reduced = ReducedModel(octaves=ROM_BAND_OCTAVES, roundoff=False)
 
     def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
         f = np.asarray(frequency_hz, dtype=float)

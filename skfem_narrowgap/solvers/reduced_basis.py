@@ -143,16 +143,19 @@ class ReducedBasis:
         tolerances near the round-off of a direct solve, :data:`REFINE_BELOW`)."""
         return self.add_moments(self.expansion(sigma, radius, moments), refine)
 
-    def expansion(self, sigma: complex, radius: float, moments: int = MOMENTS) -> Expansion:
+    def expansion(self, sigma: complex, radius: float, moments: int = MOMENTS,
+                  conditioning: bool = True) -> Expansion:
         """The factorization of T(sigma) in this basis' scaled coordinates and the Taylor
         coefficients of its terms on the circle of ``radius`` about sigma (rad/s): what
         :meth:`add_moments` needs, and what the bases of other right-hand sides of the same
-        operator and scaling can share (:meth:`shares_expansions`)."""
+        operator and scaling can share (:meth:`shares_expansions`). ``conditioning``: with
+        the condition estimate of T(sigma) (else NaN)."""
         c = np.array([taylor_coefficients(f, sigma, radius, moments)
                       for f in self.f])  # (merged terms, moments + 1)
         T0 = sum(ck[0] * Ak for ck, Ak in zip(c, self.A, strict=True))
         lu = ScaledLU(T0)
-        return Expansion(complex(sigma), float(radius), c, T0, lu, _condition_estimate(T0, lu))
+        return Expansion(complex(sigma), float(radius), c, T0, lu,
+                         _condition_estimate(T0, lu) if conditioning else np.nan)
 
     def shares_expansions(self, other: ReducedBasis) -> bool:
         """True if an :meth:`expansion` of ``other`` serves this basis: the same operator
@@ -380,6 +383,10 @@ class ReducedModel:
         ``r^3`` with r the size of all of them, on local ones the size of its band's. The
         factorizations are about the same (each resonance needs a point near it either
         way). Default None: one basis.
+    roundoff : bool
+        Estimate the condition of each expansion point's factorization (Hager-Higham, a
+        few solves a point) for the sweeps' ``roundoff``; False leaves it NaN (an analysis
+        that does not report it: a launch random response, where it was 8 % of the time).
 
     Attributes
     ----------
@@ -392,7 +399,10 @@ class ReducedModel:
         sweep had frequencies in it.
     """
 
-    def __init__(self, octaves: float | None = None) -> None:
+    def __init__(self, octaves: float | None = None, roundoff: bool = True) -> None:
+        if not isinstance(roundoff, bool):
+            raise ValueError(f"roundoff must be True or False, got {roundoff!r}")
+        self.roundoff = roundoff
         if octaves is not None and (isinstance(octaves, bool)
                                     or not isinstance(octaves, int | float)
                                     or not 0.05 <= octaves <= 64):
@@ -410,7 +420,8 @@ class ReducedModel:
         if self.octaves is None:
             return [(np.arange(omega.size), self)]
         key = np.floor(np.log2(omega / (2 * math.pi)) / self.octaves).astype(int)
-        return [(np.flatnonzero(key == k), self.band_models.setdefault(int(k), ReducedModel()))
+        return [(np.flatnonzero(key == k),
+                 self.band_models.setdefault(int(k), ReducedModel(roundoff=self.roundoff)))
                 for k in np.unique(key)]
 
     def basis_for(self, operator: SplitOperator, rhs: SplitVector, L: sp.spmatrix | None,

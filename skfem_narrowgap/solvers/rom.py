@@ -39,7 +39,8 @@ For :math:`T(\omega) x = b(\omega)` with :math:`T = \sum_k f_k(\omega) A_k` and
    reported per frequency as ``roundoff`` = eps times a 1-norm condition estimate of the
    scaled ``T(sigma)`` at the nearest expansion point (Hager-Higham, a few solves): a
    worst-case figure, typically 10-50 times the error a direct solve actually has (64 x 64
-   flexible panel: 1e-7 against 3e-9).
+   flexible panel: 1e-7 against 3e-9); NaN from a reduced model made with
+   ``roundoff=False`` (:class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel`).
 5. **Greedy enrichment.** While some frequency's estimate exceeds the tolerance, new
    expansion points are placed at the worst one and the other peaks of the estimate (up to
    :data:`PER_PASS` a pass, at most ``max_points`` in all). After each pass only the
@@ -269,6 +270,7 @@ def _sweep_band(operator: SplitOperator, om: np.ndarray, rhs: list[SplitVector],
     # the states (no outputs); states kept beside outputs are all solved on the final basis
     freeze = not keep_states or L is None  # converged frequencies keep their solutions
     refine = tol < REFINE_BELOW
+    conditioning = any(h.roundoff for h in holders)
     centre = float(om[np.argmin(np.abs(om - np.sqrt(om.min() * om.max())))])
     factorizations = 0
     while True:
@@ -296,7 +298,9 @@ def _sweep_band(operator: SplitOperator, om: np.ndarray, rhs: list[SplitVector],
                         abs(q.sigma.real - sigma) <= 1e-12 * sigma for q in p.basis.points):
                     continue
                 if owner is None or not p.basis.shares_expansions(owner):
-                    shared, owner = p.basis.expansion(sigma, _radius(sigma, om), moments), p.basis
+                    shared = p.basis.expansion(sigma, _radius(sigma, om), moments,
+                                               conditioning=conditioning)
+                    owner = p.basis
                     factorizations += 1
                 p.basis.add_moments(shared, refine)
                 p.added += 1

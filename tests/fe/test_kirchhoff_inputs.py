@@ -143,21 +143,29 @@ def test_probes_take_a_list_of_pairs_and_the_2_by_k_arrays(plate):
     np.testing.assert_array_equal(pl.probes([xs, ys]).toarray(), reference)  # nested lists
 
 
-def test_probes_asked_again_are_kept_and_unshared(plate):
+def test_probes_asked_again_are_kept_and_unshared(plate, monkeypatch):
     """The same points again (a launch analysis asks at every batch): the kept matrix, equal
-    to scikit-fem's probes; a caller changing its copy changes nothing kept; as many sets as
-    PROBE_SETS_KEPT are kept, the oldest dropped first."""
+    to scikit-fem's probes, without locating the points again; a caller changing its copy
+    changes nothing kept; PROBE_SETS_KEPT sets are kept, the oldest dropped first."""
     from skfem_narrowgap.fe.plates import kirchhoff
 
+    located = []
+    original = kirchhoff.probe_matrix
+    monkeypatch.setattr(kirchhoff, "probe_matrix",
+                        lambda *a, **k: located.append(1) or original(*a, **k))
     pl = plate()
     pts = np.array([[0.1, -0.3], [0.2, 0.05]])
     first = pl.probes(pts)
     first.data[:] = 0.0
     again = pl.probes([(0.1, 0.2), (-0.3, 0.05)])  # the same points in the other form
     np.testing.assert_array_equal(again.toarray(), pl.basis.probes(pts).toarray())
-    for k in range(kirchhoff.PROBE_SETS_KEPT + 3):
+    assert len(located) == 1
+    for k in range(kirchhoff.PROBE_SETS_KEPT):
         pl.probes(np.array([[0.01 * k], [0.0]]))
-    assert len(pl._probes) == kirchhoff.PROBE_SETS_KEPT
+    pl.probes(np.array([[0.01 * (kirchhoff.PROBE_SETS_KEPT - 1)], [0.0]]))  # the newest: kept
+    assert len(located) == 1 + kirchhoff.PROBE_SETS_KEPT
+    np.testing.assert_array_equal(pl.probes(pts).toarray(), pl.basis.probes(pts).toarray())
+    assert len(located) == 2 + kirchhoff.PROBE_SETS_KEPT  # the oldest was dropped
 
 
 def test_a_2_by_2_array_is_two_rows_a_list_of_two_tuples_two_points(plate):

@@ -357,3 +357,16 @@ def test_sweeps_of_several_right_hand_sides_refuse_mismatched_models(panel):
                        reduced_models=[ReducedModel(), ReducedModel(octaves=1.0)])
     with pytest.raises(ValueError, match="at least one right-hand side"):
         reduced_sweeps(panel.operator, OMEGA, [])
+
+
+def test_a_model_without_roundoff_gives_the_same_sweep(panel):
+    """ReducedModel(roundoff=False) skips the condition estimates: the same outputs, bit for
+    bit (the estimate does not touch the basis), and NaN round-off; a non-bool is refused."""
+    rhs, outputs = _problem(panel, BaseMotion())
+    with_it = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-6)
+    without = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-6,
+                            reduced_model=ReducedModel(roundoff=False))
+    np.testing.assert_array_equal(without.outputs["w 0"], with_it.outputs["w 0"])
+    assert np.all(np.isfinite(with_it.roundoff)) and np.all(np.isnan(without.roundoff))
+    with pytest.raises(ValueError, match="roundoff must be True or False, got 'no'"):
+        ReducedModel(roundoff="no")
