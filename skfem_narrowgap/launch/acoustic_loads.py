@@ -147,15 +147,17 @@ def plane_wave_responses(system, frequency_hz: float, kappa: np.ndarray, probes,
     return _plane_waves_of_adjoint(system, Z, kappa, plate)
 
 
-def _plane_waves_of_adjoint(system, Z: np.ndarray, kappa: np.ndarray, plate: int
-                            ) -> np.ndarray:
-    """``z^T b_q`` (K, m) for the adjoint fields Z (n, K) of the probes (module docstring)."""
+def _plane_waves_of_adjoint(system, Z: np.ndarray, kappa: np.ndarray, plate: int,
+                            cells: CellOffsets | None = None) -> np.ndarray:
+    """``z^T b_q`` (K, m) for the adjoint fields Z (n, K) of the probes (module docstring);
+    ``cells``: the face's :class:`CellOffsets` (formed here if not given)."""
     plates, _ = system.split(Z)
     pl = system.plates[plate]
     x, dx = face_quadrature(pl)
     weighted = _at_quadrature(pl, np.asarray(plates[plate])) * dx[:, None]
-    return -system.sides[plate] * plane_wave_sums(x, weighted, np.asarray(kappa, float),
-                                                  CellOffsets(pl.face.cell_points))
+    if cells is None:
+        cells = CellOffsets(pl.face.cell_points)
+    return -system.sides[plate] * plane_wave_sums(x, weighted, np.asarray(kappa, float), cells)
 
 
 class AdjointFields:
@@ -263,14 +265,14 @@ def _under_resolution_message(f_max: float, f_resolved: float, plate: int, c0: f
 
 
 def _weighted_responses(system, fi: float, Z: np.ndarray, plate: int, field: str, c0: float,
-                        diameter: float) -> np.ndarray:
+                        diameter: float, cells: CellOffsets) -> np.ndarray:
     """The probes' responses at frequency ``fi`` (Hz) from their adjoint fields Z (n, K),
     per plane wave of the field, each times the square root of its weight: (K, m)."""
     if field == "normal":
         s, w = np.zeros((2, 1)), np.ones(1)
     else:
         s, w = diffuse_directions(2 * np.pi * fi / c0 * diameter)
-    y = _plane_waves_of_adjoint(system, Z, 2 * np.pi * fi / c0 * s, plate)
+    y = _plane_waves_of_adjoint(system, Z, 2 * np.pi * fi / c0 * s, plate, cells)
     return y * np.sqrt(w)
 
 
@@ -333,6 +335,7 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
         f_resolved = _resolved_frequency(dx_face, c0)
         units = _output_units(names)
         adjoint = AdjointFields(system, C, method=method, tol=rom_tol)
+        cells = CellOffsets(system.plates[plate].face.cell_points)  # once, for every frequency
 
         def transfer(frequency_hz: np.ndarray) -> dict[str, np.ndarray]:
             f = np.atleast_1d(np.asarray(frequency_hz, dtype=float))
@@ -344,7 +347,7 @@ def acoustic_transfer(system, plate_points, pressure_points=None, *, plate: int 
             with solver_threads():  # the plane-wave sums too (called after the set-up)
                 for i, (fi, Z) in enumerate(adjoint(f)):
                     rows.append(_weighted_responses(system, fi, Z, plate, field, c0,
-                                                    diameter))
+                                                    diameter, cells))
                     bar(i + 1, f.size, float(fi))
             Y = _padded_responses(rows, C.shape[0])
             out = {n: Y[:, cuts[j]:cuts[j + 1]] for j, n in enumerate(names)}

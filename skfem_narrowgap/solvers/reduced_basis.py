@@ -205,16 +205,21 @@ class ReducedBasis:
         return xs
 
     def _extend(self, X: np.ndarray) -> int:
-        """Orthonormalize the columns of X against V and each other (twice), keep those
-        with a new direction; update the products."""
-        added = []
-        for x in X.T:
-            nrm0 = np.linalg.norm(x)
-            if nrm0 == 0:
-                continue
-            v = x / nrm0
-            for _ in range(2):
-                for W in (self.V, *([np.column_stack(added)] if added else [])):
+        """Orthonormalize the columns of X against V and each other (twice: each pass
+        against V and the columns kept before), keep those with a new direction; update the
+        products. The first pass against V is one product for every column (it does not
+        depend on the others)."""
+        nrm0 = np.linalg.norm(X, axis=0)
+        X = X[:, nrm0 > 0] / nrm0[nrm0 > 0]
+        if self.size:
+            X = X - self.V @ (self.V.conj().T @ X)
+        added: list[np.ndarray] = []
+        for v in X.T:
+            for sweep in range(2):
+                if sweep and self.size:
+                    v = v - self.V @ (self.V.conj().T @ v)
+                if added:
+                    W = np.column_stack(added)
                     v = v - W @ (W.conj().T @ v)
             nrm = np.linalg.norm(v)
             if nrm > 1e-10:

@@ -370,3 +370,17 @@ def test_a_model_without_roundoff_gives_the_same_sweep(panel):
     assert np.all(np.isfinite(with_it.roundoff)) and np.all(np.isnan(without.roundoff))
     with pytest.raises(ValueError, match="roundoff must be True or False, got 'no'"):
         ReducedModel(roundoff="no")
+
+
+def test_the_basis_stays_orthonormal_over_many_points(panel):
+    """Three expansion points whose moments overlap: V^H V = I to round-off (a basis that
+    loses orthogonality needs ever more points; a block Gram-Schmidt without re-projection
+    against V after the columns' own projections lost it to 4e-9)."""
+    from skfem_narrowgap.solvers.rom import _new_basis
+
+    rhs, _ = _problem(panel, BaseMotion())
+    basis = _new_basis(panel.operator, OMEGA, rhs, None)
+    for i in (10, 30, 45):
+        basis.add_point(OMEGA[i], 0.3 * OMEGA[i], refine=False)
+    G = basis.V.conj().T @ basis.V
+    assert np.abs(G - np.eye(basis.size)).max() < 1e-13
