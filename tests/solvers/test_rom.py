@@ -374,8 +374,9 @@ def test_a_model_without_roundoff_gives_the_same_sweep(panel):
 
 def test_the_basis_stays_orthonormal_over_many_points(panel):
     """Three expansion points whose moments overlap: V^H V = I to round-off (a basis that
-    loses orthogonality needs ever more points; a block Gram-Schmidt without re-projection
-    against V after the columns' own projections lost it to 4e-9)."""
+    loses orthogonality needs ever more points: a block Gram-Schmidt without re-projection
+    against V after the columns' own projections gave 1.6e-12 here, 4e-9 on the stowed
+    wing, and 4.7x its factorizations)."""
     from skfem_narrowgap.solvers.rom import _new_basis
 
     rhs, _ = _problem(panel, BaseMotion())
