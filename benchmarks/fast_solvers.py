@@ -3,7 +3,7 @@ measured in LU units against their goals.
 
 "LU units": the time of a call divided by the time of one ``panel.operator.factorize(omega)``
 (a ``ScaledLU``: symmetric scaling by ``|diag T|^-1/2``, then SuperLU with
-``MMD_AT_PLUS_A``, ``SymmetricMode``, diagonal pivot threshold 0.1) of the same operator,
+``MMD_AT_PLUS_A``, ``SymmetricMode``, ``PIVOT_THRESHOLD``) of the same operator,
 timed in the same process and run (best of 3, at a real omega in the band of interest).
 
 1. A user-sized custom mesh, ``meshes/holed_panel_tri.msh`` (its own extent, 0.98 x 0.98 m,

@@ -26,10 +26,10 @@ The two transfer functions are compared frequency by frequency (largest relative
 difference). A third table separates the effect of the ordering alone: the same prebuilt
 symmetric matrix ``T(omega)`` (``CoupledPanel.matrix``) at a few frequencies, factorized by
 ``splu`` with COLAMD or MMD_AT_PLUS_A, unscaled or scaled, with SuperLU's default pivoting or
-the package's (``SymmetricMode``, threshold 0.1); each factorization runs in a forked child
-with a time limit (``--order-timeout``), the fill ``nnz(L) + nnz(U)`` is reported and the
-best of ``--repeats`` runs is kept. A configuration that exceeds the limit is not retried at
-the other frequencies.
+the package's (``SymmetricMode``, threshold ``PIVOT_THRESHOLD``); each factorization runs in
+a forked child with a time limit (``--order-timeout``), the fill ``nnz(L) + nnz(U)`` is
+reported and the best of ``--repeats`` runs is kept. A configuration that exceeds the limit
+is not retried at the other frequencies.
 
 Times are wall-clock on whatever machine this runs on (shared cores: expect +-20 %); nothing
 is asserted. Run: ``python benchmarks/sweep_speed.py [--n-elements 64] [--n-freq 200]
@@ -60,6 +60,7 @@ from skfem_narrowgap.fe.meshes.rectangle import rectangle_mesh
 from skfem_narrowgap.fe.plates.kirchhoff import Plate
 from skfem_narrowgap.paper.data import FLEXIBLE_PANEL
 from skfem_narrowgap.paper.flexible_panel import PANEL_BCS, panel_material, panel_system
+from skfem_narrowgap.solvers.linalg import PIVOT_THRESHOLD
 
 H0 = 10e-3  # m
 FORCE_XY = (0.31, 0.17)  # m, off-centre (panel: |x| <= 0.8375, |y| <= 0.625)
@@ -102,15 +103,16 @@ CONFIGS = [  # (label, scaled, permc_spec, package pivoting)
     ("MMD_AT_PLUS_A, unscaled, default pivoting", False, "MMD_AT_PLUS_A", False),
     ("MMD_AT_PLUS_A, unscaled, SymmetricMode 0.1", False, "MMD_AT_PLUS_A", True),
     ("COLAMD, scaled, default pivoting", True, "COLAMD", False),
-    ("COLAMD, scaled, SymmetricMode 0.1", True, "COLAMD", True),
+    (f"COLAMD, scaled, SymmetricMode {PIVOT_THRESHOLD:g}", True, "COLAMD", True),
     ("MMD_AT_PLUS_A, scaled, default pivoting", True, "MMD_AT_PLUS_A", False),
-    ("MMD_AT_PLUS_A, scaled, SymmetricMode 0.1 (package)", True, "MMD_AT_PLUS_A", True),
+    (f"MMD_AT_PLUS_A, scaled, SymmetricMode {PIVOT_THRESHOLD:g} (package)", True,
+     "MMD_AT_PLUS_A", True),
 ]
 
 
 def _factor_child(queue, key: str, spec: str, package: bool, repeats: int) -> None:
     A, b = _MATS[key], _MATS["b"]
-    kw = dict(diag_pivot_thresh=0.1, options={"SymmetricMode": True}) if package else {}
+    kw = dict(diag_pivot_thresh=PIVOT_THRESHOLD, options={"SymmetricMode": True}) if package else {}
     best = np.inf
     for _ in range(repeats):
         t = time.perf_counter()

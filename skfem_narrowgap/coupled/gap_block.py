@@ -48,8 +48,8 @@ class GapScalar:
     function of omega (rad/s, ``exp(i omega t)``; a number or a 1-D array): two are equal
     when they are the same scalar of gaps of the same physics
     (:meth:`~skfem_narrowgap.fe.gap.gap_fe.GapFE.coefficient_identity`), so that a solver
-    may add their terms' matrices once (:func:`~skfem_narrowgap.solvers.coefficients.
-    merge_terms`). Picklable with its block."""
+    may add their terms' matrices once
+    (:func:`~skfem_narrowgap.solvers.coefficients.merge_terms`). Picklable with its block."""
 
     def __init__(self, block: GapBlock, index: int) -> None:
         if index not in (0, 1):
