@@ -86,6 +86,7 @@ class Expansion:
 def _condition_estimate(A: sp.spmatrix, lu: ScaledLU) -> float:
     """``|A|_1 |A^-1|_1`` (Hager-Higham estimate of the inverse's norm, a few solves)."""
     n = A.shape[0]
+
     def adjoint(x):
         return np.conj(lu.solve(np.conj(x), trans="T"))
 
@@ -165,22 +166,41 @@ class ReducedBasis:
     def add_moments(self, e: Expansion, refine: bool = True) -> int:
         """Add the Taylor moments at the expansion ``e`` (of this basis or one that
         :meth:`shares_expansions`) to V, orthonormalized; the number of vectors added."""
-        moments = e.c.shape[1] - 1
-        g = np.array([taylor_coefficients(gj, e.sigma, e.radius, moments)
-                      for gj in self.rhs.coefficients])
-        primal = self._moments(e.lu, e.T0, e.c,
-                               [g[:, m] @ np.array(self.b) for m in range(moments + 1)], refine)
-        # the dual problems T^T q = l~ (T symmetric: the same LU), fixed right-hand sides
-        m_dual = max(2, moments // 2)  # the dual enters the estimate's second-order term only
-        duals = [self._moments(e.lu, e.T0, e.c[:, : m_dual + 1],
-                               [lj] + [np.zeros_like(lj)] * m_dual, refine)
-                 for lj in self.duals.T.astype(complex)]
-        self.points.append(_Point(e.sigma, e.radius, e.conditioning))
-        return self._extend(np.column_stack(primal + [x for q in duals for x in q]))
+        return self.add_moments_of([self], e, refine)[0]
 
-    def _moments(self, lu: ScaledLU, T0: sp.spmatrix, c: np.ndarray, b: list[np.ndarray],
-                 refine: bool = True) -> list[np.ndarray]:
-        """Taylor moments x_m = T0^-1 (b_m - sum_i T_i x_(m-i)) (module docstring, step 2),
+    @staticmethod
+    def add_moments_of(bases: list[ReducedBasis], e: Expansion, refine: bool = True
+                       ) -> list[int]:
+        """:meth:`add_moments` for several bases that share the expansion ``e``: their
+        primal moments in one recursion, a column per basis (a block of right-hand sides
+        per solve and per product: half the time of a column at a time); the vectors each
+        added."""
+        first = bases[0]
+        moments = e.c.shape[1] - 1
+        rhs = []
+        for b in bases:
+            g = np.array([taylor_coefficients(gj, e.sigma, e.radius, moments)
+                          for gj in b.rhs.coefficients])
+            rhs.append([g[:, m] @ np.array(b.b) for m in range(moments + 1)])
+        blocks = [np.column_stack([r[m] for r in rhs]) for m in range(moments + 1)]
+        primal = first.taylor_moments(e.lu, e.T0, e.c, blocks, refine)  # (n, bases) a moment
+        added = []
+        m_dual = max(2, moments // 2)  # the dual enters the estimate's second-order term only
+        for j, b in enumerate(bases):
+            # the dual problems T^T q = l~ (T symmetric: the same LU), fixed right-hand sides
+            duals = [first.taylor_moments(e.lu, e.T0, e.c[:, : m_dual + 1],
+                                          [lj] + [np.zeros_like(lj)] * m_dual, refine)
+                     for lj in b.duals.T.astype(complex)]
+            b.points.append(_Point(e.sigma, e.radius, e.conditioning))
+            added.append(b.extend(np.column_stack([x[:, j] for x in primal]
+                                                   + [x for q in duals for x in q])))
+        return added
+
+    def taylor_moments(self, lu: ScaledLU, T0: sp.spmatrix, c: np.ndarray,
+                       b: list[np.ndarray], refine: bool = True) -> list[np.ndarray]:
+        """Taylor moments x_m = T0^-1 (b_m - sum_i T_i x_(m-i)) (module docstring, step 2)
+        in this basis' scaled coordinates, for the right-hand sides' Taylor coefficients
+        ``b`` (vectors (n,) or blocks (n, k), a column per right-hand side),
         with ``refine`` each solve refined once (on the 64 x 64 flexible panel the reduced
         outputs then agree with a direct solve refined three times to 3.4e-9, closer than
         an unrefined direct solve does, 7.5e-9). The refinement only sharpens the basis:
@@ -204,7 +224,7 @@ class ReducedBasis:
                 products.append({k: self.A[k] @ xs[-1] for k in varying})
         return xs
 
-    def _extend(self, X: np.ndarray) -> int:
+    def extend(self, X: np.ndarray) -> int:
         """Orthonormalize the columns of X against V and each other (twice: each pass
         against V and the columns kept before), keep those with a new direction; update the
         products. The first pass against V is one product for every column (it does not

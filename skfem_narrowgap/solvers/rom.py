@@ -224,7 +224,7 @@ class _Band:
     basis_size: int
 
 
-@dataclass
+@dataclass(eq=False)
 class _Problem:
     """One right-hand side in a band's greedy enrichment: its model and basis, the reduced
     solutions (None until estimated) and estimates, and whether no better point is left."""
@@ -292,19 +292,18 @@ def _sweep_band(operator: SplitOperator, om: np.ndarray, rhs: list[SplitVector],
         for sigma in sigmas:
             report.note(f"expansion point {factorizations + 1} at "
                         f"{sigma / (2 * math.pi):.4g} Hz")
-            shared, owner = None, None
-            for p in targets:
-                if len(p.basis.points) >= max_points or any(
-                        abs(q.sigma.real - sigma) <= 1e-12 * sigma for q in p.basis.points):
-                    continue
-                if owner is None or not p.basis.shares_expansions(owner):
-                    shared = p.basis.expansion(sigma, _radius(sigma, om), moments,
-                                               conditioning=conditioning)
-                    owner = p.basis
-                    factorizations += 1
-                p.basis.add_moments(shared, refine)
-                p.added += 1
-            del shared  # the factorization freed before the next
+            wanting = [p for p in targets if len(p.basis.points) < max_points and not any(
+                abs(q.sigma.real - sigma) <= 1e-12 * sigma for q in p.basis.points)]
+            while wanting:  # the bases of one scaling share a factorization (all, as a rule)
+                group = [p for p in wanting if p.basis.shares_expansions(wanting[0].basis)]
+                shared = group[0].basis.expansion(sigma, _radius(sigma, om), moments,
+                                                  conditioning=conditioning)
+                factorizations += 1
+                ReducedBasis.add_moments_of([p.basis for p in group], shared, refine)
+                for p in group:
+                    p.added += 1
+                wanting = [p for p in wanting if p not in group]
+                del shared  # the factorization freed before the next
             report(factorizations, None, sigma / (2 * math.pi))
         for p in targets:
             p.Z, p.est = _re_estimate(p.basis, om, p.Z if freeze else None, p.est, tol)
