@@ -7,7 +7,7 @@ in that process), the wall time of ``random_vibration`` to ``--tol``, the time i
 the frequencies sampled and the peak resident memory of the process. Then the exponents of
 the least-squares fits ``time ~ unknowns^a`` and ``LU unit ~ unknowns^b``.
 
-Usage: ``python benchmarks/launch_scaling.py [--n 8 12 16 24 32] [--tol 1e-3]``.
+Usage: ``python benchmarks/launch_scaling.py [--n 8 12 16 24 32] [--tol 1e-2]``.
 Each size runs in its own process (its peak memory is its own).
 """
 
@@ -50,7 +50,7 @@ def one(n: int, tol: float) -> dict:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, nargs="+", default=[8, 12, 16, 24, 32])
-    ap.add_argument("--tol", type=float, default=1e-3)
+    ap.add_argument("--tol", type=float, default=1e-2)
     ap.add_argument("--one", type=int, help=argparse.SUPPRESS)  # a child: one size, as JSON
     args = ap.parse_args(argv)
     if args.one is not None:

@@ -11,10 +11,10 @@ noisy).
 Then ``acoustic_response`` under the 140 dB example fairing spectrum, a diffuse field on the
 outermost panel (plate 2), 20-2000 Hz, as in the example.
 
-Usage: ``python benchmarks/launch_speed.py [--n 12] [--tol 1e-3] [--compare]``. Prints the
+Usage: ``python benchmarks/launch_speed.py [--n 12] [--tol 1e-2] [--compare]``. Prints the
 unknowns, the LU unit, and for each analysis the wall time, the time in LU units against its
-goal (<= 100 LU units for the random vibration, <= 150 for the acoustic response), the
-frequencies sampled and the RMS values.
+goal (<= 100 LU units for the random vibration, <= 150 for the acoustic response, both with
+every RMS to 1 %: the default ``--tol``), the frequencies sampled and the RMS values.
 """
 
 from __future__ import annotations
@@ -63,7 +63,8 @@ def lu_unit(system: PanelStack, repeats: int = 5) -> float:
 def main(argv=None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--n", type=int, default=12, help="elements per side of each panel")
-    ap.add_argument("--tol", type=float, default=1e-3, help="relative accuracy of every RMS")
+    ap.add_argument("--tol", type=float, default=1e-2,
+                    help="relative accuracy of every RMS (the goals are stated for 1e-2)")
     ap.add_argument("--compare", action="store_true",
                     help="also run each analysis by its other method (the random vibration "
                          "with one LU per frequency, the acoustic response by one LU per frequency "

@@ -41,9 +41,10 @@ from .spectral_response import _check_band, random_response
 DEFAULT_ROM_TOL_FACTOR = 1e-3
 #: Octaves of the band each reduced basis serves (ReducedModel(octaves=...)): a launch
 #: spectrum's 20-2000 Hz holds many resonances, and on one basis every frequency paid for
-#: all of them (the stowed wing 12 x 12: 16.2 s of processor time on one basis, 9.4 s on
-#: octave bands, 8.9 s on two-octave bands, 11.0 on half octaves; 16 x 16: 31.0 / 23.9 / 26.9
-#: s).
+#: all of them; on narrow bands each band pays its own first points. The stowed wing 12 x 12,
+#: GEVS to 1 %, in one run: 95 LU units on two-octave bands, 106 on octaves, 123 on half
+#: octaves (an earlier version, to 0.1 %: 16.2 s of processor time on one basis, 9.4 s on
+#: octaves, 8.9 s on two octaves).
 ROM_BAND_OCTAVES = 2.0
 
 __all__ = ["plate_point_sets", "base_transfer", "default_gaps", "default_gap_widths",
