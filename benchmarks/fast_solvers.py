@@ -14,7 +14,7 @@ timed in the same process and run (best of 3, at a real omega in the band of int
    3)`` <= 20 LU units, a 100-frequency ``harmonic_response`` (1-25 Hz, the first three
    modes) <= 15 LU units.
 2. The flexible panel of section 4.4 at 64 x 64 (``panel_system(10e-3, 64)``), a point force
-   at (0.31, 0.17) m, w there, 200 frequencies 1-40 Hz: the reduced sweep <= 12 LU units and
+   at (0.31, 0.17) m, w there, 200 frequencies 1-40 Hz: the reduced sweep <= 6 LU units and
    its error <= 1e-8 at every frequency against a direct solve with 3 steps of iterative
    refinement; its speed-up over the direct sweep (``method="direct"``, timed on 20 of the
    frequencies and extrapolated per frequency).
@@ -333,7 +333,7 @@ def part2(quick: bool) -> None:
           "T x)")
     print(f"   error estimate >= error at {np.sum(est >= err)} of {f.size} frequencies "
           f"(largest error / its estimate: {err[np.argmax(err)] / est[np.argmax(err)]:.2f})")
-    goal_line("reduced sweep, LU units", f"{u_rom:.1f}", "<= 12", met(u_rom, 12))
+    goal_line("reduced sweep, LU units", f"{u_rom:.1f}", "<= 6", met(u_rom, 6))
     goal_line("largest error against the reference", f"{err.max():.1e}", "<= 1e-8",
               met(err.max(), 1e-8))
     goal_line(f"frequencies with error > 1e-8 (of {f.size})", f"{np.sum(err > 1e-8)}", "0",
