@@ -55,7 +55,7 @@ import numpy as np
 from ..fe.gap.gap_fe import GapFE
 from ..fe.meshes.checks import MeshWarning
 from ..solvers.progress import ProgressLike
-from ..solvers.reduced_basis import ReducedModel
+from ..solvers.reduced_model import ReducedModel
 from ..structures.contract import Structure, check_structure
 from . import response
 from .gap_block import GapBlock
@@ -236,7 +236,7 @@ class CoupledPanel(CoupledSystem):
         reduced_model : ReducedModel, optional
             With ``method="rom"``: start from and extend the reduced model of earlier calls
             with the same load and outputs
-            (:class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel`; pass one object to
+            (:class:`~skfem_narrowgap.solvers.reduced_model.ReducedModel`; pass one object to
             a sequence of calls, e.g. batches of frequencies).
 
         Returns

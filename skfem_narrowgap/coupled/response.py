@@ -21,7 +21,7 @@ from ..physics.parameters import gap_validity_warnings
 from ..solvers.harmonic import check_frequencies, check_tolerance, sweep
 from ..solvers.operator import SplitVector
 from ..solvers.progress import ProgressLike
-from ..solvers.reduced_basis import ReducedModel
+from ..solvers.reduced_model import ReducedModel
 from ..solvers.rom import DEFAULT_TOL, reduced_sweep
 from ..solvers.threads import solver_threads
 from .harmonic_result import HarmonicResponse
@@ -198,7 +198,7 @@ def harmonic_response(system: CoupledSystem, frequency_hz, load, *, plate_points
     ``stacklevel`` says where the validity warning (a reduced frequency ``k = omega h0 / c0``
     above 0.1 at the highest frequency, once per call) points: 1 the line calling this
     function, 2 its caller. ``reduced_model``
-    (:class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel`): the reduced model to start
+    (:class:`~skfem_narrowgap.solvers.reduced_model.ReducedModel`): the reduced model to start
     from and extend, kept between calls of one load and one set of outputs (``method="rom"``).
     """
     with solver_threads():

@@ -49,7 +49,7 @@ from .._checks import check_positive
 from ..coupled.response import probe_outputs
 from ..physics.gas import PAPER_AIR
 from ..solvers.progress import Progress, ProgressLike
-from ..solvers.reduced_basis import ReducedModel
+from ..solvers.reduced_model import ReducedModel
 from ..solvers.rom import reduced_sweeps
 from ..solvers.threads import solver_threads
 from .plane_wave_sums import CellOffsets, plane_wave_sums
@@ -166,7 +166,7 @@ class AdjointFields:
     ``method="direct"``: one sparse LU per frequency solves every probe's problem at once.
     ``"rom"``: a reduced model of each probe's problem, kept between batches
     (:func:`~skfem_narrowgap.solvers.rom.reduced_sweeps` with one
-    :class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel` per probe, on octave
+    :class:`~skfem_narrowgap.solvers.reduced_model.ReducedModel` per probe, on octave
     bands, the factorizations shared by the probes; the operator must be split and complex
     symmetric, ``T^T = T``), ``tol`` relative to each field. ``"auto"`` (default):
     ``"rom"`` for a split, symmetric operator and up to :data:`ROM_MAX_PROBES` probes,

@@ -30,7 +30,7 @@ from ..coupled.loads import BaseMotion
 from ..coupled.response import sweep_validity_warnings
 from ..fe.meshes.location import as_points
 from ..solvers.progress import ProgressLike
-from ..solvers.reduced_basis import ReducedModel
+from ..solvers.reduced_model import ReducedModel
 from ..solvers.threads import solver_threads
 from .random_result import RandomResponse
 from .sampling import UnboundedResponseError

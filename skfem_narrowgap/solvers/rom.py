@@ -40,7 +40,7 @@ For :math:`T(\omega) x = b(\omega)` with :math:`T = \sum_k f_k(\omega) A_k` and
    scaled ``T(sigma)`` at the nearest expansion point (Hager-Higham, a few solves): a
    worst-case figure, typically 10-50 times the error a direct solve actually has (64 x 64
    flexible panel: 1e-7 against 3e-9); NaN from a reduced model made with
-   ``roundoff=False`` (:class:`~skfem_narrowgap.solvers.reduced_basis.ReducedModel`).
+   ``roundoff=False`` (:class:`~skfem_narrowgap.solvers.reduced_model.ReducedModel`).
 5. **Greedy enrichment.** While some frequency's estimate exceeds the tolerance, new
    expansion points are placed at the worst one and the other peaks of the estimate (up to
    :data:`PER_PASS` a pass, at most ``max_points`` in all). After each pass only the
@@ -69,7 +69,8 @@ import scipy.sparse as sp
 from .harmonic import Sweep
 from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
-from .reduced_basis import MAX_DUALS, MOMENTS, REFINE_BELOW, ReducedBasis, ReducedModel
+from .reduced_basis import MAX_DUALS, MOMENTS, REFINE_BELOW, ReducedBasis
+from .reduced_model import ReducedModel
 from .threads import solver_threads
 
 __all__ = ["estimate", "reduced_sweep", "reduced_sweeps", "DEFAULT_TOL"]

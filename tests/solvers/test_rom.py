@@ -14,7 +14,8 @@ from scipy.sparse.linalg import spsolve
 
 from skfem_narrowgap.coupled import response
 from skfem_narrowgap.coupled.loads import BaseMotion, OuterPressure, PointForce
-from skfem_narrowgap.solvers.reduced_basis import ReducedBasis, ReducedModel, taylor_coefficients
+from skfem_narrowgap.solvers.reduced_basis import ReducedBasis, taylor_coefficients
+from skfem_narrowgap.solvers.reduced_model import ReducedModel
 from skfem_narrowgap.solvers.rom import reduced_sweep
 
 OMEGA = 2 * np.pi * np.linspace(1.0, 40.0, 60)
@@ -196,7 +197,7 @@ def test_roundoff_is_eps_times_the_condition_number(paper_panel):
 def test_a_kept_reduced_model_serves_later_sweeps(panel):
     """Batches of one band share a ReducedModel: the later batches add no factorization and
     still agree with refined direct solves to the tolerance; a new load starts a new basis."""
-    from skfem_narrowgap.solvers.reduced_basis import ReducedModel
+    from skfem_narrowgap.solvers.reduced_model import ReducedModel
 
     rhs, outputs = _problem(panel, BaseMotion())
     kept = ReducedModel()
