@@ -28,10 +28,12 @@ __all__ = ["taylor_coefficients", "evaluate", "inverse_norm", "Expansion", "Redu
 MOMENTS = 8
 #: Points on the circle for the Taylor coefficients of the scalar functions.
 CIRCLE_POINTS = 64
-#: Tolerances below which each moment's solve is refined once (ReducedBasis.add_point): an
-#: unrefined solve carries errors of 1e-9..1e-8 (the 64 x 64 flexible panel: 7.5e-9), which a
-#: looser tolerance does not see.
-REFINE_BELOW = 1e-7
+#: Tolerances below which each moment's solve is refined once (ReducedBasis.add_point). The
+#: refinement only sharpens the basis (the estimate takes exact residuals): on the 64 x 64
+#: flexible panel at tol 1e-8 the sweep took 3 factorizations either way and its largest
+#: error against refined direct solves was 7.8e-9 unrefined, 8.1e-9 refined, at a fifth
+#: less time unrefined.
+REFINE_BELOW = 1e-9
 #: Outputs up to which their dual problems enter the basis (the dual-weighted estimate);
 #: with more, the tolerance applies to the state.
 MAX_DUALS = 8
@@ -200,10 +202,9 @@ class ReducedBasis:
         """Taylor moments x_m = T0^-1 (b_m - sum_i T_i x_(m-i)) (module docstring, step 2)
         in this basis' scaled coordinates, for the right-hand sides' Taylor coefficients
         ``b`` (vectors (n,) or blocks (n, k), a column per right-hand side),
-        with ``refine`` each solve refined once (on the 64 x 64 flexible panel the reduced
-        outputs then agree with a direct solve refined three times to 3.4e-9, closer than
-        an unrefined direct solve does, 7.5e-9). The refinement only sharpens the basis:
-        the error estimate takes the exact residual of whatever the basis holds.
+        with ``refine`` each solve refined once (:data:`REFINE_BELOW`). The refinement
+        only sharpens the basis: the error estimate takes the exact residual of whatever
+        the basis holds.
 
         Each moment's products ``A_k x_m`` are formed once and kept for the later
         right-hand sides (``K m`` products instead of ``K m^2 / 2``), for the terms whose
