@@ -62,6 +62,7 @@ the rigid motions to them.
 from __future__ import annotations
 
 import math
+import threading
 import warnings
 
 import numpy as np
@@ -278,30 +279,36 @@ def _block_constants(q1, beta, odd_m, max_terms):
     """The blocks of :func:`_blocks` with what depends on the block alone: ``(q, D0_q^2,
     c_q^2, Q)``, ``Q`` the next term. Values as computed in :func:`modal_integral` before
     (the same operations on the same numbers), kept for the last few panels (``beta``):
-    a sweep over frequencies calls the series thousands of times with the same blocks."""
+    a sweep over frequencies calls the series thousands of times with the same blocks.
+    Thread-safe: a block joins the cache only as its next entry, under a lock."""
     key = (q1, beta, odd_m, max_terms)
-    cached = _BLOCK_CACHE.get(key)
-    if cached is None:
-        if len(_BLOCK_CACHE) >= _BLOCK_CACHE_PANELS:
-            _BLOCK_CACHE.clear()
-        cached = _BLOCK_CACHE[key] = []
-    yield from cached
-    n_cached = sum(c[0].size for c in cached)
-    for q in _blocks(q1, max_terms):
-        if q[0] < q1 + 2.0 * n_cached:  # already yielded from the cache
-            continue
-        block = (q, beta * (_HALF_PI * q) ** 2, _mode_coefficients(q, odd_m) ** 2, q[-1] + 2.0)
-        for a in block[:3]:
-            a.flags.writeable = False
-        if n_cached < _BLOCK_CACHE_TERMS:
-            cached.append(block)
-            n_cached += q.size
+    with _BLOCK_LOCK:
+        cached = _BLOCK_CACHE.get(key)
+        if cached is None:
+            if len(_BLOCK_CACHE) >= _BLOCK_CACHE_PANELS:
+                _BLOCK_CACHE.clear()
+            cached = _BLOCK_CACHE[key] = []
+    n_terms = 0
+    for i, q in enumerate(_blocks(q1, max_terms)):
+        if i < len(cached):  # the list only grows (or is dropped whole from the dict)
+            block = cached[i]
+        else:
+            block = (q, beta * (_HALF_PI * q) ** 2, _mode_coefficients(q, odd_m) ** 2,
+                     q[-1] + 2.0)
+            for a in block[:3]:
+                a.flags.writeable = False
+            if n_terms < _BLOCK_CACHE_TERMS:
+                with _BLOCK_LOCK:
+                    if len(cached) == i:
+                        cached.append(block)
+        n_terms += q.size
         yield block
 
 
 #: Panels (``(q1, beta, odd_m, max_terms)``) and terms per panel of :func:`_block_constants`.
 _BLOCK_CACHE_PANELS, _BLOCK_CACHE_TERMS = 16, 8192
 _BLOCK_CACHE: dict[tuple, list] = {}
+_BLOCK_LOCK = threading.Lock()
 
 
 def _block_values(d2, d0sq, k, kt, q, q0t, odd_p):

@@ -94,3 +94,22 @@ def test_rows_leaving_early_do_not_change_the_others():
                            False, False, 1e-12, 2_000_000, "test")
     assert abs(mixed[1] - alone[0]) <= 1e-14 * abs(alone[0])
     assert mixed[0] == mixed[2]
+
+
+def test_threads_filling_the_cache_together_give_the_same_numbers():
+    """Threads that start on an empty cache at once: every result the one-thread value, and
+    the cache holds each block once, in order."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    K2 = np.array([3.0 - 0.5j])
+    lam = np.ones(1, dtype=complex)
+    args = (K2, lam, 0.645, 0.835, True, False, 1e-12, 2_000_000, "test")
+    expected = modal_integral(*args)
+    for _ in range(5):
+        _BLOCK_CACHE.clear()
+        with ThreadPoolExecutor(4) as pool:
+            results = list(pool.map(lambda _: modal_integral(*args), range(16)))
+        assert all(r.tobytes() == expected.tobytes() for r in results)
+        (blocks,) = _BLOCK_CACHE.values()
+        starts = [b[0][0] for b in blocks]
+        assert starts == sorted(set(starts))
