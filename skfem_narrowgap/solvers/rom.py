@@ -188,15 +188,18 @@ def _re_estimate(basis: ReducedBasis, om: np.ndarray, Z: np.ndarray | None, est:
 
 
 def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
-                    indices: np.ndarray, X: np.ndarray, est: np.ndarray) -> None:
-    """Solve the frequencies ``indices`` directly into the columns of X; their estimate
+                    indices: np.ndarray, est: np.ndarray) -> dict[int, np.ndarray]:
+    """Solve the frequencies ``indices`` directly: ``{index: solution}``; their estimate
     becomes the scaled residual of the direct solve."""
+    out = {}
     for i in indices:
         lu = operator.factorize(om[i])
         bi = b_of(om[i])
-        X[:, i] = lu.solve(bi)
+        x = lu.solve(bi)
         del lu  # freed before the next factorization
-        est[i] = operator.residual_norm(om[i], X[:, i], bi)
+        est[i] = operator.residual_norm(om[i], x, bi)
+        out[int(i)] = x
+    return out
 
 
 def _new_basis(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
@@ -213,11 +216,13 @@ def _new_basis(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
 
 @dataclass
 class _Band:
-    """One right-hand side's part of a band's sweep: states (n x n_f), estimates, round-off,
-    the frequencies solved directly (indices into the band), expansion points added to its
+    """One right-hand side's part of a band's sweep: states (n x n_f, or None when they are
+    not kept), outputs (rows of L x n_f, or None without outputs), estimates, round-off, the
+    frequencies solved directly (indices into the band), expansion points added to its
     basis, the basis size."""
 
-    X: np.ndarray
+    X: np.ndarray | None
+    Y: np.ndarray | None
     estimate: np.ndarray
     roundoff: np.ndarray
     direct: np.ndarray
@@ -311,14 +316,21 @@ def _sweep_band(operator: SplitOperator, om: np.ndarray, rhs: list[SplitVector],
     bands = []
     for p in problems:
         p.holder.factorizations += p.added
-        X = (p.basis.V @ p.Z) * p.basis.d[:, None]  # (n, n_f)
+        # the states only if kept: the outputs alone are (L D V) z, without the n x n_f
+        # product (a fifth of the 64 x 64 sweep's time)
+        X = (p.basis.V @ p.Z) * p.basis.d[:, None] if keep_states else None
+        Y = None if L is None else np.asarray(L @ (p.basis.d[:, None] * p.basis.V)) @ p.Z
         est = p.est.copy()
         direct = np.flatnonzero(est > tol)
-        _solve_directly(operator, om, p.rhs, direct, X, est)
+        for i, x in _solve_directly(operator, om, p.rhs, direct, est).items():
+            if X is not None:
+                X[:, i] = x
+            if Y is not None:
+                Y[:, i] = L @ x
         sigmas = np.array([q.sigma.real for q in p.basis.points])
         nearest = np.argmin(np.abs(om[:, None] - sigmas[None, :]), axis=1)
         roundoff = EPS * np.array([q.conditioning for q in p.basis.points])[nearest]
-        bands.append(_Band(X, est, roundoff, direct, p.added, p.basis.size))
+        bands.append(_Band(X, Y, est, roundoff, direct, p.added, p.basis.size))
     return bands, factorizations
 
 
@@ -425,7 +437,9 @@ def reduced_sweeps(operator: SplitOperator, omega, rhs: Sequence[SplitVector | n
         t0 = time.perf_counter()
         L = sp.vstack(list(outputs.values())).tocsr() if outputs else None
         n, nb = operator.n, len(b_of)
-        X = [np.empty((n, om.size), dtype=complex) for _ in b_of]
+        X = [np.empty((n, om.size), dtype=complex) if keep_states else None for _ in b_of]
+        Y = [None if L is None else np.empty((L.shape[0], om.size), dtype=complex)
+             for _ in b_of]
         est = [np.empty(om.size) for _ in b_of]
         roundoff = [np.empty(om.size) for _ in b_of]
         direct = [[] for _ in b_of]
@@ -437,18 +451,22 @@ def reduced_sweeps(operator: SplitOperator, omega, rhs: Sequence[SplitVector | n
                                       max_points, moments, keep_states, report)
             shared += made
             for j, band in enumerate(bands):
-                X[j][:, idx], est[j][idx], roundoff[j][idx] = (band.X, band.estimate,
-                                                                band.roundoff)
+                if keep_states:
+                    X[j][:, idx] = band.X
+                if L is not None:
+                    Y[j][:, idx] = band.Y
+                est[j][idx], roundoff[j][idx] = band.estimate, band.roundoff
                 direct[j].append(idx[band.direct])
                 size[j] = max(size[j], band.basis_size)
                 if holders[j].octaves is not None:  # (each band's model counts its own)
                     holders[j].factorizations += band.added
         report.close()
         seconds = time.perf_counter() - t0
+        rows = np.cumsum([0] + [Lk.shape[0] for Lk in outputs.values()])
         out = []
         for j in range(nb):
             dj = np.sort(np.concatenate(direct[j]))
-            ys = {k: np.asarray(Lk @ X[j]).T for k, Lk in outputs.items()}
+            ys = {k: Y[j][rows[i]:rows[i + 1]].T.copy() for i, k in enumerate(outputs)}
             out.append(Sweep(om, X[j].T.copy() if keep_states else None, ys,
                              np.full(om.size, np.nan), seconds, error_estimate=est[j],
                              factorizations=shared + dj.size, direct=dj, basis_size=size[j],
