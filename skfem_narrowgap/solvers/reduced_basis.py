@@ -182,7 +182,8 @@ class ReducedBasis:
         for b in bases:
             g = np.array([taylor_coefficients(gj, e.sigma, e.radius, moments)
                           for gj in b.rhs.coefficients])
-            rhs.append([g[:, m] @ np.array(b.b) for m in range(moments + 1)])
+            B = np.array(b.b)  # (J, n): the right-hand sides' fixed vectors
+            rhs.append([g[:, m] @ B for m in range(moments + 1)])
         blocks = [np.column_stack([r[m] for r in rhs]) for m in range(moments + 1)]
         primal = first.taylor_moments(e.lu, e.T0, e.c, blocks, refine)  # (n, bases) a moment
         added = []

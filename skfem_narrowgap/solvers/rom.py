@@ -52,7 +52,8 @@ For :math:`T(\omega) x = b(\omega)` with :math:`T = \sum_k f_k(\omega) A_k` and
 
 Cost: one factorization per expansion point plus a few solves per moment; the frequencies
 themselves cost dense r x r factorizations and n x (K r) products. Memory: the K products
-``A_k V`` (16 K n r bytes) and blocks of reduced matrices of at most :data:`BLOCK_BYTES`.
+``A_k V`` (16 K n r bytes) and blocks of reduced matrices of at most
+:data:`~skfem_narrowgap.solvers.rom_estimate.BLOCK_BYTES`.
 """
 
 from __future__ import annotations
@@ -63,7 +64,6 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
 import scipy.sparse as sp
 
 from .harmonic import Sweep
@@ -71,68 +71,17 @@ from .operator import SplitOperator, SplitVector
 from .progress import Progress, ProgressLike
 from .reduced_basis import MAX_DUALS, MOMENTS, REFINE_BELOW, ReducedBasis
 from .reduced_model import ReducedModel
+from .rom_estimate import estimate, re_estimate
 from .threads import solver_threads
 
-__all__ = ["estimate", "reduced_sweep", "reduced_sweeps", "DEFAULT_TOL"]
+__all__ = ["reduced_sweep", "reduced_sweeps", "DEFAULT_TOL"]
 
 #: Default relative tolerance on the requested outputs.
 DEFAULT_TOL = 1e-8
 #: Most expansion points added per pass of the greedy enrichment.
 PER_PASS = 4
-#: Bytes of one stack of reduced matrices (n_f x r x r complex) in an estimate.
-BLOCK_BYTES = 64 * 2**20
 #: Unit round-off of double precision.
 EPS = float(np.finfo(float).eps)
-
-
-def estimate(basis: ReducedBasis, omega: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """The reduced solutions (r x n_f) and the error estimate of the module docstring
-    (step 4), in blocks of frequencies whose reduced matrices take at most
-    :data:`BLOCK_BYTES` (the memory of a sweep does not grow with its frequencies).
-    """
-    step = max(1, BLOCK_BYTES // (16 * max(basis.size, 1) ** 2))
-    Rq = basis.residual_factor(omega.size)
-    if omega.size <= step:
-        return _estimate(basis, omega, Rq)
-    parts = [_estimate(basis, omega[i: i + step], Rq) for i in range(0, omega.size, step)]
-    return np.hstack([z for z, _ in parts]), np.concatenate([e for _, e in parts])
-
-
-def _estimate(basis: ReducedBasis, omega: np.ndarray, Rq: np.ndarray | None
-              ) -> tuple[np.ndarray, np.ndarray]:
-    """:func:`estimate` for one block of frequencies (``Rq``: the residual factor, or None).
-
-    With outputs (the basis' ``duals``), the dual-weighted residual: for output i, with the
-    reduced dual solution ``q_i = V w_i`` (``A_r^T w_i = V^T l~_i``; T symmetric and the
-    reduced model ``V^T A V``, so that ``q_i^T r~ = 0`` up to round-off),
-    ``l~_i^T e~ = -q_i^T r~ - (q - q_i)^T r~``, hence
-    ``|error| <= |q_i^T r~| + |A~^-1| |r~_dual,i| |r~|``, with ``|A~^-1|`` estimated by
-    ``|A_r^-1|``; relative to the largest ``|y|``. Without outputs,
-    ``|A_r^-1| |r~| / |x~|``.
-    """
-    Z, f, g, M, lu, inv_norm, rhs = basis.solve(omega)
-    nj, nd = len(basis.b), basis.duals.shape[1]
-    res = basis.residual_norms(Rq, Z, f, np.hstack([-g, np.zeros((omega.size, nd))]))
-    if nd == 0:
-        return Z, inv_norm * res / np.maximum(np.linalg.norm(Z, axis=0), 1e-300)
-    ls = basis.duals.astype(complex)
-    VtL = basis.V.T @ ls  # (r, k)
-    y = VtL.T @ Z  # (k, n_f): l~^T V z
-    scale = np.maximum(np.abs(y).max(axis=0), 1e-300)
-    worst = np.zeros(omega.size)
-    # V^T r~ = V^T A V z - V^T b: zero with the V^T projection, but for round-off
-    reduced_residual = np.matmul(M, Z.T[:, :, None])[:, :, 0].T - rhs.T
-    # the reduced dual solutions of every output at once: A_r^-T V^T l~
-    W_all = scipy.linalg.lu_solve(lu, np.broadcast_to(VtL, (omega.size, *VtL.shape)), trans=1,
-                                  check_finite=False)
-    for i in range(nd):
-        Wd = W_all[:, :, i].T
-        tail = np.zeros((omega.size, nj + nd), dtype=complex)
-        tail[:, nj + i] = -1.0
-        res_d = basis.residual_norms(Rq, Wd, f, tail)
-        dwr = np.abs(np.einsum("rf,rf->f", Wd, reduced_residual))  # q_i^T r~
-        worst = np.maximum(worst, dwr + inv_norm * res_d * res)
-    return Z, worst / scale
 
 
 def _radius(sigma: float, omega: np.ndarray) -> float:
@@ -167,24 +116,6 @@ def _new_points(om: np.ndarray, est: np.ndarray, tol: float, basis: ReducedBasis
         if all(abs(s - om[i]) > 1e-12 * om[i] for s in have):
             chosen.append(float(om[i]))
     return chosen
-
-
-def _re_estimate(basis: ReducedBasis, om: np.ndarray, Z: np.ndarray | None, est: np.ndarray,
-                 tol: float) -> tuple[np.ndarray, np.ndarray]:
-    """The reduced solutions and estimates after the basis grew: only the frequencies whose
-    estimate was above ``tol`` are solved again. The others keep their solutions, whose
-    estimate is already below the tolerance: the basis grows by appending columns, so a
-    solution on the smaller basis is the same vector on the larger one, its coefficients
-    padded with zeros. (Re-estimating every frequency at every pass cost most of a wide
-    band's time: the stowed wing's 1 200 frequencies, ``n_f r^3`` a pass.)"""
-    if Z is None:
-        return estimate(basis, om)
-    Z = np.vstack([Z, np.zeros((basis.size - Z.shape[0], Z.shape[1]), dtype=Z.dtype)])
-    est = est.copy()
-    again = np.flatnonzero(est > tol)
-    if again.size:
-        Z[:, again], est[again] = estimate(basis, om[again])
-    return Z, est
 
 
 def _solve_directly(operator: SplitOperator, om: np.ndarray, b_of: SplitVector,
@@ -312,7 +243,7 @@ def _sweep_band(operator: SplitOperator, om: np.ndarray, rhs: list[SplitVector],
                 del shared  # the factorization freed before the next
             report(factorizations, None, sigma / (2 * math.pi))
         for p in targets:
-            p.Z, p.est = _re_estimate(p.basis, om, p.Z if freeze else None, p.est, tol)
+            p.Z, p.est = re_estimate(p.basis, om, p.Z if freeze else None, p.est, tol)
     bands = []
     for p in problems:
         p.holder.factorizations += p.added

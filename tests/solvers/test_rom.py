@@ -68,7 +68,7 @@ def test_reduced_sweep_equals_direct_solves(panel, load):
 
 def test_outputs_alone_are_within_the_tolerance(panel):
     """Without the states, a frequency converged at a pass keeps its solution while the
-    basis grows for the others (rom._re_estimate): the outputs are still within the
+    basis grows for the others (rom_estimate.re_estimate): the outputs are still within the
     tolerance of direct solves, as is every estimate."""
     rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
     r = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8,
@@ -121,7 +121,7 @@ def test_a_coarse_model_overestimates_its_error(panel):
     d = 1.0 / np.sqrt(np.abs(panel.operator.matrix(OMEGA[20]).diagonal()))
     basis = ReducedBasis(panel.operator, rhs, d, (L @ sp.diags(d)).toarray().T)
     basis.add_point(OMEGA[20], 0.4 * OMEGA[20], moments=2)
-    from skfem_narrowgap.solvers.rom import estimate
+    from skfem_narrowgap.solvers.rom_estimate import estimate
 
     Z, est = estimate(basis, OMEGA)
     y = (L @ (d[:, None] * (basis.V @ Z)))[0]
@@ -245,7 +245,8 @@ def test_inverse_norm_against_the_smallest_singular_value(spread):
 def test_the_residual_factor_gives_the_residual_norms(panel):
     """The residual norms from the kept products (few frequencies: no factor) and from the
     QR factor (many) both equal the residuals formed from the assembled operator."""
-    from skfem_narrowgap.solvers.rom import _new_basis, estimate
+    from skfem_narrowgap.solvers.rom import _new_basis
+    from skfem_narrowgap.solvers.rom_estimate import estimate
 
     rhs, outputs = _problem(panel, PointForce((0.31, 0.17)))
     basis = _new_basis(panel.operator, OMEGA, rhs, None)
@@ -267,11 +268,11 @@ def test_the_residual_factor_gives_the_residual_norms(panel):
 def test_estimates_in_blocks_equal_one_block(panel, monkeypatch):
     """Frequencies estimated in blocks of a bounded memory give the sweep of one block; both
     agree with refined direct solves."""
-    from skfem_narrowgap.solvers import rom
+    from skfem_narrowgap.solvers import rom_estimate
 
     rhs, outputs = _problem(panel, BaseMotion())
     one = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8)
-    monkeypatch.setattr(rom, "BLOCK_BYTES", 1)  # one frequency a block
+    monkeypatch.setattr(rom_estimate, "BLOCK_BYTES", 1)  # one frequency a block
     blocks = reduced_sweep(panel.operator, OMEGA, rhs, outputs=outputs, tol=1e-8)
     assert np.allclose(blocks.outputs["w 0"], one.outputs["w 0"], rtol=1e-12, atol=0)
     ref = _direct(panel, rhs, outputs["w 0"])
